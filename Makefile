@@ -1,0 +1,56 @@
+# gsl-campaigns: the two commands are `make campaign` and `make test`.
+SHELL := /bin/bash
+.DEFAULT_GOAL := campaign
+
+PYTHON ?= python3
+VENV := .venv
+CONFIG ?= config/config.yaml
+CORES ?= all
+SNAKEMAKE := $(VENV)/bin/snakemake
+SNAKEMAKE_FLAGS := --configfile $(CONFIG) --cores $(CORES) --rerun-incomplete --keep-going --printshellcmds
+SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
+
+.PHONY: campaign status test lint bench setup yade venv dry-run clean-results
+
+setup: yade venv
+
+# YADE runs under Debian's own python3, outside the venv: install it system-wide when missing.
+yade:
+	@if ! command -v yade >/dev/null 2>&1; then \
+	  echo "Installing YADE from Debian (apt-get install -y yade)..."; \
+	  $(SUDO) apt-get update -qq && $(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq yade; \
+	fi
+
+venv: $(VENV)/.installed
+
+$(VENV)/.installed: requirements.txt
+	@$(PYTHON) -m venv $(VENV) 2>/dev/null || { \
+	  echo "python3 -m venv is missing: installing python3-venv from Debian"; \
+	  $(SUDO) apt-get update -qq && $(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq python3-venv; \
+	  rm -rf $(VENV); $(PYTHON) -m venv $(VENV); }
+	$(VENV)/bin/pip install --quiet --upgrade pip
+	$(VENV)/bin/pip install --quiet -r requirements.txt
+	@touch $@
+
+campaign: setup
+	@$(VENV)/bin/python -m workflows.scripts.unlock_if_stale --configfile $(CONFIG)
+	$(SNAKEMAKE) $(SNAKEMAKE_FLAGS)
+	@echo "Campaign of $(CONFIG) is complete: see results/$$($(VENV)/bin/python -m analysis.campaign name $(CONFIG))/"
+
+dry-run: setup
+	$(SNAKEMAKE) $(SNAKEMAKE_FLAGS) --dry-run
+
+status: setup
+	@$(VENV)/bin/python -m workflows.scripts.status --configfile $(CONFIG)
+
+test: setup
+	$(VENV)/bin/ruff check .
+	$(VENV)/bin/python -m pytest
+
+lint: setup
+	$(VENV)/bin/ruff check .
+	$(VENV)/bin/ruff format --check .
+	$(SNAKEMAKE) --configfile $(CONFIG) --lint
+
+bench: setup
+	$(VENV)/bin/python -m bench.campaign --configfile $(CONFIG) --cores 2

@@ -1,0 +1,316 @@
+"""Campaign designer: ``python -m analysis.design wheel|screw ...``.
+
+Prints the design table of a reference vehicle and its scaled sets (geometry,
+mass, angular speeds, predicted power and velocity ratios), as a readable table
+or as JSON/YAML that a campaign config can include (keys ``gravity``, ``rpm``,
+``vehicle`` with its ``sets``, and the derived ``design`` table, which the
+campaign checks against the law again).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import yaml
+
+from analysis import gsl
+
+WHEEL_SCALARS = ("r", "s", "q")
+SCREW_SCALARS = ("a", "b", "c")
+
+
+@dataclass(frozen=True)
+class ScalarSet:
+    """One set of a campaign: a name and its three scalars (length, mass, gravity)."""
+
+    name: str
+    length: float
+    mass: float
+    gravity: float
+
+
+def parse_set(text: str, index: int, scalar_names: Sequence[str]) -> ScalarSet:
+    """Parse ``[NAME:]k=v,k=v`` into a :class:`ScalarSet`; unnamed sets are numbered."""
+    name, _, body = text.rpartition(":")
+    name = name or str(index)
+    values: dict[str, float] = {}
+    for item in filter(None, body.split(",")):
+        key, sep, raw = item.partition("=")
+        key = key.strip()
+        if not sep or key not in scalar_names:
+            raise ValueError(f"--set {text!r}: expected {'/'.join(scalar_names)}=<number>, got {item!r}")
+        try:
+            values[key] = float(raw)
+        except ValueError:
+            raise ValueError(f"--set {text!r}: {key} is not a number: {raw!r}") from None
+    length_name, mass_name, gravity_name = scalar_names
+    for key in (length_name, mass_name):
+        if key not in values:
+            raise ValueError(f"--set {text!r}: missing scalar {key}")
+    values.setdefault(gravity_name, 1.0)
+    for key, value in values.items():
+        if not (math.isfinite(value) and value > 0):
+            raise ValueError(f"--set {text!r}: scalar {key} must be positive, got {value}")
+    return ScalarSet(name, values[length_name], values[mass_name], values[gravity_name])
+
+
+def wheel_design(
+    *,
+    diameter: float,
+    width: float,
+    mass: float,
+    rpm: Sequence[float],
+    gravity: float,
+    sets: Sequence[ScalarSet],
+) -> list[dict]:
+    """Design rows of a wheel campaign: the reference set ``1`` first, then ``sets``."""
+    rows = []
+    for scalar_set in (ScalarSet("1", 1.0, 1.0, 1.0), *sets):
+        scaled = [
+            gsl.scale_wheel(
+                diameter=diameter,
+                width=width,
+                mass=mass,
+                omega=gsl.rpm_to_rad_per_s(w),
+                gravity=gravity,
+                r=scalar_set.length,
+                s=scalar_set.mass,
+                q=scalar_set.gravity,
+            )
+            for w in rpm
+        ]
+        p_ratio, v_ratio = gsl.predict_wheel(
+            power=1.0, velocity=1.0, r=scalar_set.length, s=scalar_set.mass, q=scalar_set.gravity
+        )
+        first = scaled[0]
+        rows.append(
+            {
+                "set": scalar_set.name,
+                "r": scalar_set.length,
+                "s": scalar_set.mass,
+                "q": scalar_set.gravity,
+                "diameter": first["diameter"],
+                "width": first["width"],
+                "mass": first["mass"],
+                "gravity": first["gravity"],
+                "rpm": [gsl.rad_per_s_to_rpm(x["omega"]) for x in scaled],
+                "power_ratio": p_ratio,
+                "velocity_ratio": v_ratio,
+            }
+        )
+    return rows
+
+
+def screw_design(
+    *,
+    pitch: float,
+    r_inner: float,
+    r_outer: float,
+    length: float,
+    mass: float,
+    rpm: Sequence[float],
+    gravity: float,
+    sets: Sequence[ScalarSet],
+) -> list[dict]:
+    """Design rows of a screw-pontoon campaign: reference set ``1`` first."""
+    rows = []
+    for scalar_set in (ScalarSet("1", 1.0, 1.0, 1.0), *sets):
+        scaled = [
+            gsl.scale_screw(
+                pitch=pitch,
+                r_inner=r_inner,
+                r_outer=r_outer,
+                length=length,
+                mass=mass,
+                omega=gsl.rpm_to_rad_per_s(w),
+                gravity=gravity,
+                a=scalar_set.length,
+                b=scalar_set.mass,
+                c=scalar_set.gravity,
+            )
+            for w in rpm
+        ]
+        p_ratio, v_ratio = gsl.predict_screw(
+            power=1.0, velocity=1.0, a=scalar_set.length, b=scalar_set.mass, c=scalar_set.gravity
+        )
+        first = scaled[0]
+        rows.append(
+            {
+                "set": scalar_set.name,
+                "a": scalar_set.length,
+                "b": scalar_set.mass,
+                "c": scalar_set.gravity,
+                **{k: first[k] for k in ("pitch", "r_inner", "r_outer", "length", "mass")},
+                "gravity": first["gravity"],
+                "rpm": [gsl.rad_per_s_to_rpm(x["omega"]) for x in scaled],
+                "power_ratio": p_ratio,
+                "velocity_ratio": v_ratio,
+            }
+        )
+    return rows
+
+
+def _fmt(value: object) -> str:
+    if isinstance(value, list):
+        return " ".join(f"{v:.4g}" for v in value)
+    if isinstance(value, float):
+        return f"{value:.4g}"
+    return str(value)
+
+
+UNITS = {
+    "diameter": "m",
+    "width": "m",
+    "pitch": "m",
+    "r_inner": "m",
+    "r_outer": "m",
+    "length": "m",
+    "mass": "kg",
+    "gravity": "m/s2",
+    "rpm": "1/min",
+}
+
+
+def format_table(rows: Sequence[dict]) -> str:
+    """Render design rows as an aligned plain-text table with units in the header."""
+    columns = list(rows[0])
+    header = [f"{c} [{UNITS[c]}]" if c in UNITS else c for c in columns]
+    cells = [[_fmt(row[c]) for c in columns] for row in rows]
+    widths = [max(len(h), *(len(r[i]) for r in cells)) for i, h in enumerate(header)]
+    lines = ["  ".join(h.ljust(w) for h, w in zip(header, widths, strict=True)).rstrip()]
+    lines.append("  ".join("-" * w for w in widths))
+    lines += ["  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)).rstrip() for r in cells]
+    return "\n".join(lines)
+
+
+def config_fragment(kind: str, args: argparse.Namespace, rows: Sequence[dict]) -> object:
+    """The part of a campaign config this design defines, with the derived table."""
+    scalar_names = WHEEL_SCALARS if kind == "wheel" else SCREW_SCALARS
+    geometry_keys = (
+        ("diameter", "width", "mass")
+        if kind == "wheel"
+        else ("pitch", "r_inner", "r_outer", "length", "mass")
+    )
+    vehicle: dict = {"kind": kind, **{k: getattr(args, k) for k in geometry_keys}}
+    vehicle["sets"] = [{"name": row["set"], **{k: row[k] for k in scalar_names}} for row in rows]
+    fragment = {"gravity": args.gravity, "rpm": list(args.rpm), "vehicle": vehicle, "design": rows}
+    return _rounded(fragment)
+
+
+def _rounded(value: object) -> object:
+    """Floats to 12 significant digits, so 30 rpm prints as 30.0, not 29.999999999999996."""
+    if isinstance(value, float):
+        return float(f"{value:.12g}")
+    if isinstance(value, dict):
+        return {k: _rounded(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_rounded(v) for v in value]
+    return value
+
+
+class _OneLineParser(argparse.ArgumentParser):
+    def error(self, message: str) -> None:  # type: ignore[override]
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def _positive(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+    if not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"must be positive, got {text}")
+    return value
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """Command-line interface of the designer."""
+    parser = _OneLineParser(
+        prog="python -m analysis.design",
+        description="Design a scaled campaign from a reference wheel or screw pontoon.",
+    )
+    sub = parser.add_subparsers(dest="kind", required=True, parser_class=_OneLineParser)
+    wheel = sub.add_parser("wheel", help="wheel (GSL), scalars r, s, q")
+    for key, help_text in (("diameter", "m"), ("width", "m"), ("mass", "kg")):
+        wheel.add_argument(f"--{key}", type=_positive, required=True, help=help_text)
+    screw = sub.add_parser("screw", help="screw pontoons (HGSL), scalars a, b, c")
+    for key, help_text in (
+        ("pitch", "m"),
+        ("r-inner", "m"),
+        ("r-outer", "m"),
+        ("length", "m"),
+        ("mass", "kg (whole vehicle)"),
+    ):
+        screw.add_argument(f"--{key}", type=_positive, required=True, help=help_text)
+    for p, names in ((wheel, WHEEL_SCALARS), (screw, SCREW_SCALARS)):
+        p.add_argument(
+            "--rpm", type=_positive, nargs="+", required=True, help="reference angular speeds, 1/min"
+        )
+        p.add_argument(
+            "--gravity",
+            type=_positive,
+            default=gsl.STANDARD_GRAVITY,
+            help="reference gravity, m/s^2 (default 9.81)",
+        )
+        p.add_argument(
+            "--set",
+            dest="sets",
+            action="append",
+            default=[],
+            metavar="[NAME:]" + ",".join(f"{n}=X" for n in names),
+            help=f"a scaled set; {names[2]} defaults to 1; repeat for more sets",
+        )
+        p.add_argument("--format", choices=("table", "json", "yaml"), default="table")
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point; returns the process exit status."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    scalar_names = WHEEL_SCALARS if args.kind == "wheel" else SCREW_SCALARS
+    try:
+        sets = [parse_set(text, i + 2, scalar_names) for i, text in enumerate(args.sets)]
+        names = ["1", *(s.name for s in sets)]
+        if len(set(names)) != len(names):
+            raise ValueError(f"--set: set names must be unique, got {names}")
+        if args.kind == "wheel":
+            rows = wheel_design(
+                diameter=args.diameter,
+                width=args.width,
+                mass=args.mass,
+                rpm=args.rpm,
+                gravity=args.gravity,
+                sets=sets,
+            )
+        else:
+            if args.r_inner >= args.r_outer:
+                raise ValueError("--r-inner must be smaller than --r-outer")
+            rows = screw_design(
+                pitch=args.pitch,
+                r_inner=args.r_inner,
+                r_outer=args.r_outer,
+                length=args.length,
+                mass=args.mass,
+                rpm=args.rpm,
+                gravity=args.gravity,
+                sets=sets,
+            )
+    except (ValueError, gsl.ScalingError) as exc:
+        parser.exit(2, f"{parser.prog}: error: {exc}\n")
+    if args.format == "table":
+        print(format_table(rows))
+    elif args.format == "json":
+        print(json.dumps(config_fragment(args.kind, args, rows), indent=2))
+    else:
+        print(yaml.safe_dump(config_fragment(args.kind, args, rows), sort_keys=False), end="")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
