@@ -33,7 +33,7 @@ $(VENV)/.installed: requirements.txt
 	@touch $@
 
 campaign: setup
-	@$(VENV)/bin/python -m workflows.scripts.unlock_if_stale --configfile $(CONFIG)
+	@$(VENV)/bin/python -m workflows.unlock --configfile $(CONFIG)
 	$(SNAKEMAKE) $(SNAKEMAKE_FLAGS)
 	@echo "Campaign of $(CONFIG) is complete: see results/$$($(VENV)/bin/python -m analysis.campaign name $(CONFIG))/"
 
@@ -41,7 +41,7 @@ dry-run: setup
 	$(SNAKEMAKE) $(SNAKEMAKE_FLAGS) --dry-run
 
 status: setup
-	@$(VENV)/bin/python -m workflows.scripts.status --configfile $(CONFIG)
+	@$(VENV)/bin/python -m workflows.status --configfile $(CONFIG)
 
 test: setup
 	$(VENV)/bin/ruff check .

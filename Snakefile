@@ -1,0 +1,22 @@
+# gsl-campaigns: one campaign config in, every YADE run it implies, a dataset and an error report out.
+# Run with `make campaign` (or `snakemake --configfile CONFIG --cores N`).
+
+
+configfile: "config/config.yaml"
+
+
+include: "workflows/rules/common.smk"
+include: "workflows/rules/beds.smk"
+include: "workflows/rules/runs.smk"
+include: "workflows/rules/collect.smk"
+include: "workflows/rules/report.smk"
+
+
+rule all:
+    default_target: True
+    input:
+        f"{RESULTS}/summary.nc",
+        f"{RESULTS}/timeseries.nc",
+        f"{RESULTS}/errors.nc",
+        f"{RESULTS}/errors.csv",
+        f"{RESULTS}/report/index.html",

@@ -1,0 +1,364 @@
+"""From a campaign config to the static tables of beds and runs that drive the workflow.
+
+The config is validated against ``workflows/schemas/config.schema.yaml``
+(defaults filled in), then checked for what a schema cannot say: the reference
+set, the law (via :mod:`analysis.gsl`), a box large enough for every set. Every
+error names the offending key and is raised before any job starts.
+
+Usage: ``python -m analysis.campaign name|check|runs CONFIG``.
+"""
+
+from __future__ import annotations
+
+import copy
+import hashlib
+import json
+import math
+import re
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import jsonschema
+import yaml
+
+from analysis import gsl
+from yade_scripts.geometry import mean_grain_size, smallest_member_radius
+
+ROOT = Path(__file__).resolve().parents[1]
+SCHEMA_PATH = ROOT / "workflows" / "schemas" / "config.schema.yaml"
+REL_TOL = 1e-6
+
+
+class ConfigError(ValueError):
+    """A campaign config that cannot be run; the message names the key."""
+
+
+def _key_path(path) -> str:
+    parts = []
+    for item in path:
+        if isinstance(item, int):
+            parts[-1] = f"{parts[-1]}[{item}]" if parts else f"[{item}]"
+        else:
+            parts.append(str(item))
+    return ".".join(parts) or "(top level)"
+
+
+def _fill_defaults(validator_class):
+    """A validator that writes schema ``default`` values into the instance as it validates."""
+    validate_properties = validator_class.VALIDATORS["properties"]
+
+    def set_defaults(validator, properties, instance, schema):
+        if isinstance(instance, dict):
+            for name, subschema in properties.items():
+                if "default" in subschema and name not in instance:
+                    instance[name] = copy.deepcopy(subschema["default"])
+        yield from validate_properties(validator, properties, instance, schema)
+
+    return jsonschema.validators.extend(validator_class, {"properties": set_defaults})
+
+
+def load_schema() -> dict:
+    """The campaign config JSON schema."""
+    return yaml.safe_load(SCHEMA_PATH.read_text())
+
+
+_YAML11_FLOAT = re.compile(r"^[-+]?(\d+\.?\d*|\.\d+)[eE][-+]?\d+$")
+
+
+def _yaml11_floats(value):
+    """``1.8e9`` as a number: YAML 1.1 loaders (PyYAML, hence Snakemake) read it as a string."""
+    if isinstance(value, str) and _YAML11_FLOAT.match(value):
+        return float(value)
+    if isinstance(value, dict):
+        return {k: _yaml11_floats(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_yaml11_floats(v) for v in value]
+    return value
+
+
+def validate(config: dict) -> dict:
+    """Validated copy of ``config`` with defaults filled in; raises :class:`ConfigError`."""
+    instance = _yaml11_floats(copy.deepcopy(config))
+    validator = _fill_defaults(jsonschema.Draft202012Validator)(load_schema())
+    # Two passes: defaults filled by the first (e.g. a whole `material` block)
+    # are validated, with their own nested defaults, by the second.
+    for _ in range(2):
+        errors = sorted(validator.iter_errors(instance), key=lambda e: (len(e.absolute_path), e.message))
+        if errors:
+            error = jsonschema.exceptions.best_match(errors)
+            raise ConfigError(f"config key {_key_path(error.absolute_path)}: {error.message}")
+    return instance
+
+
+def load_config(path: str | Path) -> dict:
+    """Read and validate a campaign config file."""
+    path = Path(path)
+    try:
+        raw = yaml.safe_load(path.read_text())
+    except (OSError, yaml.YAMLError) as exc:
+        raise ConfigError(f"config file {path}: {exc}") from None
+    if not isinstance(raw, dict):
+        raise ConfigError(f"config file {path}: expected a mapping at the top level")
+    return validate(raw)
+
+
+def config_hash(config: dict) -> str:
+    """SHA-256 of the validated config in canonical JSON (provenance)."""
+    return hashlib.sha256(json.dumps(config, sort_keys=True).encode()).hexdigest()
+
+
+def _scaled_outline(outline: dict, r: float) -> dict:
+    """The outline of a set: every length of the reference outline times ``r``."""
+    out = dict(outline)
+    for key in ("height", "thickness"):
+        if key in out:
+            out[key] = outline[key] * r
+    return out
+
+
+@dataclass
+class Campaign:
+    """A validated, expanded campaign: the static tables the workflow runs."""
+
+    config: dict
+    name: str
+    sets: list[dict] = field(default_factory=list)
+    beds: dict[str, dict] = field(default_factory=dict)
+    runs: dict[str, dict] = field(default_factory=dict)
+
+    @property
+    def results(self) -> str:
+        """Results directory of the campaign, relative to the project root."""
+        return f"results/{self.name}"
+
+    def run_rows(self) -> list[dict]:
+        """One flat row per run (the run table)."""
+        return [
+            {
+                "run_id": run_id,
+                "set": run["set"],
+                "r": run["scalars"]["r"],
+                "s": run["scalars"]["s"],
+                "q": run["scalars"]["q"],
+                "speed": run["speed"],
+                "seed": run["seed"],
+                "bed_id": run["bed_id"],
+                "reference_rpm": run["reference_rpm"],
+                "rpm": run["rpm"],
+                "omega": run["vehicle"]["omega"],
+                "gravity": run["gravity"],
+                "diameter": run["vehicle"]["diameter"],
+                "width": run["vehicle"]["width"],
+                "mass": run["vehicle"]["mass"],
+            }
+            for run_id, run in self.runs.items()
+        ]
+
+
+def seeds_of(config: dict) -> list[int]:
+    """The replicate seeds: ``1..n`` for a count, else the list as given."""
+    seeds = config["seeds"]
+    return list(range(1, seeds + 1)) if isinstance(seeds, int) else list(seeds)
+
+
+def _check_sets(config: dict) -> None:
+    vehicle = config["vehicle"]
+    sets = vehicle["sets"]
+    first = sets[0]
+    if (first["r"], first["s"], first["q"]) != (1, 1, 1):
+        raise ConfigError(
+            "config key vehicle.sets[0]: the first set is the reference and must have r = s = q = 1"
+        )
+    names = [s["name"] for s in sets]
+    duplicates = sorted({n for n in names if names.count(n) > 1})
+    if duplicates:
+        raise ConfigError(f"config key vehicle.sets: set names must be unique, repeated: {duplicates}")
+    reference = {k: vehicle[k] for k in ("diameter", "width", "mass")}
+    for i, s in enumerate(sets):
+        law = gsl.scale_wheel(**reference, omega=1.0, gravity=config["gravity"], r=s["r"], s=s["s"], q=s["q"])
+        for key in ("diameter", "width", "mass"):
+            if key in s and not math.isclose(s[key], law[key], rel_tol=REL_TOL):
+                raise ConfigError(
+                    f"config key vehicle.sets[{i}].{key}: {s[key]} does not follow the scaling law "
+                    f"(r = {s['r']}, s = {s['s']} give {law[key]:.6g})"
+                )
+
+
+def _check_material(config: dict) -> None:
+    clumps = config["material"]["clumps"]
+    total = clumps["bisphere_fraction"] + clumps["tetrasphere_fraction"]
+    if not math.isclose(total, 1.0, rel_tol=1e-9):
+        raise ConfigError(
+            f"config key material.clumps: bisphere_fraction + tetrasphere_fraction must be 1, got {total}"
+        )
+
+
+def _check_design(config: dict, sets: list[dict]) -> None:
+    """A designer table included in the config must agree with what the law derives now."""
+    by_name = {s["name"]: s for s in sets}
+    for i, row in enumerate(config.get("design", [])):
+        name = str(row.get("set"))
+        if name not in by_name:
+            raise ConfigError(f"config key design[{i}].set: no set named {name!r} in vehicle.sets")
+        derived = by_name[name]
+        for key in ("diameter", "width", "mass", "gravity"):
+            if key in row and not math.isclose(row[key], derived[key], rel_tol=REL_TOL):
+                raise ConfigError(
+                    f"config key design[{i}].{key}: {row[key]} differs from the law's {derived[key]:.6g}"
+                )
+        if "rpm" in row:
+            rpms = list(row["rpm"])
+            if len(rpms) != len(derived["rpm"]) or not all(
+                math.isclose(a, b, rel_tol=REL_TOL) for a, b in zip(rpms, derived["rpm"], strict=False)
+            ):
+                raise ConfigError(
+                    f"config key design[{i}].rpm: {rpms} differs from the law's {derived['rpm']}"
+                )
+
+
+def _check_box(config: dict, sets: list[dict], grain: float) -> None:
+    bed = config["bed"]
+    for i, s in enumerate(sets):
+        if bed["width"] < s["width"] + 4 * grain:
+            raise ConfigError(
+                f"config key bed.width: {bed['width']} m is too narrow for set {s['name']} "
+                f"(vehicle.sets[{i}]): its wheel is {s['width']:.4g} m wide and needs two grain "
+                f"sizes ({grain:.3g} m) of clearance to each side wall"
+            )
+        if bed["length"] < 3 * s["outer_diameter"]:
+            raise ConfigError(
+                f"config key bed.length: {bed['length']} m leaves no room to drive set {s['name']} "
+                f"(vehicle.sets[{i}], outer diameter {s['outer_diameter']:.4g} m); use at least 3 diameters"
+            )
+    if bed["depth"] < 3 * grain:
+        raise ConfigError(
+            f"config key bed.depth: {bed['depth']} m is under three grain sizes ({grain:.3g} m)"
+        )
+
+
+def expand(config: dict) -> Campaign:
+    """Expand a validated config into beds and runs; raises :class:`ConfigError`."""
+    _check_sets(config)
+    _check_material(config)
+    vehicle, sim = config["vehicle"], config["simulation"]
+    material = config["material"]
+    grain = mean_grain_size(material["clumps"])
+    outline = vehicle["outline"]
+    sets = []
+    for s in vehicle["sets"]:
+        scaled = [
+            gsl.scale_wheel(
+                diameter=vehicle["diameter"],
+                width=vehicle["width"],
+                mass=vehicle["mass"],
+                omega=gsl.rpm_to_rad_per_s(rpm),
+                gravity=config["gravity"],
+                r=s["r"],
+                s=s["s"],
+                q=s["q"],
+            )
+            for rpm in config["rpm"]
+        ]
+        set_outline = _scaled_outline(outline, s["r"])
+        height = set_outline.get("height", 0.0)
+        sets.append(
+            {
+                "name": s["name"],
+                "r": s["r"],
+                "s": s["s"],
+                "q": s["q"],
+                "diameter": scaled[0]["diameter"],
+                "width": scaled[0]["width"],
+                "mass": scaled[0]["mass"],
+                "gravity": scaled[0]["gravity"],
+                "omega": [x["omega"] for x in scaled],
+                "rpm": [gsl.rad_per_s_to_rpm(x["omega"]) for x in scaled],
+                "outline": set_outline,
+                "outer_diameter": scaled[0]["diameter"] + 2 * height,
+            }
+        )
+    _check_design(config, sets)
+    _check_box(config, sets, grain)
+
+    campaign = Campaign(config=config, name=config["campaign"], sets=sets)
+    bed_common = {
+        "material": material,
+        "bed": config["bed"],
+        "timestep_safety": sim["timestep_safety"],
+        "rolling_radius": smallest_member_radius(material["clumps"]),
+    }
+    for seed in seeds_of(config):
+        for s in sets:
+            bed_id = f"g{s['gravity']:.6g}_seed{seed}"
+            campaign.beds.setdefault(bed_id, {**bed_common, "seed": seed, "gravity": s["gravity"]})
+            for k, (ref_rpm, rpm, omega) in enumerate(zip(config["rpm"], s["rpm"], s["omega"], strict=True)):
+                run_id = f"set{s['name']}_speed{k + 1}_seed{seed}"
+                length, g = s["diameter"], s["gravity"]
+                campaign.runs[run_id] = {
+                    "set": s["name"],
+                    "scalars": {"r": s["r"], "s": s["s"], "q": s["q"]},
+                    "speed": k + 1,
+                    "seed": seed,
+                    "bed_id": bed_id,
+                    "reference_rpm": ref_rpm,
+                    "rpm": rpm,
+                    "gravity": g,
+                    "grain_size": grain,
+                    "rolling_radius": bed_common["rolling_radius"],
+                    "timestep_safety": sim["timestep_safety"],
+                    "material": material,
+                    "bed": config["bed"],
+                    "vehicle": {
+                        "diameter": length,
+                        "width": s["width"],
+                        "mass": s["mass"],
+                        "omega": omega,
+                        "outline": s["outline"],
+                        "segments": vehicle["segments"],
+                    },
+                    "drive": {
+                        "lower_tau_min": sim["lower_tau_min"],
+                        "lower_tau_max": sim["lower_tau_max"],
+                        "lower_damping": sim["lower_damping"],
+                        "lower_still_velocity": sim["lower_still_velocity"],
+                        "lower_weight_tolerance": sim["lower_weight_tolerance"],
+                        "drive_tau": sim["drive_tau"],
+                        "steady_start_tau": sim["steady_start_tau"],
+                        "min_window_samples": sim["min_window_samples"],
+                        "sample_interval": gsl.time_from_dimensionless(
+                            tau=sim["sample_interval_tau"], gravity=g, length=length
+                        ),
+                    },
+                }
+    return campaign
+
+
+def load(path: str | Path) -> Campaign:
+    """Load, validate and expand a campaign config file."""
+    return expand(load_config(path))
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``name CONFIG`` prints the campaign name; ``check CONFIG`` validates; ``runs CONFIG`` lists runs."""
+    argv = sys.argv[1:] if argv is None else argv
+    if len(argv) != 2 or argv[0] not in ("name", "check", "runs"):
+        print("usage: python -m analysis.campaign name|check|runs CONFIG", file=sys.stderr)
+        return 2
+    try:
+        campaign = load(argv[1])
+    except ConfigError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    if argv[0] == "name":
+        print(campaign.name)
+    elif argv[0] == "check":
+        print(f"{argv[1]}: campaign {campaign.name}: {len(campaign.beds)} beds, {len(campaign.runs)} runs")
+    else:
+        for run_id in campaign.runs:
+            print(run_id)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,234 @@
+"""Assembly of the campaign datasets: ``summary.nc`` (steady-state means) and ``timeseries.nc``.
+
+Both follow CF conventions: every variable has ``units`` (UDUNITS) and
+``long_name``; global attributes carry provenance.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Mapping
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import xarray as xr
+
+from analysis.provenance import utc_now
+
+CONVENTIONS = "CF-1.10"
+
+# summary.json key -> (units, long_name)
+SUMMARY_VARIABLES: dict[str, tuple[str, str]] = {
+    "power_mean": ("W", "steady-state mean driving power (torque times angular speed)"),
+    "power_se": ("W", "standard error of the mean driving power (batch means)"),
+    "velocity_mean": ("m s-1", "steady-state mean forward velocity"),
+    "velocity_se": ("m s-1", "standard error of the mean forward velocity (batch means)"),
+    "sinkage_mean": ("m", "steady-state mean sinkage below the bed's own surface"),
+    "sinkage_se": ("m", "standard error of the mean sinkage (batch means)"),
+    "slip_mean": ("1", "steady-state mean slip 1 - V/(omega R)"),
+    "slip_se": ("1", "standard error of the mean slip (batch means)"),
+    "torque_mean": ("N m", "steady-state mean driving torque about the axle"),
+    "torque_se": ("N m", "standard error of the mean driving torque (batch means)"),
+    "normal_force_mean": ("N", "steady-state mean vertical contact force on the wheel"),
+    "normal_force_se": ("N", "standard error of the mean vertical contact force"),
+    "sinkage_grains": ("1", "steady-state mean sinkage in mean grain diameters"),
+    "window_start_time": ("s", "start of the averaging window, time since drive start"),
+    "window_end_time": ("s", "end of the averaging window, time since drive start"),
+    "window_samples": ("1", "number of samples in the averaging window"),
+    "drive_time": ("s", "simulated duration of the driving phase"),
+    "lowering_time": ("s", "simulated duration of the lowering phase (excluded from averages)"),
+    "lowering_weight_ratio": ("1", "vertical contact force over weight at the end of lowering"),
+    "timestep": ("s", "DEM time step"),
+    "critical_timestep": ("s", "P-wave critical time step"),
+    "spheres": ("1", "number of spheres (clump members) in the run"),
+    "sphere_steps": ("1", "spheres times DEM steps of the driving phase"),
+    "total_steps": ("1", "DEM steps of the scene since bed generation"),
+    "wall_time_s": ("s", "wall-clock time of the YADE run"),
+    "bed_porosity": ("1", "porosity of the settled bed"),
+}
+
+
+def read_series(path: str | Path) -> pd.DataFrame:
+    """A run's time-series CSV; the ``name [unit]`` header becomes names, units in ``attrs``."""
+    frame = pd.read_csv(path)
+    units = {}
+    names = []
+    for column in frame.columns:
+        name, _, unit = column.partition(" [")
+        names.append(name)
+        units[name] = unit.rstrip("]")
+    frame.columns = names
+    frame.attrs["units"] = units
+    return frame
+
+
+def _global_attrs(provenance: Mapping, summaries: Mapping[str, dict], title: str) -> dict:
+    first = next(iter(summaries.values()))
+    return {
+        "Conventions": CONVENTIONS,
+        "title": title,
+        "source": f"YADE {first.get('yade_version')} discrete-element simulations run by gsl-campaigns",
+        "history": f"{utc_now()} created by analysis.dataset",
+        "campaign": provenance["campaign"],
+        "config_hash": provenance["config_hash"],
+        "git_revision": first.get("git_revision") or "unknown",
+        "yade_version": str(first.get("yade_version")),
+        "material": provenance["material"],
+        "material_source": provenance["material_source"],
+        "seeds": " ".join(str(s) for s in sorted({v.get("seed") for v in summaries.values()})),
+        "hosts": " ".join(sorted({str(v.get("host")) for v in summaries.values()})),
+        "date_created": utc_now(),
+    }
+
+
+def build_summary(table: pd.DataFrame, summaries: Mapping[str, dict], provenance: Mapping) -> xr.Dataset:
+    """Steady-state results on dimensions ``(set, speed, seed)``.
+
+    ``table`` is the run table (one row per run); ``summaries`` maps run id to
+    the run's summary JSON.
+    """
+    sets = list(dict.fromkeys(table["set"].astype(str)))
+    speeds = sorted(table["speed"].unique())
+    seeds = sorted(table["seed"].unique())
+    shape = (len(sets), len(speeds), len(seeds))
+    index = {
+        row.run_id: (sets.index(str(row.set)), speeds.index(row.speed), seeds.index(row.seed))
+        for row in table.itertuples()
+    }
+    data_vars = {}
+    for key, (units, long_name) in SUMMARY_VARIABLES.items():
+        values = np.full(shape, np.nan)
+        for run_id, pos in index.items():
+            values[pos] = summaries[run_id].get(key, np.nan)
+        data_vars[key] = (("set", "speed", "seed"), values, {"units": units, "long_name": long_name})
+    steady = np.zeros(shape, dtype=np.int8)
+    for run_id, pos in index.items():
+        steady[pos] = 1 if summaries[run_id].get("steady") else 0
+    data_vars["steady"] = (
+        ("set", "speed", "seed"),
+        steady,
+        {
+            "units": "1",
+            "long_name": "whether the averaging window was steady",
+            "flag_values": np.array([0, 1], dtype=np.int8),
+            "flag_meanings": "not_steady steady",
+        },
+    )
+    per_set = table.drop_duplicates("set").set_index("set").loc[sets]
+    per_speed = table.drop_duplicates("speed").set_index("speed").loc[speeds]
+    rpm = np.full(shape[:2], np.nan)
+    omega = np.full(shape[:2], np.nan)
+    for row in table.itertuples():
+        i, j = sets.index(str(row.set)), speeds.index(row.speed)
+        rpm[i, j], omega[i, j] = row.rpm, row.omega
+    coords = {
+        "set": (
+            "set",
+            np.array(sets, dtype=object),
+            {"long_name": "vehicle set (1 = reference)", "units": "1"},
+        ),
+        "speed": (
+            "speed",
+            np.array(speeds),
+            {"long_name": "speed index (reference rpm order)", "units": "1"},
+        ),
+        "seed": ("seed", np.array(seeds), {"long_name": "bed seed (replicate)", "units": "1"}),
+        "reference_rpm": (
+            "speed",
+            per_speed["reference_rpm"].to_numpy(),
+            {"units": "min-1", "long_name": "angular speed of the reference set"},
+        ),
+        "rpm": (("set", "speed"), rpm, {"units": "min-1", "long_name": "angular speed of the set"}),
+        "omega": (("set", "speed"), omega, {"units": "rad s-1", "long_name": "angular speed of the set"}),
+        "gravity": ("set", per_set["gravity"].to_numpy(), {"units": "m s-2", "long_name": "gravity"}),
+        "diameter": (
+            "set",
+            per_set["diameter"].to_numpy(),
+            {"units": "m", "long_name": "wheel rim diameter"},
+        ),
+        "width": ("set", per_set["width"].to_numpy(), {"units": "m", "long_name": "wheel width"}),
+        "mass": ("set", per_set["mass"].to_numpy(), {"units": "kg", "long_name": "wheel load mass"}),
+        "r": ("set", per_set["r"].to_numpy(), {"units": "1", "long_name": "length scalar r"}),
+        "s": ("set", per_set["s"].to_numpy(), {"units": "1", "long_name": "mass scalar s"}),
+        "q": ("set", per_set["q"].to_numpy(), {"units": "1", "long_name": "gravity scalar q"}),
+    }
+    ds = xr.Dataset(data_vars, coords=coords)
+    ds.attrs = _global_attrs(
+        provenance, summaries, "Steady-state power and velocity of a granular scaling-law campaign"
+    )
+    ds.attrs["run_ids"] = " ".join(table["run_id"])
+    return ds
+
+
+def build_timeseries(
+    table: pd.DataFrame,
+    series: Mapping[str, pd.DataFrame],
+    summaries: Mapping[str, dict],
+    provenance: Mapping,
+) -> xr.Dataset:
+    """All runs' time series on ``(run, sample)``, NaN-padded to the longest run."""
+    run_ids = list(table["run_id"])
+    length = max(len(series[r]) for r in run_ids)
+    first = series[run_ids[0]]
+    data_vars = {}
+    for name in first.columns:
+        values = np.full((len(run_ids), length), np.nan)
+        for i, run_id in enumerate(run_ids):
+            column = series[run_id][name].to_numpy()
+            values[i, : column.size] = column
+        data_vars[name] = (
+            ("run", "sample"),
+            values,
+            {"units": first.attrs["units"][name], "long_name": SERIES_LONG_NAMES[name]},
+        )
+    coords = {
+        "run": ("run", np.array(run_ids, dtype=object), {"long_name": "run id", "units": "1"}),
+        "set": (
+            "run",
+            table["set"].astype(str).to_numpy(dtype=object),
+            {"long_name": "vehicle set", "units": "1"},
+        ),
+        "speed": ("run", table["speed"].to_numpy(), {"long_name": "speed index", "units": "1"}),
+        "seed": ("run", table["seed"].to_numpy(), {"long_name": "bed seed", "units": "1"}),
+        "window_start_time": (
+            "run",
+            np.array([summaries[r]["window_start_time"] for r in run_ids]),
+            {"units": "s", "long_name": "start of the averaging window"},
+        ),
+    }
+    ds = xr.Dataset(data_vars, coords=coords)
+    ds.attrs = _global_attrs(
+        provenance, summaries, "Driving-phase time series of a granular scaling-law campaign"
+    )
+    return ds
+
+
+SERIES_LONG_NAMES = {
+    "time": "time since the start of the driving phase",
+    "tau": "dimensionless time t sqrt(g/l) since the start of the driving phase",
+    "x": "wheel centre position along travel",
+    "z": "wheel centre height above the bed bottom",
+    "velocity": "forward velocity of the wheel centre",
+    "vertical_velocity": "vertical velocity of the wheel centre",
+    "sinkage": "sinkage of the rim bottom below the bed's own surface",
+    "torque": "driving torque about the axle",
+    "power": "driving power",
+    "slip": "slip 1 - V/(omega R)",
+    "normal_force": "vertical contact force on the wheel",
+    "traction_force": "forward contact force on the wheel",
+}
+
+
+def write_netcdf(ds: xr.Dataset, path: str | Path, compress: bool = False) -> None:
+    """Write ``ds`` to ``path`` through a temporary file, so no reader sees half a dataset."""
+    path = Path(path)
+    tmp = path.with_name(f".{path.name}.tmp")
+    encoding = {name: {"zlib": True, "complevel": 4} for name in ds.data_vars} if compress else None
+    ds.to_netcdf(tmp, engine="netcdf4", encoding=encoding)
+    tmp.replace(path)
+
+
+def load_summaries(paths: list[str]) -> dict[str, dict]:
+    """Run summaries keyed by run id (the name of the run's directory)."""
+    return {Path(p).parent.name: json.loads(Path(p).read_text()) for p in paths}

@@ -1,0 +1,289 @@
+"""The campaign report: figures (PNG + PDF) and a self-contained HTML page.
+
+``index.html`` embeds its figures as data URIs, so it opens from disk in any
+browser without a server; ``runs.html`` beside it holds one time-series figure
+per run with its averaging window shaded.
+"""
+
+from __future__ import annotations
+
+import base64
+import html
+import io
+from collections.abc import Sequence
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import xarray as xr  # noqa: E402
+
+from analysis.errors import error_frame, reference_set  # noqa: E402
+
+MARKERS = "osD^v<>p*h"
+
+
+def _save(fig, directory: Path, stem: str, formats: Sequence[str]) -> str:
+    """Save ``fig`` in every format; return the PNG as a base64 data URI for embedding."""
+    directory.mkdir(parents=True, exist_ok=True)
+    for fmt in formats:
+        fig.savefig(directory / f"{stem}.{fmt}", bbox_inches="tight")
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png", dpi=110, bbox_inches="tight")
+    plt.close(fig)
+    return "data:image/png;base64," + base64.b64encode(buffer.getvalue()).decode()
+
+
+def predicted_vs_measured(errors: xr.Dataset):
+    """Measured against predicted power and velocity, with the line of perfect prediction."""
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4.5))
+    for ax, quantity, unit in zip(axes, ("power", "velocity"), ("W", "m/s"), strict=True):
+        everything = []
+        for k, name in enumerate(errors["set"].values):
+            sub = errors.sel(set=name)
+            x, y = sub[f"{quantity}_predicted"].values, sub[f"{quantity}_measured"].values
+            ax.errorbar(
+                x,
+                y,
+                xerr=sub[f"{quantity}_predicted_se"].values,
+                yerr=sub[f"{quantity}_measured_se"].values,
+                fmt=MARKERS[k % len(MARKERS)],
+                capsize=3,
+                label=f"set {name}",
+            )
+            everything += [*x, *y]
+        finite = [v for v in everything if np.isfinite(v)]
+        if finite:
+            lo, hi = min(finite), max(finite)
+            pad = 0.1 * (hi - lo or hi or 1.0)
+            ax.plot([lo - pad, hi + pad], [lo - pad, hi + pad], "k--", lw=1, label="perfect prediction")
+        ax.set_xlabel(f"predicted {quantity} [{unit}]")
+        ax.set_ylabel(f"measured {quantity} [{unit}]")
+        ax.set_title(f"{quantity.capitalize()}: scaling-law prediction")
+        ax.legend(fontsize=8)
+        ax.grid(alpha=0.3)
+    fig.tight_layout()
+    return fig
+
+
+def error_vs_rpm(errors: xr.Dataset):
+    """Signed prediction errors (percent) against the reference speed, per set."""
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4.2))
+    rpm = errors["reference_rpm"].values
+    for ax, quantity in zip(axes, ("power", "velocity"), strict=True):
+        for k, name in enumerate(errors["set"].values):
+            sub = errors.sel(set=name)
+            ax.errorbar(
+                rpm,
+                sub[f"{quantity}_error"].values,
+                yerr=sub[f"{quantity}_error_u"].values,
+                fmt=MARKERS[k % len(MARKERS)] + "-",
+                capsize=3,
+                label=f"set {name}",
+            )
+        ax.axhline(0, color="k", lw=1)
+        ax.set_xlabel("reference angular speed [rpm]")
+        ax.set_ylabel(f"{quantity} error [%]")
+        ax.set_title(f"{quantity.capitalize()} prediction error")
+        ax.legend(fontsize=8)
+        ax.grid(alpha=0.3)
+    fig.tight_layout()
+    return fig
+
+
+def power_velocity_vs_rpm(summary: xr.Dataset):
+    """Measured power and velocity of every set against its own angular speed."""
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4.2))
+    n = summary.sizes["seed"]
+    for ax, quantity, unit in zip(axes, ("power", "velocity"), ("W", "m/s"), strict=True):
+        for k, name in enumerate(summary["set"].values):
+            sub = summary.sel(set=name)
+            mean = sub[f"{quantity}_mean"].mean("seed").values
+            se = np.sqrt((sub[f"{quantity}_se"] ** 2).sum("seed")).values / n
+            ax.errorbar(
+                sub["rpm"].values,
+                mean,
+                yerr=se,
+                fmt=MARKERS[k % len(MARKERS)] + "-",
+                capsize=3,
+                label=f"set {name}",
+            )
+        ax.set_xlabel("angular speed [rpm]")
+        ax.set_ylabel(f"{quantity} [{unit}]")
+        ax.set_title(f"Measured {quantity}")
+        ax.legend(fontsize=8)
+        ax.grid(alpha=0.3)
+    fig.tight_layout()
+    return fig
+
+
+def run_series(timeseries: xr.Dataset, run_id: str):
+    """Power, velocity and sinkage of one run against time, the averaging window shaded."""
+    run = timeseries.sel(run=run_id)
+    t = run["time"].values
+    keep = np.isfinite(t)
+    fig, axes = plt.subplots(3, 1, figsize=(8, 6.5), sharex=True)
+    start = float(run["window_start_time"])
+    for ax, name in zip(axes, ("power", "velocity", "sinkage"), strict=True):
+        ax.plot(t[keep], run[name].values[keep], lw=0.8)
+        ax.axvspan(start, t[keep].max(), color="tab:green", alpha=0.12, label="averaging window")
+        ax.set_ylabel(f"{name} [{run[name].attrs['units']}]")
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=8, loc="upper right")
+    axes[-1].set_xlabel("time since drive start [s]")
+    axes[0].set_title(f"run {run_id}")
+    fig.tight_layout()
+    return fig
+
+
+STYLE = """
+body{font-family:system-ui,sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222}
+table{border-collapse:collapse;font-size:0.85em;margin:1em 0}
+td,th{border:1px solid #ccc;padding:3px 6px;text-align:right}
+th{background:#f2f2f2} td.l,th.l{text-align:left}
+.warn{background:#fff3cd} .bad{background:#f8d7da}
+img{max-width:100%} code{background:#f4f4f4;padding:0 3px}
+"""
+
+
+def _table(rows: list[dict], columns: list[tuple[str, str]], warn=None) -> str:
+    head = "".join(f"<th>{html.escape(label)}</th>" for _, label in columns)
+    body = []
+    for row in rows:
+        cls = f' class="{warn(row)}"' if warn and warn(row) else ""
+        cells = []
+        for key, _ in columns:
+            value = row[key]
+            text = f"{value:.4g}" if isinstance(value, float | np.floating) else html.escape(str(value))
+            cells.append(f"<td>{text}</td>")
+        body.append(f"<tr{cls}>{''.join(cells)}</tr>")
+    return f"<table><tr>{head}</tr>{''.join(body)}</table>"
+
+
+def _error_rows(errors: xr.Dataset) -> list[dict]:
+    frame = error_frame(errors)
+    rows = []
+    for rec in frame.to_dict("records"):
+        rec["power_error_txt"] = f"{rec['power_error']:+.1f} ± {rec['power_error_u']:.1f}"
+        rec["velocity_error_txt"] = f"{rec['velocity_error']:+.1f} ± {rec['velocity_error_u']:.1f}"
+        rec["sinkage_ok_txt"] = "yes" if rec["sinkage_ok"] else "no: too shallow"
+        rec["steady_txt"] = "yes" if rec["steady"] else "NO"
+        rows.append(rec)
+    return rows
+
+
+ERROR_COLUMNS = [
+    ("set", "set"),
+    ("reference_rpm", "ref. rpm"),
+    ("rpm", "rpm"),
+    ("power_measured", "P meas [W]"),
+    ("power_predicted", "P pred [W]"),
+    ("power_error_txt", "P error [%]"),
+    ("velocity_measured", "V meas [m/s]"),
+    ("velocity_predicted", "V pred [m/s]"),
+    ("velocity_error_txt", "V error [%]"),
+    ("power_ratio_measured", "P'/P meas"),
+    ("power_ratio_predicted", "P'/P pred"),
+    ("velocity_ratio_measured", "V'/V meas"),
+    ("velocity_ratio_predicted", "V'/V pred"),
+    ("sinkage_grains", "sinkage [grains]"),
+    ("sinkage_ok_txt", "sinkage ok"),
+    ("steady_txt", "steady"),
+]
+
+
+def _row_class(row: dict) -> str:
+    if not row["steady"]:
+        return "bad"
+    return "" if row["sinkage_ok"] else "warn"
+
+
+def write_report(
+    summary: xr.Dataset,
+    timeseries: xr.Dataset,
+    errors: xr.Dataset,
+    out_dir: str | Path,
+    *,
+    formats: Sequence[str] = ("png", "pdf"),
+) -> tuple[Path, Path]:
+    """Write figures, ``index.html`` and ``runs.html`` into ``out_dir``; returns the two HTML paths."""
+    out = Path(out_dir)
+    figures = out / "figures"
+    images = {
+        "predicted_vs_measured": _save(
+            predicted_vs_measured(errors), figures, "predicted_vs_measured", formats
+        ),
+        "error_vs_rpm": _save(error_vs_rpm(errors), figures, "error_vs_rpm", formats),
+        "power_velocity_vs_rpm": _save(
+            power_velocity_vs_rpm(summary), figures, "power_velocity_vs_rpm", formats
+        ),
+    }
+    rows = _error_rows(errors)
+    criterion = errors.attrs["sinkage_criterion_grains"]
+    notes = []
+    shallow = [r for r in rows if not r["sinkage_ok"]]
+    if shallow:
+        notes.append(
+            f"{len(shallow)} of {len(rows)} comparisons sink less than {criterion:g} mean grain "
+            "diameters: surface effects may break the continuum assumption of the law there."
+        )
+    unsteady = [r for r in rows if not r["steady"]]
+    if unsteady:
+        notes.append(
+            f"{len(unsteady)} comparisons include a run whose window was not steady: treat them "
+            "with suspicion."
+        )
+    attrs = summary.attrs
+    provenance = [
+        ("campaign", attrs.get("campaign")),
+        ("reference set", reference_set(summary)),
+        ("material", attrs.get("material")),
+        ("YADE", attrs.get("yade_version")),
+        ("git revision", attrs.get("git_revision")),
+        ("config hash", attrs.get("config_hash")),
+        ("seeds", attrs.get("seeds")),
+        ("created", attrs.get("date_created")),
+        ("prediction", errors.attrs.get("prediction_method")),
+    ]
+    prov_html = "".join(
+        f"<tr><th class='l'>{html.escape(k)}</th><td class='l'>{html.escape(str(v))}</td></tr>"
+        for k, v in provenance
+    )
+    notes_html = "".join(f"<li>{html.escape(n)}</li>" for n in notes) or "<li>none</li>"
+    index = f"""<!DOCTYPE html><html><head><meta charset="utf-8">
+<title>GSL campaign {html.escape(str(attrs.get("campaign")))}</title><style>{STYLE}</style></head><body>
+<h1>Granular scaling-law campaign <code>{html.escape(str(attrs.get("campaign")))}</code></h1>
+<table>{prov_html}</table>
+<h2>Validity flags</h2><ul>{notes_html}</ul>
+<h2>Prediction errors</h2>
+<p>Error = (measured − predicted) / predicted, in percent, ± its standard uncertainty (batch-means standard
+errors of both steady-state means). Rows in yellow: sinkage below {criterion:g} grain diameters; red: not
+steady.</p>
+{_table(rows, ERROR_COLUMNS, warn=_row_class)}
+<h2>Predicted against measured</h2>
+<img src="{images["predicted_vs_measured"]}" alt="predicted vs measured">
+<h2>Error against speed</h2><img src="{images["error_vs_rpm"]}" alt="error vs rpm">
+<h2>Power and velocity against speed</h2>
+<img src="{images["power_velocity_vs_rpm"]}" alt="power and velocity">
+<p>Per-run time series: <a href="runs.html">runs.html</a>. Figures as PNG and PDF in <code>figures/</code>;
+data in <code>summary.nc</code>, <code>errors.nc</code>, <code>errors.csv</code>,
+<code>timeseries.nc</code>.</p>
+</body></html>
+"""
+    run_sections = []
+    for run_id in timeseries["run"].values:
+        uri = _save(run_series(timeseries, str(run_id)), figures / "runs", str(run_id), ("png",))
+        run_sections.append(
+            f"<h2 id='{html.escape(str(run_id))}'>{html.escape(str(run_id))}</h2>"
+            f"<img src='{uri}' alt='{html.escape(str(run_id))}'>"
+        )
+    runs = f"""<!DOCTYPE html><html><head><meta charset="utf-8"><title>Runs</title><style>{STYLE}</style>
+</head><body><h1>Runs of campaign <code>{html.escape(str(attrs.get("campaign")))}</code></h1>
+<p><a href="index.html">back to the report</a></p>{"".join(run_sections)}</body></html>
+"""
+    index_path, runs_path = out / "index.html", out / "runs.html"
+    index_path.write_text(index)
+    runs_path.write_text(runs)
+    return index_path, runs_path

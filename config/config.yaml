@@ -1,0 +1,43 @@
+# Default campaign: small enough for a laptop (minutes on 2 cores), yet a real
+# scaling-law test. A reference wheel (set 1), a heavier and wider wheel at
+# Earth gravity (s = 1.25), and the reference wheel in lunar gravity (q = 1/6),
+# each at two speeds. See README.md for what its coarse resolution can and
+# cannot show.
+campaign: default
+gravity: 9.81
+rpm: [20, 40]
+seeds: 1
+material:
+  name: BP-1-coarse
+  source: >
+    BP-1 lunar simulant / ABS wheel DEM values of shared/spec/dem-setup.md, except
+    the grain Young's modulus, lowered 10x (7.3e6 Pa) so that coarse clumps run at
+    a 3x larger time step; every set shares it, so the scaling comparison is fair.
+  grain: {density: 3150, young: 7.3e6, poisson: 0.25}
+  wheel: {density: 1070, young: 1.8e9, poisson: 0.35}
+  grain_grain: {restitution: 0.8, friction: 0.56, rolling_friction: 0.07}
+  grain_wheel: {restitution: 0.8, friction: 0.57, rolling_friction: 0.17}
+  clumps:
+    bisphere_fraction: 0.5
+    tetrasphere_fraction: 0.5
+    bisphere_size: 0.014
+    tetrasphere_size: 0.017
+bed:
+  length: 0.34
+  width: 0.115
+  depth: 0.047
+vehicle:
+  kind: wheel
+  diameter: 0.10
+  width: 0.04
+  mass: 1.0
+  outline: {type: straight_grousers, count: 12, height: 0.005, thickness: 0.002}
+  sets:
+    - {name: "1", r: 1, s: 1, q: 1}
+    - {name: heavy, r: 1, s: 1.25, q: 1}
+    - {name: lunar, r: 1, s: 1, q: 0.16667}
+simulation:
+  timestep_safety: 0.5
+  threads: 1
+  drive_tau: 6.0
+  steady_start_tau: 2.0

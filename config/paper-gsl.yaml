@@ -1,0 +1,44 @@
+# Full published-style GSL campaign (a cluster job, not a laptop one): BP-1 lunar
+# simulant with the published DEM clump sizes (3 mm bispheres, 3.75 mm tetraspheres)
+# and material values, a grousered reference wheel in Earth gravity predicting a
+# larger wheel and both wheels in lunar gravity, five speeds, three bed replicates.
+# Roughly 10^5-10^6 particles per bed: run it with `make campaign-slurm` (see README)
+# or on a workstation with many cores.
+campaign: paper-gsl
+gravity: 9.81
+rpm: [5, 10, 15, 20, 25]
+seeds: 3
+material:
+  name: BP-1
+  source: BP-1 lunar simulant and ABS wheel DEM values as published (shared/spec/dem-setup.md)
+  grain: {density: 3150, young: 7.3e+7, poisson: 0.25}
+  wheel: {density: 1070, young: 1.8e+9, poisson: 0.35}
+  grain_grain: {restitution: 0.8, friction: 0.56, rolling_friction: 0.07}
+  grain_wheel: {restitution: 0.8, friction: 0.57, rolling_friction: 0.17}
+  clumps:
+    bisphere_fraction: 0.5
+    tetrasphere_fraction: 0.5
+    bisphere_size: 0.003
+    tetrasphere_size: 0.00375
+bed:
+  length: 1.0
+  width: 0.3
+  depth: 0.12
+  max_settle_time: 5.0
+vehicle:
+  kind: wheel
+  diameter: 0.2
+  width: 0.1
+  mass: 10.0
+  segments: 96
+  outline: {type: straight_grousers, count: 18, height: 0.008, thickness: 0.003}
+  sets:
+    - {name: "1", r: 1, s: 1, q: 1}
+    - {name: "2", r: 1.5, s: 3, q: 1}
+    - {name: 1L, r: 1, s: 1, q: 0.16667}
+    - {name: 2L, r: 1.5, s: 3, q: 0.16667}
+simulation:
+  timestep_safety: 0.5
+  threads: 4
+  drive_tau: 15.0
+  steady_start_tau: 5.0

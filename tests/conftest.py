@@ -1,0 +1,51 @@
+"""Shared test fixtures: configs and the project paths."""
+
+from __future__ import annotations
+
+import copy
+import shutil
+from pathlib import Path
+
+import pytest
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+
+# A tiny campaign: one bed, two sets at Earth gravity, one speed, fractions of a second.
+TINY_CONFIG = {
+    "campaign": "tiny",
+    "gravity": 9.81,
+    "rpm": [30],
+    "seeds": 1,
+    "material": {
+        "name": "BP-1-coarse",
+        "grain": {"density": 3150, "young": 7.3e6, "poisson": 0.25},
+        "clumps": {"bisphere_size": 0.014, "tetrasphere_size": 0.017},
+    },
+    "bed": {"length": 0.24, "width": 0.1, "depth": 0.047, "max_settle_time": 2.0},
+    "vehicle": {
+        "diameter": 0.07,
+        "width": 0.025,
+        "mass": 0.5,
+        "segments": 24,
+        "sets": [{"name": "1", "r": 1, "s": 1}, {"name": "heavy", "r": 1, "s": 1.4}],
+    },
+    "simulation": {"drive_tau": 3.0, "steady_start_tau": 1.0, "lower_tau_max": 2.0},
+}
+
+
+@pytest.fixture
+def tiny_config() -> dict:
+    """A fresh copy of the tiny campaign config."""
+    return copy.deepcopy(TINY_CONFIG)
+
+
+def yade_available() -> bool:
+    """Whether Debian's YADE is installed (it is, after `make setup`)."""
+    return shutil.which("yade") is not None
+
+
+def write_config(path: Path, config: dict) -> Path:
+    """Write ``config`` as YAML to ``path``."""
+    path.write_text(yaml.safe_dump(config, sort_keys=False))
+    return path

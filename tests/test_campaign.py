@@ -1,0 +1,165 @@
+"""Config validation and expansion (analysis.campaign)."""
+
+import math
+import subprocess
+import sys
+
+import pytest
+
+from analysis import campaign, gsl
+from tests.conftest import ROOT, write_config
+
+
+def expand(config):
+    return campaign.expand(campaign.validate(config))
+
+
+def test_defaults_are_filled_and_material_is_bp1(tiny_config):
+    del tiny_config["material"]
+    config = campaign.validate(tiny_config)
+    assert config["material"]["grain"] == {"density": 3150, "young": 7.3e7, "poisson": 0.25}
+    assert config["material"]["grain_wheel"]["friction"] == 0.57
+    assert config["material"]["clumps"]["bisphere_fraction"] == 0.5
+    assert config["simulation"]["threads"] == 1
+    assert config["vehicle"]["sets"][0]["q"] == 1.0
+
+
+def test_yaml11_exponent_strings_are_numbers(tiny_config):
+    tiny_config["material"]["grain"]["young"] = "7.3e6"
+    assert campaign.validate(tiny_config)["material"]["grain"]["young"] == 7.3e6
+
+
+@pytest.mark.parametrize(
+    ("mutate", "key"),
+    [
+        (lambda c: c.update(unknown_key=1), "(top level)"),
+        (lambda c: c["vehicle"].update(mass=-1.0), "vehicle.mass"),
+        (lambda c: c["vehicle"].update(mass="heavy"), "vehicle.mass"),
+        (lambda c: c.update(rpm=[]), "rpm"),
+        (lambda c: c["vehicle"]["sets"][1].update(r=0), "vehicle.sets[1].r"),
+        (lambda c: c["vehicle"]["sets"][1].update(name="has space"), "vehicle.sets[1].name"),
+        (lambda c: c.update(campaign="../escape"), "campaign"),
+        (lambda c: c["vehicle"].pop("diameter"), "vehicle"),
+        (lambda c: c["material"]["grain"].update(poisson=0.7), "material.grain.poisson"),
+        (lambda c: c["vehicle"].update(outline={"type": "straight_grousers", "count": 8}), "vehicle.outline"),
+    ],
+)
+def test_schema_errors_name_the_key(tiny_config, mutate, key):
+    mutate(tiny_config)
+    with pytest.raises(campaign.ConfigError) as info:
+        campaign.validate(tiny_config)
+    assert f"config key {key}" in str(info.value)
+
+
+@pytest.mark.parametrize(
+    ("mutate", "key"),
+    [
+        (lambda c: c["vehicle"]["sets"][1].update(width=0.025), "vehicle.sets[1].width"),
+        (lambda c: c["vehicle"]["sets"][0].update(r=2), "vehicle.sets[0]"),
+        (lambda c: c["vehicle"]["sets"][1].update(name="1"), "vehicle.sets"),
+        (lambda c: c["material"]["clumps"].update(bisphere_fraction=0.7), "material.clumps"),
+        (lambda c: c["bed"].update(width=0.05), "bed.width"),
+        (lambda c: c["bed"].update(length=0.1), "bed.length"),
+        (lambda c: c["bed"].update(depth=0.02), "bed.depth"),
+        (lambda c: c.update(design=[{"set": "heavy", "width": 0.03}]), "design[0].width"),
+        (lambda c: c.update(design=[{"set": "nope"}]), "design[0].set"),
+    ],
+)
+def test_semantic_errors_name_the_key(tiny_config, mutate, key):
+    mutate(tiny_config)
+    with pytest.raises(campaign.ConfigError) as info:
+        expand(tiny_config)
+    assert f"config key {key}" in str(info.value)
+
+
+def test_set_geometry_is_derived_by_the_law(tiny_config):
+    tiny_config["vehicle"]["sets"].append({"name": "big-lunar", "r": 1.2, "s": 1.5, "q": 1 / 6})
+    tiny_config["bed"].update(length=0.3, width=0.12)
+    tiny_config["rpm"] = [20, 40]
+    c = expand(tiny_config)
+    run = c.runs["setbig-lunar_speed2_seed1"]
+    law = gsl.scale_wheel(
+        diameter=0.07,
+        width=0.025,
+        mass=0.5,
+        omega=gsl.rpm_to_rad_per_s(40),
+        gravity=9.81,
+        r=1.2,
+        s=1.5,
+        q=1 / 6,
+    )
+    for key in ("diameter", "width", "mass", "omega"):
+        assert math.isclose(run["vehicle"][key], law[key], rel_tol=1e-12), key
+    assert math.isclose(run["gravity"], law["gravity"], rel_tol=1e-12)
+    # Sampling interval is the same dimensionless interval in every set.
+    tau = gsl.dimensionless_time(
+        time=run["drive"]["sample_interval"], gravity=run["gravity"], length=run["vehicle"]["diameter"]
+    )
+    assert math.isclose(tau, c.config["simulation"]["sample_interval_tau"], rel_tol=1e-12)
+
+
+def test_grouser_outline_scales_with_r(tiny_config):
+    tiny_config["vehicle"]["outline"] = {
+        "type": "straight_grousers",
+        "count": 8,
+        "height": 0.004,
+        "thickness": 0.002,
+    }
+    tiny_config["vehicle"]["sets"][1].update(r=1.1, s=1.4)
+    tiny_config["bed"]["length"] = 0.3
+    c = expand(tiny_config)
+    outline = c.runs["setheavy_speed1_seed1"]["vehicle"]["outline"]
+    assert outline == {
+        "type": "straight_grousers",
+        "count": 8,
+        "height": pytest.approx(0.0044),
+        "thickness": pytest.approx(0.0022),
+    }
+
+
+def test_beds_are_shared_per_gravity_and_seed(tiny_config):
+    tiny_config["rpm"] = [10, 20, 30]
+    tiny_config["seeds"] = [3, 4]
+    tiny_config["vehicle"]["sets"] = [
+        {"name": "1", "r": 1, "s": 1},
+        {"name": "heavy", "r": 1, "s": 1.4},
+        {"name": "moon", "r": 1, "s": 1, "q": 1 / 6},
+    ]
+    c = expand(tiny_config)
+    assert len(c.runs) == 3 * 3 * 2
+    assert len(c.beds) == 2 * 2  # two gravities x two seeds, not one per run
+    assert {c.runs[r]["bed_id"] for r in c.runs if c.runs[r]["set"] == "heavy"} == {
+        b for b in c.beds if b.startswith("g9.81")
+    }
+    assert sorted({r["seed"] for r in c.runs.values()}) == [3, 4]
+
+
+def test_seed_count_means_one_to_n(tiny_config):
+    tiny_config["seeds"] = 3
+    assert campaign.seeds_of(campaign.validate(tiny_config)) == [1, 2, 3]
+
+
+def test_report_options_do_not_change_run_parameters(tiny_config):
+    before = expand(tiny_config).runs
+    tiny_config["report"] = {"sinkage_criterion_grains": 3, "figure_formats": ["png"]}
+    assert expand(tiny_config).runs == before
+
+
+def test_default_and_paper_configs_are_valid():
+    for name in ("config.yaml", "paper-gsl.yaml"):
+        c = campaign.load(ROOT / "config" / name)
+        assert c.runs and c.beds
+
+
+def test_campaign_cli_reports_bad_file(tmp_path, tiny_config):
+    tiny_config["vehicle"]["mass"] = -3
+    path = write_config(tmp_path / "bad.yaml", tiny_config)
+    result = subprocess.run(
+        [sys.executable, "-m", "analysis.campaign", "check", str(path)],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert result.returncode == 2
+    assert "vehicle.mass" in result.stderr

@@ -1,0 +1,103 @@
+"""Dataset assembly (analysis.dataset) and the error table (analysis.errors) on synthetic runs."""
+
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from analysis import campaign, dataset, errors, gsl
+
+PROVENANCE = {"campaign": "tiny", "config_hash": "abc", "material": "BP-1", "material_source": "spec"}
+
+
+def synthetic(tiny_config, power_error=0.05, velocity_error=-0.02):
+    """Run table and summaries where the scaled set misses the law by known fractions."""
+    tiny_config["rpm"] = [20, 40]
+    tiny_config["seeds"] = 2
+    tiny_config["vehicle"]["sets"].append({"name": "moon", "r": 1, "s": 1, "q": 1 / 6})
+    c = campaign.expand(campaign.validate(tiny_config))
+    table = pd.DataFrame(c.run_rows())
+    summaries = {}
+    for row in table.itertuples():
+        p_ref = 0.1 * row.reference_rpm + 0.01 * row.seed
+        v_ref = 0.002 * row.reference_rpm
+        p, v = gsl.predict_wheel(power=p_ref, velocity=v_ref, r=row.r, s=row.s, q=row.q)
+        if row.set != "1":
+            p, v = p * (1 + power_error), v * (1 + velocity_error)
+        summaries[row.run_id] = {
+            "power_mean": p,
+            "power_se": 0.01 * p,
+            "velocity_mean": v,
+            "velocity_se": 0.01 * v,
+            "sinkage_mean": 0.02,
+            "sinkage_se": 0.001,
+            "sinkage_grains": 12.0 if row.set != "moon" else 4.0,
+            "steady": True,
+            "window_start_time": 0.1,
+            "yade_version": "2023.02a",
+            "seed": row.seed,
+            "git_revision": "deadbeef",
+            "host": "test",
+        }
+    return table, summaries
+
+
+def test_summary_dataset_dimensions_units_and_provenance(tiny_config):
+    table, summaries = synthetic(tiny_config)
+    ds = dataset.build_summary(table, summaries, PROVENANCE)
+    assert dict(ds.sizes) == {"set": 3, "speed": 2, "seed": 2}
+    assert list(ds["set"].values) == ["1", "heavy", "moon"]
+    for name, var in {**ds.data_vars, **ds.coords}.items():
+        assert "units" in var.attrs and "long_name" in var.attrs, name
+    for key in ("Conventions", "yade_version", "git_revision", "config_hash", "seeds"):
+        assert ds.attrs[key], key
+    assert ds["gravity"].sel(set="moon") == pytest.approx(9.81 / 6)
+    assert ds["rpm"].sel(set="moon", speed=2) == pytest.approx(40 * math.sqrt(1 / 6))
+
+
+def test_summary_round_trips_through_netcdf(tmp_path, tiny_config):
+    import xarray as xr
+
+    table, summaries = synthetic(tiny_config)
+    ds = dataset.build_summary(table, summaries, PROVENANCE)
+    path = tmp_path / "summary.nc"
+    dataset.write_netcdf(ds, path)
+    with xr.open_dataset(path) as back:
+        np.testing.assert_allclose(back["power_mean"].values, ds["power_mean"].values)
+        assert back["power_mean"].attrs["units"] == "W"
+    assert not list(tmp_path.glob(".*tmp"))
+
+
+def test_error_table_recovers_the_planted_errors(tiny_config):
+    table, summaries = synthetic(tiny_config, power_error=0.05, velocity_error=-0.02)
+    ds = dataset.build_summary(table, summaries, PROVENANCE)
+    table_ds = errors.error_table(ds, sinkage_criterion_grains=10)
+    assert list(table_ds["set"].values) == ["heavy", "moon"]
+    np.testing.assert_allclose(table_ds["power_error"].values, 5.0, rtol=1e-9)
+    np.testing.assert_allclose(table_ds["velocity_error"].values, -2.0, rtol=1e-9)
+    _, v_ratio = gsl.predict_wheel(power=1, velocity=1, r=1, s=1, q=1 / 6)
+    assert table_ds["velocity_ratio_predicted"].sel(set="moon").values == pytest.approx([v_ratio] * 2)
+    assert list(table_ds["sinkage_ok"].sel(set="moon").values) == [0, 0]
+    assert list(table_ds["sinkage_ok"].sel(set="heavy").values) == [1, 1]
+    # Uncertainty from 1 % standard errors on each of two independent seed means.
+    expected_u = 100 * 1.05 * math.hypot(0.01 / math.sqrt(2), 0.01 / math.sqrt(2))
+    assert table_ds["power_error_u"].sel(set="heavy", speed=1) == pytest.approx(expected_u, rel=0.02)
+    for var in table_ds.data_vars.values():
+        assert "units" in var.attrs and "long_name" in var.attrs
+    frame = errors.error_frame(table_ds)
+    assert len(frame) == 4 and {"power_error", "velocity_error", "sinkage_ok"} <= set(frame.columns)
+
+
+def test_timeseries_dataset_pads_shorter_runs(tiny_config):
+    table, summaries = synthetic(tiny_config)
+    series = {}
+    for k, run_id in enumerate(table["run_id"]):
+        n = 5 + k
+        frame = pd.DataFrame({name: np.arange(n, dtype=float) for name in dataset.SERIES_LONG_NAMES})
+        frame.attrs["units"] = {name: "1" for name in dataset.SERIES_LONG_NAMES}
+        series[run_id] = frame
+    ds = dataset.build_timeseries(table, series, summaries, PROVENANCE)
+    assert ds.sizes["run"] == len(table) and ds.sizes["sample"] == 5 + len(table) - 1
+    assert np.isnan(ds["power"].isel(run=0).values[-1])
+    assert ds["power"].attrs["long_name"] == "driving power"

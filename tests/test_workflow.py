@@ -1,0 +1,142 @@
+"""End to end: a tiny campaign through Snakemake with real YADE, then checks on what it produced."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from analysis import gsl
+from tests.conftest import ROOT, write_config, yade_available
+
+pytestmark = [pytest.mark.yade, pytest.mark.skipif(not yade_available(), reason="YADE not installed")]
+
+SNAKEMAKE = str(Path(sys.executable).with_name("snakemake"))
+
+
+def snakemake(workdir: Path, config: Path, *extra: str) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        [
+            SNAKEMAKE,
+            "-s",
+            str(ROOT / "Snakefile"),
+            "--directory",
+            str(workdir),
+            "--configfile",
+            str(config),
+            "--cores",
+            "2",
+            *extra,
+        ],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+
+
+@pytest.fixture(scope="module")
+def tiny_campaign(tmp_path_factory):
+    from tests.conftest import TINY_CONFIG
+
+    workdir = tmp_path_factory.mktemp("campaign")
+    config = write_config(workdir / "tiny.yaml", TINY_CONFIG)
+    result = snakemake(workdir, config)
+    assert result.returncode == 0, result.stderr[-4000:]
+    return workdir, config, workdir / "results" / "tiny"
+
+
+def test_summary_dataset(tiny_campaign):
+    _, _, results = tiny_campaign
+    with xr.open_dataset(results / "summary.nc") as ds:
+        assert dict(ds.sizes) == {"set": 2, "speed": 1, "seed": 1}
+        for name, var in {**ds.data_vars, **ds.coords}.items():
+            assert var.attrs.get("units") and var.attrs.get("long_name"), name
+        power = ds["power_mean"].values
+        assert np.all(np.isfinite(power)) and np.all(power > 0)
+        assert np.all(ds["velocity_mean"].values > 0), "wheels must move forward"
+        assert np.all(ds["power_se"].values > 0)
+        assert ds.attrs["yade_version"] == "2023.02a"
+        assert len(ds.attrs["config_hash"]) == 64
+        assert ds.attrs["git_revision"]
+    with xr.open_dataset(results / "timeseries.nc") as ts:
+        assert ts.sizes["run"] == 2
+        assert ts["power"].attrs["units"] == "W"
+        x = ts["x"].isel(run=0).values
+        x = x[np.isfinite(x)]
+        assert x[-1] > x[0], "the wheel advanced during the run"
+
+
+def test_errors_are_the_law_applied_to_the_reference(tiny_campaign):
+    _, _, results = tiny_campaign
+    with xr.open_dataset(results / "summary.nc") as ds, xr.open_dataset(results / "errors.nc") as err:
+        ref = ds.sel(set="1", speed=1, seed=1)
+        heavy = ds.sel(set="heavy", speed=1, seed=1)
+        p_pred, v_pred = gsl.predict_wheel(
+            power=float(ref["power_mean"]), velocity=float(ref["velocity_mean"]), r=1, s=1.4, q=1
+        )
+        row = err.sel(set="heavy", speed=1)
+        assert float(row["power_predicted"]) == pytest.approx(p_pred, rel=1e-12)
+        assert float(row["velocity_predicted"]) == pytest.approx(v_pred, rel=1e-12)
+        expected = 100 * gsl.prediction_error(measured=float(heavy["power_mean"]), predicted=p_pred)
+        assert float(row["power_error"]) == pytest.approx(expected, rel=1e-9)
+        assert float(row["power_error_u"]) > 0
+        assert err["power_error"].attrs["units"] == "percent"
+    csv = (results / "errors.csv").read_text().splitlines()
+    assert csv[0].startswith("set,speed") and len(csv) == 2
+
+
+def test_report_is_self_contained(tiny_campaign):
+    _, _, results = tiny_campaign
+    index = (results / "report" / "index.html").read_text()
+    assert "data:image/png;base64," in index and "http" not in index.replace("https://json", "")
+    assert (results / "report" / "figures" / "predicted_vs_measured.pdf").stat().st_size > 0
+    assert (results / "report" / "figures" / "error_vs_rpm.png").stat().st_size > 0
+    assert "seth" not in index or "heavy" in index
+    runs = (results / "report" / "runs.html").read_text()
+    assert runs.count("<img") == 2
+
+
+def test_runs_log_progress_and_provenance(tiny_campaign):
+    _, _, results = tiny_campaign
+    log = (results / "logs" / "runs" / "setheavy_speed1_seed1.log").read_text()
+    assert "steps/s" in log and "s left" in log
+    bench = (results / "benchmarks" / "runs" / "setheavy_speed1_seed1.tsv").read_text()
+    assert bench.startswith("s\t")
+    import json
+
+    summary = json.loads((results / "runs" / "setheavy_speed1_seed1" / "summary.json").read_text())
+    for key in (
+        "yade_version",
+        "git_revision",
+        "seed",
+        "threads",
+        "host",
+        "wall_time_s",
+        "spheres",
+        "timestep_ratio",
+        "bed_porosity",
+        "contact_law",
+        "sinkage_grains",
+        "slip_mean",
+    ):
+        assert key in summary, key
+
+
+def test_second_invocation_has_nothing_to_do_and_status_says_done(tiny_campaign):
+    workdir, config, _ = tiny_campaign
+    again = snakemake(workdir, config)
+    assert again.returncode == 0
+    assert "Nothing to be done" in again.stdout + again.stderr
+    status = subprocess.run(
+        [sys.executable, "-m", "workflows.status", "--configfile", str(config), "--workdir", str(workdir)],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert status.returncode == 0, status.stderr
+    assert "done: 2" in status.stdout and "to run: 0" in status.stdout

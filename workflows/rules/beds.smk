@@ -1,0 +1,19 @@
+# One settled bed per distinct (material, gravity, clump recipe, box, seed), shared by every run on it.
+
+
+rule settle_bed:
+    output:
+        bed=f"{RESULTS}/beds/{{bed_id}}/bed.yade.gz",
+        meta=f"{RESULTS}/beds/{{bed_id}}/bed.json",
+    params:
+        spec=bed_spec,
+        script="settle_bed.py",
+    log:
+        f"{RESULTS}/logs/beds/{{bed_id}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/beds/{{bed_id}}.tsv"
+    threads: yade_threads
+    resources:
+        mem_mb=1000,
+    script:
+        "../scripts/yade_job.py"

@@ -1,0 +1,60 @@
+# Helpers shared by every rule: config validation and expansion, input functions, constraints.
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(workflow.basedir)))
+
+from snakemake.exceptions import WorkflowError
+
+from analysis import campaign as campaign_module
+
+try:
+    CAMPAIGN = campaign_module.expand(campaign_module.validate(config))
+except campaign_module.ConfigError as error:
+    raise WorkflowError(f"Invalid campaign config: {error}") from None
+
+RESULTS = CAMPAIGN.results
+RUN_IDS = list(CAMPAIGN.runs)
+BED_IDS = list(CAMPAIGN.beds)
+
+
+wildcard_constraints:
+    run_id="|".join(RUN_IDS),
+    bed_id="|".join(BED_IDS),
+
+
+def bed_spec(wildcards):
+    return CAMPAIGN.beds[wildcards.bed_id]
+
+
+def run_spec(wildcards):
+    return CAMPAIGN.runs[wildcards.run_id]
+
+
+def run_bed(wildcards):
+    bed_id = CAMPAIGN.runs[wildcards.run_id]["bed_id"]
+    return {
+        "bed": f"{RESULTS}/beds/{bed_id}/bed.yade.gz",
+        "meta": f"{RESULTS}/beds/{bed_id}/bed.json",
+    }
+
+
+def yade_threads(wildcards):
+    return CAMPAIGN.config["simulation"]["threads"]
+
+
+def run_table_rows(wildcards):
+    return CAMPAIGN.run_rows()
+
+
+def report_options(wildcards):
+    return CAMPAIGN.config["report"]
+
+
+def campaign_provenance(wildcards):
+    return {
+        "campaign": CAMPAIGN.name,
+        "config_hash": campaign_module.config_hash(CAMPAIGN.config),
+        "material": CAMPAIGN.config["material"]["name"],
+        "material_source": CAMPAIGN.config["material"]["source"],
+    }

@@ -1,0 +1,31 @@
+# Scaling-law predictions against measurements, then the HTML report.
+
+
+rule errors:
+    input:
+        summary=f"{RESULTS}/summary.nc",
+    output:
+        netcdf=f"{RESULTS}/errors.nc",
+        csv=f"{RESULTS}/errors.csv",
+    params:
+        options=report_options,
+    log:
+        f"{RESULTS}/logs/errors.log",
+    script:
+        "../scripts/errors.py"
+
+
+rule report:
+    input:
+        summary=f"{RESULTS}/summary.nc",
+        timeseries=f"{RESULTS}/timeseries.nc",
+        errors=f"{RESULTS}/errors.nc",
+    output:
+        html=f"{RESULTS}/report/index.html",
+        runs_html=f"{RESULTS}/report/runs.html",
+    params:
+        options=report_options,
+    log:
+        f"{RESULTS}/logs/report.log",
+    script:
+        "../scripts/report.py"

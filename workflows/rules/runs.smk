@@ -1,0 +1,21 @@
+# One YADE wheel run per (set, speed, seed); its gravity is the set's.
+
+
+rule wheel_run:
+    input:
+        unpack(run_bed),
+    output:
+        series=f"{RESULTS}/runs/{{run_id}}/timeseries.csv",
+        summary=f"{RESULTS}/runs/{{run_id}}/summary.json",
+    params:
+        spec=run_spec,
+        script="run_wheel.py",
+    log:
+        f"{RESULTS}/logs/runs/{{run_id}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/runs/{{run_id}}.tsv"
+    threads: yade_threads
+    resources:
+        mem_mb=1000,
+    script:
+        "../scripts/yade_job.py"

@@ -1,0 +1,164 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+title: gsl-campaigns campaign config
+description: >
+  One granular-scaling-law campaign: a reference vehicle, its scaled sets
+  (by scalars, never by hand-typed geometry), speeds, gravity, material, bed
+  and simulation settings. Defaults below are filled in before the campaign
+  is expanded.
+type: object
+additionalProperties: false
+required: [campaign, rpm, vehicle]
+$defs:
+  positive: {type: number, exclusiveMinimum: 0}
+  fraction: {type: number, minimum: 0, maximum: 1}
+  elastic:
+    type: object
+    additionalProperties: false
+    required: [density, young, poisson]
+    properties:
+      density: {$ref: "#/$defs/positive", description: "kg/m^3"}
+      young: {$ref: "#/$defs/positive", description: "Young's modulus, Pa"}
+      poisson: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.5}
+  pair:
+    type: object
+    additionalProperties: false
+    required: [restitution, friction, rolling_friction]
+    properties:
+      restitution: {type: number, exclusiveMinimum: 0, maximum: 1}
+      friction: {type: number, minimum: 0, description: "static friction coefficient (tan of the angle)"}
+      rolling_friction: {type: number, minimum: 0}
+properties:
+  campaign:
+    type: string
+    pattern: "^[A-Za-z0-9_-]+$"
+    description: "campaign name; results go to results/<campaign>/"
+  gravity:
+    $ref: "#/$defs/positive"
+    default: 9.81
+    description: "reference gravity (set 1), m/s^2; each set's gravity is q times this"
+  rpm:
+    type: array
+    minItems: 1
+    items: {$ref: "#/$defs/positive"}
+    description: "angular speeds of the reference set, 1/min; scaled sets get q^1/2 r^-1/2 times these"
+  seeds:
+    description: "replicates: a count (seeds 1..n) or an explicit list of bed seeds"
+    default: 1
+    oneOf:
+      - {type: integer, minimum: 1}
+      - {type: array, minItems: 1, uniqueItems: true, items: {type: integer, minimum: 0}}
+  material:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      name: {type: string, pattern: "^[A-Za-z0-9_-]+$", default: "BP-1"}
+      source:
+        type: string
+        default: "BP-1 lunar simulant and ABS wheel, DEM values as published (shared/spec/dem-setup.md)"
+      grain:
+        $ref: "#/$defs/elastic"
+        default: {density: 3150, young: 7.3e+7, poisson: 0.25}
+      wheel:
+        $ref: "#/$defs/elastic"
+        default: {density: 1070, young: 1.8e+9, poisson: 0.35}
+      grain_grain:
+        $ref: "#/$defs/pair"
+        default: {restitution: 0.8, friction: 0.56, rolling_friction: 0.07}
+      grain_wheel:
+        $ref: "#/$defs/pair"
+        default: {restitution: 0.8, friction: 0.57, rolling_friction: 0.17}
+      clumps:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          bisphere_fraction: {$ref: "#/$defs/fraction", default: 0.5}
+          tetrasphere_fraction: {$ref: "#/$defs/fraction", default: 0.5}
+          bisphere_size: {$ref: "#/$defs/positive", default: 0.003, description: "overall (circumscribed) size, m"}
+          tetrasphere_size: {$ref: "#/$defs/positive", default: 0.00375, description: "overall size, m"}
+  bed:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      length: {$ref: "#/$defs/positive", default: 0.4, description: "m, along travel"}
+      width: {$ref: "#/$defs/positive", default: 0.12, description: "m, along the axle"}
+      depth: {$ref: "#/$defs/positive", default: 0.05, description: "nominal settled depth, m"}
+      settle_tolerance: {$ref: "#/$defs/positive", default: 0.02, description: "unbalanced-force ratio that ends settling"}
+      max_settle_time: {$ref: "#/$defs/positive", default: 3.0, description: "simulated s before settling is declared failed"}
+      settle_damping: {type: number, minimum: 0, maximum: 0.9, default: 0.3, description: "local damping while settling only"}
+      relax_time: {$ref: "#/$defs/positive", default: 0.05, description: "undamped relaxation after settling, s"}
+      overfill: {type: number, minimum: 1, default: 1.15, description: "generated material / nominal depth"}
+      expected_porosity: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.6}
+  vehicle:
+    type: object
+    additionalProperties: false
+    required: [diameter, width, mass, sets]
+    properties:
+      kind: {const: wheel, default: wheel}
+      diameter: {$ref: "#/$defs/positive", description: "rim diameter of the reference wheel, m"}
+      width: {$ref: "#/$defs/positive", description: "m"}
+      mass: {$ref: "#/$defs/positive", description: "load the wheel carries, kg"}
+      segments: {type: integer, minimum: 12, default: 36, description: "facets around the rim"}
+      outline:
+        default: {type: smooth}
+        oneOf:
+          - type: object
+            additionalProperties: false
+            required: [type]
+            properties: {type: {const: smooth}}
+          - type: object
+            additionalProperties: false
+            required: [type, count, height, thickness]
+            properties:
+              type: {const: straight_grousers}
+              count: {type: integer, minimum: 1}
+              height: {$ref: "#/$defs/positive", description: "m, reference set; scales with r"}
+              thickness: {$ref: "#/$defs/positive", description: "m, reference set; scales with r"}
+      sets:
+        type: array
+        minItems: 2
+        description: "the reference set (r = s = q = 1) first, then the scaled sets"
+        items:
+          type: object
+          additionalProperties: false
+          required: [name, r, s]
+          properties:
+            name: {type: string, pattern: "^[A-Za-z0-9-]+$"}
+            r: {$ref: "#/$defs/positive"}
+            s: {$ref: "#/$defs/positive"}
+            q: {$ref: "#/$defs/positive", default: 1.0}
+            diameter: {$ref: "#/$defs/positive", description: "optional check: must equal r times the reference diameter"}
+            width: {$ref: "#/$defs/positive", description: "optional check: must equal s r^-2 times the reference width"}
+            mass: {$ref: "#/$defs/positive", description: "optional check: must equal s times the reference mass"}
+  design:
+    type: array
+    description: "optional design table from python -m analysis.design; checked against the law"
+    items: {type: object}
+  simulation:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      timestep_safety: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.5, description: "time step / P-wave critical time step"}
+      threads: {type: integer, minimum: 1, default: 1, description: "OpenMP threads of each YADE job"}
+      sample_interval_tau: {$ref: "#/$defs/positive", default: 0.005, description: "sampling interval in t sqrt(g/l)"}
+      lower_tau_min: {$ref: "#/$defs/positive", default: 0.5, description: "minimum lowering phase, t sqrt(g/l)"}
+      lower_tau_max: {$ref: "#/$defs/positive", default: 3.0, description: "maximum lowering phase, t sqrt(g/l)"}
+      lower_damping: {type: number, minimum: 0, maximum: 0.9, default: 0.4, description: "local damping of the wheel alone while it is lowered"}
+      lower_still_velocity: {$ref: "#/$defs/positive", default: 0.002, description: "lowering ends when |vz| / sqrt(g l) stays below this"}
+      lower_weight_tolerance: {$ref: "#/$defs/positive", default: 0.05, description: "... and the carried weight is within this fraction of m g"}
+      drive_tau: {$ref: "#/$defs/positive", default: 8.0, description: "driving phase length, t sqrt(g/l)"}
+      steady_start_tau: {type: number, minimum: 0, default: 3.0, description: "start of the averaging window, t sqrt(g/l) after drive start"}
+      min_window_samples: {type: integer, minimum: 20, default: 40}
+  report:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      sinkage_criterion_grains: {$ref: "#/$defs/positive", default: 10, description: "sinkage below this many mean grain diameters is flagged"}
+      figure_formats:
+        type: array
+        items: {enum: [png, pdf, svg]}
+        default: [png, pdf]

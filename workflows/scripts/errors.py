@@ -1,0 +1,23 @@
+"""Snakemake script: prediction errors of every scaled set (errors.nc, errors.csv)."""
+
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(snakemake.scriptdir).resolve().parents[1]))  # noqa: F821
+
+from workflows.scripts._setup import start  # noqa: E402
+
+start(snakemake)  # noqa: F821
+
+import xarray as xr  # noqa: E402
+
+from analysis import errors  # noqa: E402
+from analysis.dataset import write_netcdf  # noqa: E402
+
+job = snakemake  # noqa: F821
+with xr.open_dataset(job.input.summary) as summary:
+    table = errors.error_table(
+        summary.load(), sinkage_criterion_grains=job.params.options["sinkage_criterion_grains"]
+    )
+write_netcdf(table, job.output.netcdf)
+errors.error_frame(table).to_csv(job.output.csv, index=False, float_format="%.6g")

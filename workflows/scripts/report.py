@@ -1,0 +1,28 @@
+"""Snakemake script: the HTML report and its figures."""
+
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(snakemake.scriptdir).resolve().parents[1]))  # noqa: F821
+
+from workflows.scripts._setup import start  # noqa: E402
+
+start(snakemake)  # noqa: F821
+
+import xarray as xr  # noqa: E402
+
+from analysis.report import write_report  # noqa: E402
+
+job = snakemake  # noqa: F821
+with (
+    xr.open_dataset(job.input.summary) as summary,
+    xr.open_dataset(job.input.timeseries) as timeseries,
+    xr.open_dataset(job.input.errors) as errors,
+):
+    write_report(
+        summary.load(),
+        timeseries.load(),
+        errors.load(),
+        Path(job.output.html).parent,
+        formats=job.params.options["figure_formats"],
+    )

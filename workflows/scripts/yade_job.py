@@ -1,0 +1,26 @@
+"""Snakemake script of the YADE rules: write the job's parameter file, then run the YADE script."""
+
+import json
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(snakemake.scriptdir).resolve().parents[1]))  # noqa: F821
+
+from workflows.scripts._setup import start  # noqa: E402
+
+start(snakemake)  # noqa: F821
+
+from analysis.provenance import git_revision  # noqa: E402
+from workflows.yade_launch import run_yade  # noqa: E402
+
+job = snakemake  # noqa: F821
+params = dict(job.params.spec)
+params["outputs"] = {key: str(Path(path).resolve()) for key, path in job.output.items()}
+params["inputs"] = {key: str(Path(path).resolve()) for key, path in job.input.items()}
+# Provenance only: kept out of Snakemake's params so a new commit re-runs nothing.
+params["git_revision"] = git_revision()
+out_dir = Path(job.output[0]).parent
+params_path = out_dir / "params.json"
+params_path.write_text(json.dumps(params, indent=2, sort_keys=True) + "\n")
+Path(job.log[0]).write_text("")
+run_yade(job.params.script, params_path, threads=job.threads, log_path=job.log[0])

@@ -1,0 +1,69 @@
+"""Before a campaign starts: clear a Snakemake lock left by a killed campaign, or refuse if one runs.
+
+A ``kill -9`` leaves ``.snakemake/locks`` behind and the next Snakemake would
+refuse to start. When no Snakemake process is working in this directory, the
+lock is stale: say so and run ``snakemake --unlock``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import psutil
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def running_snakemakes(workdir: Path = ROOT) -> list[int]:
+    """Pids of Snakemake processes (other than this one) whose working directory is ``workdir``."""
+    found = []
+    for proc in psutil.process_iter(["pid", "cmdline", "cwd"]):
+        try:
+            cmdline = proc.info["cmdline"] or []
+            if proc.info["pid"] == os.getpid() or not any("snakemake" in part for part in cmdline[:2]):
+                continue
+            if any(flag in cmdline for flag in ("--unlock", "--dry-run", "-n")):
+                continue
+            if proc.info["cwd"] and Path(proc.info["cwd"]).resolve() == workdir.resolve():
+                found.append(proc.info["pid"])
+        except (psutil.NoSuchProcess, psutil.AccessDenied):
+            continue
+    return found
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Exit 0 when the campaign may start (after unlocking a stale lock), 1 when one is running."""
+    parser = argparse.ArgumentParser(prog="unlock")
+    parser.add_argument("--configfile", required=True)
+    args = parser.parse_args(argv)
+    locks = ROOT / ".snakemake" / "locks"
+    if not locks.is_dir() or not any(locks.iterdir()):
+        return 0
+    pids = running_snakemakes()
+    if pids:
+        print(
+            f"A campaign is already running in {ROOT} (Snakemake pid {', '.join(map(str, pids))}); "
+            "wait for it or stop it first.",
+            file=sys.stderr,
+        )
+        return 1
+    print(
+        "Found a Snakemake lock with no Snakemake running: an earlier campaign was interrupted. "
+        "Unlocking, then resuming (finished runs are kept)."
+    )
+    snakemake = Path(sys.executable).with_name("snakemake")
+    subprocess.run(
+        [str(snakemake), "--unlock", "--configfile", args.configfile, "--cores", "1"],
+        cwd=ROOT,
+        check=True,
+        stdout=subprocess.DEVNULL,
+    )
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

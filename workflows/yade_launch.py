@@ -1,0 +1,71 @@
+"""How a YADE script is started: the one place to change when that changes.
+
+YADE's ``yade`` launcher opens a TCP Python console and an XML-RPC server on
+all interfaces for every process, with no option to turn them off. Campaign
+runs therefore never use it: they run the script with Debian's python3, which
+YADE's package is built for, and import ``yade`` as a module, which starts
+neither server.
+"""
+
+from __future__ import annotations
+
+import glob
+import os
+import subprocess
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+YADE_SCRIPTS = ROOT / "yade_scripts"
+YADE_PYTHON = os.environ.get("GSL_YADE_PYTHON", "/usr/bin/python3")
+
+
+class YadeNotFound(RuntimeError):
+    """YADE's Python package is not installed where Debian puts it."""
+
+
+def yade_package_dir() -> str:
+    """Directory holding Debian's ``yade`` package (double precision build)."""
+    found = sorted(glob.glob("/usr/lib/*/yade-double/py"))
+    if not found:
+        raise YadeNotFound("YADE is not installed: run `make setup` (apt-get install yade)")
+    return found[0]
+
+
+def yade_environment(threads: int) -> dict[str, str]:
+    """Environment of a YADE process: OpenMP threads, import path, nothing from the venv."""
+    env = {k: v for k, v in os.environ.items() if k not in ("VIRTUAL_ENV", "PYTHONHOME", "PYTHONPATH")}
+    env["OMP_NUM_THREADS"] = str(int(threads))
+    env["PYTHONPATH"] = os.pathsep.join([yade_package_dir(), str(YADE_SCRIPTS), str(ROOT)])
+    env["PYTHONHASHSEED"] = "0"
+    env["PYTHONUNBUFFERED"] = "1"
+    return env
+
+
+def yade_command(script: str, params_path: str | os.PathLike) -> list[str]:
+    """Argument vector running ``yade_scripts/<script>`` on a parameter file."""
+    return [YADE_PYTHON, str(YADE_SCRIPTS / script), str(params_path)]
+
+
+def run_yade(
+    script: str, params_path: str | os.PathLike, *, threads: int, log_path: str | os.PathLike
+) -> None:
+    """Run a YADE script to completion, its stdout and stderr appended to ``log_path``.
+
+    Raises ``subprocess.CalledProcessError`` on a non-zero exit, with the log's tail
+    in the message so a failing job shows why without opening the log.
+    """
+    with open(log_path, "a") as log:
+        log.write(f"$ {' '.join(yade_command(script, params_path))}\n")
+        log.flush()
+        completed = subprocess.run(
+            yade_command(script, params_path),
+            env=yade_environment(threads),
+            stdout=log,
+            stderr=subprocess.STDOUT,
+            stdin=subprocess.DEVNULL,
+            cwd=ROOT,
+            check=False,
+        )
+    if completed.returncode != 0:
+        tail = Path(log_path).read_text().splitlines()[-15:]
+        raise subprocess.CalledProcessError(completed.returncode, completed.args, output="\n".join(tail))

@@ -1,0 +1,204 @@
+"""What every YADE script of the project shares: parameters, contact model, I/O.
+
+Runs inside YADE under Debian's python3 (started by ``workflows/yade_launch.py``
+with ``yade`` importable as a module, so the launcher's TCP console and XML-RPC
+server are never opened). Only the standard library, numpy and yade here.
+
+Contact model (see docs/physics.md): Hertz-Mindlin with restitution-based
+viscous dissipation (``en``, ``es``), Coulomb friction and rolling resistance
+per material pair, and zero local (numerical) damping during wheel runs. The
+linear Cundall-Strack law with its default ``sphericalBodies=True`` gives wrong
+torques on facets on this YADE build, which is why it is not used.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import platform
+import socket
+import sys
+import time
+
+import numpy as np
+import yade
+from yade import (
+    Bo1_Facet_Aabb,
+    Bo1_Sphere_Aabb,
+    Bo1_Wall_Aabb,
+    ForceResetter,
+    FrictMat,
+    Ig2_Facet_Sphere_ScGeom,
+    Ig2_Sphere_Sphere_ScGeom,
+    Ig2_Wall_Sphere_ScGeom,
+    InsertionSortCollider,
+    InteractionLoop,
+    Ip2_FrictMat_FrictMat_MindlinPhys,
+    Law2_ScGeom_MindlinPhys_Mindlin,
+    MatchMaker,
+    NewtonIntegrator,
+    O,
+    utils,
+)
+
+# Rolling stiffness as a fraction of E R^3 (N m/rad): stiff enough to carry the
+# rolling moment within a few degrees of relative rotation, soft enough that the
+# rotational time scale sqrt(I / k_r) stays above the translational time step.
+ROLLING_STIFFNESS_FACTOR = 0.25
+
+
+def load_params(argv: list[str]) -> dict:
+    """The run's parameter file (JSON) named on the command line."""
+    if len(argv) != 2:
+        sys.exit(f"usage: {argv[0]} PARAMS.json")
+    with open(argv[1]) as handle:
+        return json.load(handle)
+
+
+def log(message: str) -> None:
+    """One timestamped progress line, flushed so ``tail -f`` on the log shows it."""
+    print(f"[{time.strftime('%H:%M:%S')}] {message}", flush=True)
+
+
+def write_json_atomic(path: str, data: dict) -> None:
+    """Write JSON to ``path`` via a temporary file and rename, so no reader sees half a file."""
+    tmp = f"{path}.tmp{os.getpid()}"
+    with open(tmp, "w") as handle:
+        json.dump(data, handle, indent=2, sort_keys=True, allow_nan=True)
+        handle.write("\n")
+    os.replace(tmp, path)
+
+
+def save_scene_atomic(path: str) -> None:
+    """``O.save`` to ``path`` atomically; the temporary name keeps the extension YADE keys on."""
+    head, tail = os.path.split(path)
+    tmp = os.path.join(head, f".tmp{os.getpid()}.{tail}")
+    O.save(tmp)
+    os.replace(tmp, path)
+
+
+def provenance(params: dict, started: float) -> dict:
+    """Provenance fields every output of a YADE script carries."""
+    return {
+        "yade_version": str(yade.config.version),
+        "python": platform.python_version(),
+        "numpy": np.__version__,
+        "host": socket.gethostname(),
+        "threads": int(os.environ.get("OMP_NUM_THREADS", "1")),
+        "wall_time_s": time.time() - started,
+        "seed": params.get("seed"),
+        "config_hash": params.get("config_hash"),
+        "git_revision": params.get("git_revision"),
+    }
+
+
+def add_materials(material: dict) -> dict[str, int]:
+    """Append the grain and wheel materials; returns their ids by role."""
+    grain, wheel = material["grain"], material["wheel"]
+    ids = {
+        "grain": O.materials.append(
+            FrictMat(
+                young=grain["young"],
+                poisson=grain["poisson"],
+                density=grain["density"],
+                frictionAngle=math.atan(material["grain_grain"]["friction"]),
+                label="grain",
+            )
+        ),
+        "wheel": O.materials.append(
+            FrictMat(
+                young=wheel["young"],
+                poisson=wheel["poisson"],
+                density=wheel["density"],
+                frictionAngle=math.atan(material["grain_wheel"]["friction"]),
+                label="wheel",
+            )
+        ),
+    }
+    return ids
+
+
+def material_ids() -> dict[str, int]:
+    """Ids of the materials of a loaded scene, by label."""
+    return {m.label: m.id for m in O.materials if m.label in ("grain", "wheel")}
+
+
+def contact_functor(
+    material: dict, ids: dict[str, int], grain_radius: float
+) -> Ip2_FrictMat_FrictMat_MindlinPhys:
+    """Hertz-Mindlin physics with per-pair restitution and friction.
+
+    Rolling resistance: this Ip2 takes one coefficient for all pairs, so the
+    grain-grain value is used (clump shape carries most of the rolling
+    resistance of the bed); docs/physics.md records the limitation.
+    """
+    g, w = ids["grain"], ids["wheel"]
+    gg, gw = material["grain_grain"], material["grain_wheel"]
+
+    def pairs(key: str, transform=float) -> MatchMaker:
+        return MatchMaker(
+            matches=((g, g, transform(gg[key])), (g, w, transform(gw[key]))), algo="val", val=math.nan
+        )
+
+    young = material["grain"]["young"]
+    return Ip2_FrictMat_FrictMat_MindlinPhys(
+        en=pairs("restitution"),
+        es=pairs("restitution"),
+        frictAngle=pairs("friction", math.atan),
+        eta=float(gg["rolling_friction"]),
+        krot=ROLLING_STIFFNESS_FACTOR * young * grain_radius**3,
+    )
+
+
+def build_engines(*, gravity: float, damping: float, physics, extra: list) -> list:
+    """The engine list of every scene: collider, Hertz-Mindlin loop, integrator, then ``extra``.
+
+    ``extra`` engines (samplers) run after the integrator, where body forces
+    of the step are complete: torque read before it is a step late.
+    """
+    return [
+        ForceResetter(),
+        InsertionSortCollider([Bo1_Sphere_Aabb(), Bo1_Facet_Aabb(), Bo1_Wall_Aabb()]),
+        InteractionLoop(
+            [Ig2_Sphere_Sphere_ScGeom(), Ig2_Facet_Sphere_ScGeom(), Ig2_Wall_Sphere_ScGeom()],
+            [physics],
+            [Law2_ScGeom_MindlinPhys_Mindlin(includeMoment=True)],
+        ),
+        NewtonIntegrator(gravity=(0, 0, -gravity), damping=damping, label="newton"),
+        *extra,
+    ]
+
+
+def critical_timestep() -> float:
+    """P-wave critical time step of the spheres in the scene."""
+    return float(utils.PWaveTimeStep())
+
+
+def sphere_count() -> int:
+    """Number of spheres (clump members included) in the scene."""
+    return sum(1 for b in O.bodies if b is not None and isinstance(b.shape, yade.Sphere))
+
+
+class Progress:
+    """Logs simulated time, steps per second and estimated time left, every ``period`` wall seconds."""
+
+    def __init__(self, label: str, total_time: float, period: float = 10.0) -> None:
+        self.label, self.total_time, self.period = label, total_time, period
+        self.wall0, self.iter0, self.time0 = time.time(), O.iter, O.time
+        self.last = self.wall0
+
+    def __call__(self, force: bool = False, extra: str = "") -> None:
+        now = time.time()
+        if not force and now - self.last < self.period:
+            return
+        self.last = now
+        elapsed = now - self.wall0
+        done = O.time - self.time0
+        rate = (O.iter - self.iter0) / elapsed if elapsed > 0 else 0.0
+        left = elapsed * (self.total_time - done) / done if done > 0 else math.nan
+        log(
+            f"{self.label}: t = {done:.4f} of {self.total_time:.4f} s "
+            f"({100 * done / self.total_time:.0f} %), {rate:.0f} steps/s, about {left:.0f} s left"
+            + (f", {extra}" if extra else "")
+        )

@@ -1,0 +1,342 @@
+"""One wheel run: a rigid facet wheel lowered onto a settled bed, then driven at constant spin.
+
+Usage (through the launcher): ``python3 run_wheel.py PARAMS.json``.
+
+Phases:
+1. lowering: the wheel, not spinning, free only to sink, until it carries its
+   weight (a wheel dropped already spinning runs backwards while it lands);
+2. driving: spin held exactly at ``omega`` about the axle (y), forward motion
+   (x) and sinkage (z) free, every other degree of freedom held.
+
+Samples (every ``sample_interval`` s of the driving phase) are read after the
+integrator of a step, so forces are complete. Writes the time series (CSV) and
+the steady-state summary (JSON), atomically; exits non-zero on NaN or escape.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import os
+import sys
+import time
+
+import numpy as np
+from common import (
+    Progress,
+    build_engines,
+    contact_functor,
+    critical_timestep,
+    load_params,
+    log,
+    material_ids,
+    provenance,
+    sphere_count,
+    write_json_atomic,
+)
+from geometry import outer_radius, wheel_mesh
+from yade import FrictMat, O, Sphere, utils
+from yade.minieigenHP import Vector3
+
+from analysis import gsl, steady
+
+CONTACT_LAW = "Hertz-Mindlin (Ip2_FrictMat_FrictMat_MindlinPhys, Law2_ScGeom_MindlinPhys_Mindlin)"
+SERIES_COLUMNS = (
+    ("time", "s"),
+    ("tau", "1"),
+    ("x", "m"),
+    ("z", "m"),
+    ("velocity", "m/s"),
+    ("vertical_velocity", "m/s"),
+    ("sinkage", "m"),
+    ("torque", "N m"),
+    ("power", "W"),
+    ("slip", "1"),
+    ("normal_force", "N"),
+    ("traction_force", "N"),
+)
+
+
+def surface_profile(band_half_width: float, cell: float, length: float) -> tuple[np.ndarray, np.ndarray]:
+    """Bed surface height along x under the wheel's track, from the bed's own grains.
+
+    The track is cut into square cells of one grain size; a cell's height is
+    its highest grain top, and the surface at x is the mean over the cells
+    across the track.
+    """
+    pos, top = [], []
+    for b in O.bodies:
+        if b is None or not isinstance(b.shape, Sphere):
+            continue
+        p = b.state.pos
+        if abs(p[1]) <= band_half_width:
+            pos.append((p[0], p[1]))
+            top.append(p[2] + b.shape.radius)
+    pos_a, top_a = np.asarray(pos), np.asarray(top)
+    nx, ny = max(1, int(length / cell)), max(1, int(2 * band_half_width / cell))
+    ix = np.clip((pos_a[:, 0] / length * nx).astype(int), 0, nx - 1)
+    iy = np.clip(((pos_a[:, 1] + band_half_width) / (2 * band_half_width) * ny).astype(int), 0, ny - 1)
+    grid = np.full((nx, ny), np.nan)
+    for i, j, z in zip(ix, iy, top_a, strict=True):
+        if not z <= grid[i, j]:
+            grid[i, j] = z
+    centres = (np.arange(nx) + 0.5) * length / nx
+    return centres, np.nanmean(grid, axis=1)
+
+
+def add_wheel(params: dict, wheel_material: int, centre: np.ndarray):
+    """Append the wheel as one clump of facets; mass and inertia set from the config, not the mesh."""
+    vehicle = params["vehicle"]
+    triangles = wheel_mesh(
+        diameter=vehicle["diameter"],
+        width=vehicle["width"],
+        outline=vehicle["outline"],
+        segments=vehicle["segments"],
+    )
+    facets = []
+    for tri in triangles:
+        f = utils.facet([Vector3(*(v + centre)) for v in tri], material=wheel_material, fixed=False)
+        f.state.mass = 1.0  # appendClumped needs positive member masses; overridden below
+        facets.append(f)
+    clump_id, member_ids = O.bodies.appendClumped(facets)
+    wheel = O.bodies[clump_id]
+    mass, radius, width = vehicle["mass"], vehicle["diameter"] / 2, vehicle["width"]
+    wheel.state.mass = mass
+    axial = 0.5 * mass * radius**2
+    transverse = mass * (3 * radius**2 + width**2) / 12
+    wheel.state.inertia = Vector3(transverse, axial, transverse)
+    wheel.state.pos = Vector3(*centre)
+    wheel.state.isDamped = False
+    return wheel, member_ids
+
+
+class Wheel:
+    """Reads the wheel's kinematics and the contact force and torque on it."""
+
+    def __init__(self, body, member_ids: list[int]) -> None:
+        self.body, self.members = body, list(member_ids)
+
+    def force_and_torque(self) -> tuple[np.ndarray, np.ndarray]:
+        """Total contact force and torque about the wheel centre, as the integrator summed them.
+
+        NewtonIntegrator accumulates the facets' forces and moments into the
+        clump's own entry; ``sync=True`` makes that entry valid under OpenMP.
+        """
+        wid = self.body.id
+        return np.array(O.forces.f(wid, sync=True)), np.array(O.forces.t(wid, sync=True))
+
+    def member_force_and_torque(self) -> tuple[np.ndarray, np.ndarray]:
+        """The same total summed here over the facets: the independent check of the torque reading."""
+        centre = self.body.state.pos
+        force, torque = Vector3(0, 0, 0), Vector3(0, 0, 0)
+        for mid in self.members:
+            f = O.forces.f(mid, sync=True)
+            force += f
+            torque += O.forces.t(mid, sync=True) + (O.bodies[mid].state.pos - centre).cross(f)
+        return np.array(force), np.array(torque)
+
+
+def lower(wheel: Wheel, params: dict, gravity: float) -> dict:
+    """Let the non-spinning wheel sink until its contact force carries its weight.
+
+    Only the wheel is damped meanwhile (local damping, every grain marked not
+    damped), so its landing bounce dies out without touching the bed's
+    dynamics; damping is off again before the drive starts.
+    """
+    drive = params["drive"]
+    length = params["vehicle"]["diameter"]
+    body = wheel.body
+    body.state.blockedDOFs = "xyXYZ"
+    body.state.vel = Vector3(0, 0, 0)
+    body.state.angVel = Vector3(0, 0, 0)
+    newton = O.engines[-1]
+    for b in O.bodies:
+        if b is not None and b.id != body.id:
+            b.state.isDamped = False
+    body.state.isDamped = True
+    newton.damping = drive["lower_damping"]
+    t_min = gsl.time_from_dimensionless(tau=drive["lower_tau_min"], gravity=gravity, length=length)
+    t_max = gsl.time_from_dimensionless(tau=drive["lower_tau_max"], gravity=gravity, length=length)
+    weight = params["vehicle"]["mass"] * gravity
+    chunk = max(1, int(t_min / 40 / O.dt))
+    start = O.time
+    progress = Progress("lowering", t_max)
+    ratio = math.nan
+    settled = False
+    while O.time - start < t_max:
+        normal, vertical = [], []
+        for _ in range(10):
+            O.run(chunk, True)
+            normal.append(wheel.force_and_torque()[0][2])
+            vertical.append(body.state.vel[2])
+        ratio = float(np.mean(normal)) / weight
+        progress(extra=f"carried weight {100 * ratio:.0f} %")
+        still = float(np.max(np.abs(vertical))) < drive["lower_still_velocity"] * math.sqrt(gravity * length)
+        settled = still and abs(ratio - 1) < drive["lower_weight_tolerance"]
+        if O.time - start >= t_min and settled:
+            break
+    newton.damping = 0.0
+    body.state.isDamped = False
+    return {"duration": O.time - start, "weight_ratio": ratio, "reached": settled}
+
+
+def main() -> None:
+    started = time.time()
+    params = load_params(sys.argv)
+    vehicle, drive, bed = params["vehicle"], params["drive"], params["bed"]
+    gravity = params["gravity"]
+    O.load(params["inputs"]["bed"])
+    with open(params["inputs"]["meta"]) as handle:
+        bed_meta = json.load(handle)
+    ids = material_ids()
+    wheel_mat = params["material"]["wheel"]
+    ids["wheel"] = O.materials.append(
+        FrictMat(
+            young=wheel_mat["young"],
+            poisson=wheel_mat["poisson"],
+            density=wheel_mat["density"],
+            frictionAngle=math.atan(params["material"]["grain_wheel"]["friction"]),
+            label="wheel",
+        )
+    )
+    grain_size = params["grain_size"]
+    physics = contact_functor(params["material"], ids, params["rolling_radius"])
+    O.engines = build_engines(gravity=gravity, damping=0.0, physics=physics, extra=[])
+    critical = critical_timestep()
+    O.dt = params["timestep_safety"] * critical
+
+    radius = vehicle["diameter"] / 2
+    r_out = outer_radius(diameter=vehicle["diameter"], outline=vehicle["outline"])
+    xs, surface = surface_profile(vehicle["width"] / 2, grain_size, bed["length"])
+    x0 = r_out + 2 * grain_size
+    under = np.abs(xs - x0) <= r_out
+    z0 = float(np.nanmax(surface[under])) + r_out + 0.25 * grain_size
+    wheel_body, members = add_wheel(params, ids["wheel"], np.array([x0, 0.0, z0]))
+    wheel = Wheel(wheel_body, members)
+    log(
+        f"run: {sphere_count()} spheres, {len(members)} wheel facets, dt = {O.dt:.3e} s "
+        f"({params['timestep_safety']} of critical {critical:.3e} s), g = {gravity} m/s2, "
+        f"omega = {vehicle['omega']:.4f} rad/s, mass = {vehicle['mass']} kg"
+    )
+    landing = lower(wheel, params, gravity)
+    log(f"lowering done: {landing['duration']:.3f} s, weight carried {100 * landing['weight_ratio']:.1f} %")
+
+    omega = vehicle["omega"]
+    wheel_body.state.blockedDOFs = "yXYZ"
+    wheel_body.state.angVel = Vector3(0, omega, 0)
+    t_drive = gsl.time_from_dimensionless(tau=drive["drive_tau"], gravity=gravity, length=vehicle["diameter"])
+    interval = max(1, int(round(drive["sample_interval"] / O.dt)))
+    x_stop = bed["length"] - r_out - 2 * grain_size
+    rows: list[list[float]] = []
+    t_start, iter_start = O.time, O.iter
+    progress = Progress("driving", t_drive)
+    reason = "duration"
+    while O.time - t_start < t_drive:
+        O.run(interval, True)
+        force, torque = wheel.force_and_torque()
+        state = wheel_body.state
+        t = O.time - t_start
+        x, z = state.pos[0], state.pos[2]
+        v = state.vel[0]
+        drive_torque = -torque[1]
+        sink = float(np.interp(x, xs, surface)) - (z - radius)
+        rows.append(
+            [
+                t,
+                gsl.dimensionless_time(time=t, gravity=gravity, length=vehicle["diameter"]),
+                x,
+                z,
+                v,
+                state.vel[2],
+                sink,
+                drive_torque,
+                drive_torque * omega,
+                1.0 - v / (omega * radius),
+                force[2],
+                force[0],
+            ]
+        )
+        if not all(math.isfinite(value) for value in rows[-1]):
+            raise SystemExit(f"run: non-finite sample at t = {t:.4f} s: {rows[-1]}")
+        if z < 0 or z > bed["depth"] + 10 * radius:
+            raise SystemExit(f"run: wheel left the bed (z = {z:.4f} m at t = {t:.4f} s)")
+        progress(extra=f"x = {x:.3f} m, P = {drive_torque * omega:.3g} W")
+        if x >= x_stop:
+            reason = "end_of_bed"
+            log(f"driving: wheel reached the end of the bed at t = {t:.4f} s")
+            break
+    progress(force=True)
+
+    series = np.asarray(rows)
+    write_series(params["outputs"]["series"], series)
+    summary = summarize(series, params, drive)
+    summary.update(
+        {
+            "termination": reason,
+            "drive_time": float(O.time - t_start),
+            "drive_steps": int(O.iter - iter_start),
+            "total_steps": int(O.iter),
+            "timestep": O.dt,
+            "critical_timestep": critical,
+            "timestep_ratio": params["timestep_safety"],
+            "spheres": sphere_count(),
+            "sphere_steps": int(sphere_count() * (O.iter - iter_start)),
+            "lowering_time": landing["duration"],
+            "lowering_weight_ratio": landing["weight_ratio"],
+            "lowering_reached": bool(landing["reached"]),
+            "grain_size": grain_size,
+            "bed_porosity": bed_meta["porosity"],
+            "bed_surface_z": bed_meta["surface_z"],
+            "contact_law": CONTACT_LAW,
+            **provenance(params, started),
+        }
+    )
+    write_json_atomic(params["outputs"]["summary"], summary)
+    log(
+        f"run done: P = {summary['power_mean']:.4g} +- {summary['power_se']:.2g} W, "
+        f"V = {summary['velocity_mean']:.4g} +- {summary['velocity_se']:.2g} m/s, "
+        f"sinkage {summary['sinkage_grains']:.2f} grain diameters, steady = {summary['steady']}"
+    )
+
+
+def summarize(series: np.ndarray, params: dict, drive: dict) -> dict:
+    """Steady-window means and batch-means standard errors of the driving phase."""
+    column = {name: i for i, (name, _) in enumerate(SERIES_COLUMNS)}
+    start = steady.window_start(series[:, column["tau"]], drive["steady_start_tau"])
+    window = series[start:]
+    out: dict = {
+        "window_start_time": float(window[0, column["time"]]) if len(window) else math.nan,
+        "window_end_time": float(window[-1, column["time"]]) if len(window) else math.nan,
+        "window_samples": len(window),
+        "window_method": f"fixed dimensionless window tau >= {drive['steady_start_tau']}",
+    }
+    for name in ("power", "velocity", "sinkage", "slip", "torque", "normal_force"):
+        mean, se = steady.mean_and_se(window[:, column[name]])
+        out[f"{name}_mean"], out[f"{name}_se"] = mean, se
+    enough = len(window) >= drive["min_window_samples"]
+    drift_ok = enough and all(
+        steady.drift_is_small(window[:, column[name]]) for name in ("power", "velocity")
+    )
+    out["steady"] = bool(enough and drift_ok)
+    out["steady_reason"] = (
+        "ok"
+        if out["steady"]
+        else ("window too short" if not enough else "power or velocity still drifting in the window")
+    )
+    out["sinkage_grains"] = out["sinkage_mean"] / params["grain_size"]
+    return out
+
+
+def write_series(path: str, series: np.ndarray) -> None:
+    """Time series as CSV with a ``name [unit]`` header, written atomically."""
+    tmp = f"{path}.tmp{os.getpid()}"
+    with open(tmp, "w", newline="") as handle:
+        writer = csv.writer(handle)
+        writer.writerow([f"{name} [{unit}]" for name, unit in SERIES_COLUMNS])
+        writer.writerows([[repr(float(v)) for v in row] for row in series])
+    os.replace(tmp, path)
+
+
+if __name__ == "__main__":
+    main()

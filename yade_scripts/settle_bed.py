@@ -1,0 +1,190 @@
+"""Prepare one granular bed: clumps generated loose in a box, settled in the campaign's gravity.
+
+Usage (through the launcher): ``python3 settle_bed.py PARAMS.json``.
+Writes the settled scene (``outputs.bed``, YADE's own format) and its metadata
+(``outputs.meta``: particle counts, porosity, surface height, energies), both
+atomically, and exits non-zero without writing them if the bed does not settle.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+import time
+
+import numpy as np
+from common import (
+    Progress,
+    add_materials,
+    build_engines,
+    contact_functor,
+    critical_timestep,
+    load_params,
+    log,
+    provenance,
+    save_scene_atomic,
+    sphere_count,
+    write_json_atomic,
+)
+from geometry import clump_members, clump_volume
+from yade import O, Sphere, utils
+from yade.minieigenHP import Quaternion, Vector3
+
+
+def random_rotation(rng: np.random.Generator) -> Quaternion:
+    """Uniformly distributed orientation."""
+    q = rng.normal(size=4)
+    q /= np.linalg.norm(q)
+    return Quaternion(float(q[0]), float(q[1]), float(q[2]), float(q[3]))
+
+
+def generate(params: dict, material_id: int) -> dict:
+    """Append loose clumps on a lattice, enough to overfill the nominal depth; returns counts."""
+    bed, clumps = params["bed"], params["material"]["clumps"]
+    rng = np.random.default_rng(params["seed"])
+    kinds = {"bisphere": clumps["bisphere_size"], "tetrasphere": clumps["tetrasphere_size"]}
+    fractions = {"bisphere": clumps["bisphere_fraction"], "tetrasphere": clumps["tetrasphere_fraction"]}
+    mean_volume = sum(fractions[k] * clump_volume(k, kinds[k]) for k in kinds)
+    solid = bed["length"] * bed["width"] * bed["depth"] * bed["overfill"] * (1 - bed["expected_porosity"])
+    total = int(math.ceil(solid / mean_volume))
+    n_bi = int(round(total * fractions["bisphere"]))
+    order = np.array(["bisphere"] * n_bi + ["tetrasphere"] * (total - n_bi))
+    rng.shuffle(order)
+    cell = max(kinds.values()) * 1.02
+    nx, ny = int(bed["length"] // cell), int(bed["width"] // cell)
+    if nx < 1 or ny < 1:
+        raise SystemExit("bed: box smaller than one clump")
+    for index, kind in enumerate(order):
+        layer, rest = divmod(index, nx * ny)
+        i, j = divmod(rest, ny)
+        centre = np.array(
+            [
+                (i + 0.5) * cell + (bed["length"] - nx * cell) / 2,
+                (j + 0.5) * cell - ny * cell / 2,
+                (layer + 0.5) * cell,
+            ]
+        )
+        rotation = random_rotation(rng)
+        members = [
+            utils.sphere(Vector3(*centre) + rotation * Vector3(*offset), radius, material=material_id)
+            for offset, radius in clump_members(kind, kinds[kind])
+        ]
+        O.bodies.appendClumped(members)
+    return {"clumps": total, "bispheres": n_bi, "tetraspheres": total - n_bi}
+
+
+def add_box(bed: dict, material_id: int) -> None:
+    """Bottom and four side walls (infinite planes, frictional like the grains)."""
+    half = bed["width"] / 2
+    for position, axis in (
+        ((0, 0, 0), 2),
+        ((0, 0, 0), 0),
+        ((bed["length"], 0, 0), 0),
+        ((0, -half, 0), 1),
+        ((0, half, 0), 1),
+    ):
+        O.bodies.append(utils.wall(position, axis, material=material_id))
+
+
+def grain_tops() -> tuple[np.ndarray, np.ndarray]:
+    """Clump ids and the highest point of each clump's members."""
+    top: dict[int, float] = {}
+    for b in O.bodies:
+        if b is None or not isinstance(b.shape, Sphere):
+            continue
+        z = b.state.pos[2] + b.shape.radius
+        cid = b.clumpId if b.isClumpMember else b.id
+        top[cid] = max(top.get(cid, -math.inf), z)
+    ids = np.array(list(top), dtype=int)
+    return ids, np.array([top[i] for i in ids])
+
+
+def run_until_settled(tolerance: float, max_time: float, label: str) -> dict:
+    """Run in chunks until the unbalanced force ratio is below ``tolerance``."""
+    progress = Progress(label, max_time)
+    start = O.time
+    chunk = max(200, int(0.005 / O.dt))
+    unbalanced = math.nan
+    while O.time - start < max_time:
+        O.run(chunk, True)
+        unbalanced = utils.unbalancedForce()
+        progress(extra=f"unbalanced force {unbalanced:.3g}")
+        if math.isfinite(unbalanced) and unbalanced < tolerance and O.time - start > 20 * chunk * O.dt:
+            break
+    else:
+        raise SystemExit(
+            f"{label}: not settled after {max_time} s simulated "
+            f"(unbalanced force {unbalanced:.3g} > bed.settle_tolerance {tolerance})"
+        )
+    progress(force=True)
+    return {"unbalanced_force": float(unbalanced), "time": O.time - start}
+
+
+def relax_undamped(duration: float) -> dict:
+    """Run ``duration`` seconds without local damping; the bed must stay at rest."""
+    progress = Progress("relaxing", duration)
+    O.run(max(1, int(duration / O.dt)), True)
+    progress(force=True, extra=f"unbalanced force {utils.unbalancedForce():.3g}")
+    return {"unbalanced_force": float(utils.unbalancedForce()), "time": duration}
+
+
+def main() -> None:
+    started = time.time()
+    params = load_params(sys.argv)
+    material, bed = params["material"], params["bed"]
+    ids = add_materials(material)
+    add_box(bed, ids["grain"])
+    counts = generate(params, ids["grain"])
+    grain_radius = min(material["clumps"]["bisphere_size"], material["clumps"]["tetrasphere_size"]) / 4.5
+    physics = contact_functor(material, ids, grain_radius)
+    gravity = params["gravity"]
+    O.engines = build_engines(gravity=gravity, damping=bed["settle_damping"], physics=physics, extra=[])
+    O.dt = params["timestep_safety"] * critical_timestep()
+    log(f"bed: {counts['clumps']} clumps, {sphere_count()} spheres, dt = {O.dt:.3e} s, g = {gravity} m/s2")
+    fall = run_until_settled(bed["settle_tolerance"], bed["max_settle_time"], "settling")
+
+    ids_top, tops = grain_tops()
+    above = ids_top[tops > bed["depth"]]
+    for cid in above:
+        O.bodies.erase(int(cid), True)
+    log(f"bed: removed {above.size} clumps above the nominal surface z = {bed['depth']} m")
+    # Removing the excess unloads the top layer: settle it again, then relax
+    # under the wheel run's own settings (no local damping), so the run starts
+    # from a bed at rest under the law it will be driven with.
+    refill = run_until_settled(bed["settle_tolerance"], bed["max_settle_time"], "resettling")
+    O.engines[-1].damping = 0.0
+    relax = relax_undamped(bed["relax_time"])
+
+    ids_top, tops = grain_tops()
+    clumps = [O.bodies[int(i)] for i in ids_top]
+    solid_volume = sum(b.state.mass for b in clumps) / material["grain"]["density"]
+    surface = float(np.mean(np.sort(tops)[-max(1, tops.size // 10) :]))
+    porosity = 1.0 - solid_volume / (bed["length"] * bed["width"] * surface)
+    kinetic = float(utils.kineticEnergy())
+    potential_scale = sum(b.state.mass for b in clumps) * gravity * surface
+    meta = {
+        "clumps": len(clumps),
+        "spheres": sphere_count(),
+        "removed_above_surface": int(above.size),
+        "generated": counts,
+        "max_top_z": float(tops.max()),
+        "surface_z": surface,
+        "porosity": porosity,
+        "kinetic_energy": kinetic,
+        "kinetic_over_potential": kinetic / potential_scale,
+        "unbalanced_force": relax["unbalanced_force"],
+        "settle_time": fall["time"] + refill["time"] + relax["time"],
+        "timestep": O.dt,
+        "timestep_ratio": params["timestep_safety"],
+        "iterations": O.iter,
+        "gravity": gravity,
+        **provenance(params, started),
+    }
+    O.tags["gsl_bed"] = "1"
+    save_scene_atomic(params["outputs"]["bed"])
+    write_json_atomic(params["outputs"]["meta"], meta)
+    log(f"bed: settled, porosity {porosity:.3f}, surface z {surface:.4f} m, {meta['wall_time_s']:.0f} s wall")
+
+
+if __name__ == "__main__":
+    main()
