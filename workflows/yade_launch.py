@@ -43,7 +43,7 @@ def yade_environment(threads: int) -> dict[str, str]:
 
 def yade_command(script: str, params_path: str | os.PathLike) -> list[str]:
     """Argument vector running ``yade_scripts/<script>`` on a parameter file."""
-    return [YADE_PYTHON, str(YADE_SCRIPTS / script), str(params_path)]
+    return [YADE_PYTHON, str((YADE_SCRIPTS / script).resolve()), str(Path(params_path).resolve())]
 
 
 def run_yade(
@@ -63,7 +63,6 @@ def run_yade(
             stdout=log,
             stderr=subprocess.STDOUT,
             stdin=subprocess.DEVNULL,
-            cwd=ROOT,
             check=False,
         )
     if completed.returncode != 0:

@@ -111,6 +111,20 @@ def add_wheel(params: dict, wheel_material: int, centre: np.ndarray):
     return wheel, member_ids
 
 
+def wheel_material(material: dict) -> int:
+    """Append the wheel's material (the bed file holds only the grains'); returns its id."""
+    wheel = material["wheel"]
+    return O.materials.append(
+        FrictMat(
+            young=wheel["young"],
+            poisson=wheel["poisson"],
+            density=wheel["density"],
+            frictionAngle=math.atan(material["grain_wheel"]["friction"]),
+            label="wheel",
+        )
+    )
+
+
 class Wheel:
     """Reads the wheel's kinematics and the contact force and torque on it."""
 
@@ -190,16 +204,7 @@ def main() -> None:
     with open(params["inputs"]["meta"]) as handle:
         bed_meta = json.load(handle)
     ids = material_ids()
-    wheel_mat = params["material"]["wheel"]
-    ids["wheel"] = O.materials.append(
-        FrictMat(
-            young=wheel_mat["young"],
-            poisson=wheel_mat["poisson"],
-            density=wheel_mat["density"],
-            frictionAngle=math.atan(params["material"]["grain_wheel"]["friction"]),
-            label="wheel",
-        )
-    )
+    ids["wheel"] = wheel_material(params["material"])
     grain_size = params["grain_size"]
     physics = contact_functor(params["material"], ids, params["rolling_radius"])
     O.engines = build_engines(gravity=gravity, damping=0.0, physics=physics, extra=[])
@@ -213,6 +218,7 @@ def main() -> None:
     under = np.abs(xs - x0) <= r_out
     z0 = float(np.nanmax(surface[under])) + r_out + 0.25 * grain_size
     wheel_body, members = add_wheel(params, ids["wheel"], np.array([x0, 0.0, z0]))
+    iter_before_wheel = O.iter
     wheel = Wheel(wheel_body, members)
     log(
         f"run: {sphere_count()} spheres, {len(members)} wheel facets, dt = {O.dt:.3e} s "
@@ -229,7 +235,7 @@ def main() -> None:
     interval = max(1, int(round(drive["sample_interval"] / O.dt)))
     x_stop = bed["length"] - r_out - 2 * grain_size
     rows: list[list[float]] = []
-    t_start, iter_start = O.time, O.iter
+    t_start, iter_start, wall_start = O.time, O.iter, time.time()
     progress = Progress("driving", t_drive)
     reason = "duration"
     while O.time - t_start < t_drive:
@@ -276,6 +282,8 @@ def main() -> None:
             "termination": reason,
             "drive_time": float(O.time - t_start),
             "drive_steps": int(O.iter - iter_start),
+            "drive_wall_time_s": time.time() - wall_start,
+            "sphere_steps_total": int(sphere_count() * (O.iter - iter_before_wheel)),
             "total_steps": int(O.iter),
             "timestep": O.dt,
             "critical_timestep": critical,

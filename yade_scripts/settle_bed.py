@@ -99,6 +99,10 @@ def grain_tops() -> tuple[np.ndarray, np.ndarray]:
     return ids, np.array([top[i] for i in ids])
 
 
+# Spheres times steps simulated so far (a counter, for the benchmark's cost figures).
+SPHERE_STEPS = [0]
+
+
 def run_until_settled(tolerance: float, max_time: float, label: str) -> dict:
     """Run in chunks until the unbalanced force ratio is below ``tolerance``."""
     progress = Progress(label, max_time)
@@ -107,6 +111,7 @@ def run_until_settled(tolerance: float, max_time: float, label: str) -> dict:
     unbalanced = math.nan
     while O.time - start < max_time:
         O.run(chunk, True)
+        SPHERE_STEPS[0] += chunk * sphere_count()
         unbalanced = utils.unbalancedForce()
         progress(extra=f"unbalanced force {unbalanced:.3g}")
         if math.isfinite(unbalanced) and unbalanced < tolerance and O.time - start > 20 * chunk * O.dt:
@@ -123,7 +128,9 @@ def run_until_settled(tolerance: float, max_time: float, label: str) -> dict:
 def relax_undamped(duration: float) -> dict:
     """Run ``duration`` seconds without local damping; the bed must stay at rest."""
     progress = Progress("relaxing", duration)
-    O.run(max(1, int(duration / O.dt)), True)
+    steps = max(1, int(duration / O.dt))
+    O.run(steps, True)
+    SPHERE_STEPS[0] += steps * sphere_count()
     progress(force=True, extra=f"unbalanced force {utils.unbalancedForce():.3g}")
     return {"unbalanced_force": float(utils.unbalancedForce()), "time": duration}
 
@@ -177,6 +184,7 @@ def main() -> None:
         "timestep": O.dt,
         "timestep_ratio": params["timestep_safety"],
         "iterations": O.iter,
+        "sphere_steps": SPHERE_STEPS[0],
         "gravity": gravity,
         **provenance(params, started),
     }

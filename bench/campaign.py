@@ -1,0 +1,110 @@
+"""``make bench``: the default campaign from scratch, timed, plus a bare-YADE throughput reference.
+
+Prints wall time, YADE and bed job counts, total sphere-steps, sphere-steps per
+second per YADE thread, campaign efficiency = (sum of YADE job CPU seconds) /
+(wall time x cores), and the DEM throughput of the campaign's driving phases
+against a bare YADE run of the same bed and wheel (``bench/bare_run.py``).
+The campaign runs in ``bench/out/`` so it never touches ``results/``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import pandas as pd
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from analysis.campaign import load  # noqa: E402
+from workflows.yade_launch import run_yade  # noqa: E402
+
+
+def _benchmarks(directory: Path) -> pd.DataFrame:
+    frames = [pd.read_csv(p, sep="\t").assign(job=p.stem) for p in sorted(directory.glob("*.tsv"))]
+    return pd.concat(frames, ignore_index=True) if frames else pd.DataFrame()
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the benchmark and print its figures."""
+    parser = argparse.ArgumentParser(prog="make bench")
+    parser.add_argument("--configfile", default=str(ROOT / "config" / "config.yaml"))
+    parser.add_argument("--cores", type=int, default=2)
+    parser.add_argument("--bare-steps", type=int, default=3000)
+    args = parser.parse_args(argv)
+    campaign = load(args.configfile)
+    workdir = ROOT / "bench" / "out"
+    shutil.rmtree(workdir, ignore_errors=True)
+    workdir.mkdir(parents=True)
+    snakemake = Path(sys.executable).with_name("snakemake")
+    started = time.time()
+    subprocess.run(
+        [
+            str(snakemake),
+            "-s",
+            str(ROOT / "Snakefile"),
+            "--directory",
+            str(workdir),
+            "--configfile",
+            str(Path(args.configfile).resolve()),
+            "--cores",
+            str(args.cores),
+            "--quiet",
+        ],
+        check=True,
+    )
+    wall = time.time() - started
+    results = workdir / campaign.results
+    runs = _benchmarks(results / "benchmarks" / "runs")
+    beds = _benchmarks(results / "benchmarks" / "beds")
+    summaries = {p.parent.name: json.loads(p.read_text()) for p in (results / "runs").glob("*/summary.json")}
+    bed_meta = [json.loads(p.read_text()) for p in (results / "beds").glob("*/bed.json")]
+    sphere_steps = sum(s["sphere_steps_total"] for s in summaries.values()) + sum(
+        b["sphere_steps"] for b in bed_meta
+    )
+    threads = campaign.config["simulation"]["threads"]
+    cpu = float(runs["cpu_time"].sum() + beds["cpu_time"].sum())
+    yade_wall = float(runs["s"].sum() + beds["s"].sum())
+    drive_rate = sum(s["sphere_steps"] for s in summaries.values()) / sum(
+        s["drive_wall_time_s"] for s in summaries.values()
+    )
+
+    reference = next(r for r in campaign.runs.values() if r["set"] == campaign.sets[0]["name"])
+    bare = dict(reference)
+    bare["inputs"] = {
+        "bed": str(results / "beds" / reference["bed_id"] / "bed.yade.gz"),
+        "meta": str(results / "beds" / reference["bed_id"] / "bed.json"),
+    }
+    with tempfile.TemporaryDirectory() as tmp:
+        bare["outputs"] = {"result": str(Path(tmp) / "bare.json")}
+        bare["bare_steps"] = args.bare_steps
+        params = Path(tmp) / "params.json"
+        params.write_text(json.dumps(bare))
+        run_yade("../bench/bare_run.py", params, threads=threads, log_path=Path(tmp) / "bare.log")
+        bare_rate = json.loads(Path(bare["outputs"]["result"]).read_text())["sphere_steps_per_s"]
+
+    lines = [
+        f"campaign                      {campaign.name} ({args.configfile})",
+        f"wall time                     {wall:.1f} s on {args.cores} cores",
+        f"YADE jobs                     {len(runs)} runs + {len(beds)} beds",
+        f"sphere-steps simulated        {sphere_steps:.3e}",
+        f"sphere-steps/s per thread     {sphere_steps / (cpu / 1.0) / 1.0:.3e} (over YADE CPU time)",
+        f"campaign efficiency           {cpu / (wall * args.cores):.2f}  (sum YADE CPU s / (wall x cores))",
+        f"YADE jobs' wall / campaign    {yade_wall / (wall * args.cores):.2f}  (job wall s / (wall x cores))",
+        f"driving-phase throughput      {drive_rate:.3e} sphere-steps/s",
+        f"bare YADE, same bed and wheel {bare_rate:.3e} sphere-steps/s "
+        f"(campaign at {100 * drive_rate / bare_rate:.0f} % of bare)",
+    ]
+    print("\n".join(lines))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
