@@ -15,7 +15,7 @@ import math
 import numpy as np
 import xarray as xr
 
-from analysis import gsl
+from analysis import gsl, validity
 from analysis.provenance import utc_now
 
 
@@ -119,7 +119,10 @@ def error_table(summary: xr.Dataset, *, sinkage_criterion_grains: float) -> xr.D
             for key, value in row.items():
                 out[key][i, j] = value
             flags["sinkage_ok"][i, j] = int(
-                min(row["sinkage_grains"], row["reference_sinkage_grains"]) >= sinkage_criterion_grains
+                validity.sinkage_ok(
+                    sinkage_grains=min(row["sinkage_grains"], row["reference_sinkage_grains"]),
+                    criterion_grains=sinkage_criterion_grains,
+                )
             )
             flags["steady"][i, j] = int(
                 bool(steady.sel(set=name, speed=speed)) and bool(steady.sel(set=ref, speed=speed))

@@ -10,8 +10,16 @@ import sys
 import time
 
 import numpy as np
-from common import build_engines, contact_functor, critical_timestep, load_params, material_ids, sphere_count
-from run_wheel import add_wheel, wheel_material
+from common import (
+    build_engines,
+    contact_functor,
+    critical_timestep,
+    load_params,
+    material_ids,
+    sphere_count,
+    wheel_material,
+)
+from run_wheel import add_wheel
 from yade import O
 from yade.minieigenHP import Vector3
 

@@ -23,14 +23,14 @@ material:
     bisphere_size: 0.014
     tetrasphere_size: 0.017
 bed:
-  length: 0.34
+  length: 0.36
   width: 0.115
   depth: 0.047
 vehicle:
   kind: wheel
   diameter: 0.10
   width: 0.04
-  mass: 1.0
+  mass: 3.0
   outline: {type: straight_grousers, count: 12, height: 0.005, thickness: 0.002}
   sets:
     - {name: "1", r: 1, s: 1, q: 1}
@@ -39,5 +39,5 @@ vehicle:
 simulation:
   timestep_safety: 0.5
   threads: 1
-  drive_tau: 6.0
-  steady_start_tau: 2.0
+  drive_tau: 7.0
+  steady_start_tau: 2.5

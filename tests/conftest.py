@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import copy
 import shutil
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -49,3 +51,39 @@ def write_config(path: Path, config: dict) -> Path:
     """Write ``config`` as YAML to ``path``."""
     path.write_text(yaml.safe_dump(config, sort_keys=False))
     return path
+
+
+SNAKEMAKE = str(Path(sys.executable).with_name("snakemake"))
+
+
+def snakemake(workdir: Path, config: Path, *extra: str) -> subprocess.CompletedProcess:
+    """Run the project's workflow in ``workdir`` on ``config`` with two cores."""
+    return subprocess.run(
+        [
+            SNAKEMAKE,
+            "-s",
+            str(ROOT / "Snakefile"),
+            "--directory",
+            str(workdir),
+            "--configfile",
+            str(config),
+            "--cores",
+            "2",
+            *extra,
+        ],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+
+
+@pytest.fixture(scope="session")
+def tiny_campaign(tmp_path_factory):
+    """The tiny campaign run once through Snakemake with real YADE: (workdir, config, results)."""
+    if not yade_available():
+        pytest.skip("YADE not installed")
+    workdir = tmp_path_factory.mktemp("campaign")
+    config = write_config(workdir / "tiny.yaml", TINY_CONFIG)
+    result = snakemake(workdir, config)
+    assert result.returncode == 0, result.stderr[-4000:]
+    return workdir, config, workdir / "results" / "tiny"

@@ -4,49 +4,15 @@ from __future__ import annotations
 
 import subprocess
 import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
 import xarray as xr
 
 from analysis import gsl
-from tests.conftest import ROOT, write_config, yade_available
+from tests.conftest import ROOT, snakemake, yade_available
 
 pytestmark = [pytest.mark.yade, pytest.mark.skipif(not yade_available(), reason="YADE not installed")]
-
-SNAKEMAKE = str(Path(sys.executable).with_name("snakemake"))
-
-
-def snakemake(workdir: Path, config: Path, *extra: str) -> subprocess.CompletedProcess:
-    return subprocess.run(
-        [
-            SNAKEMAKE,
-            "-s",
-            str(ROOT / "Snakefile"),
-            "--directory",
-            str(workdir),
-            "--configfile",
-            str(config),
-            "--cores",
-            "2",
-            *extra,
-        ],
-        capture_output=True,
-        text=True,
-        check=False,
-    )
-
-
-@pytest.fixture(scope="module")
-def tiny_campaign(tmp_path_factory):
-    from tests.conftest import TINY_CONFIG
-
-    workdir = tmp_path_factory.mktemp("campaign")
-    config = write_config(workdir / "tiny.yaml", TINY_CONFIG)
-    result = snakemake(workdir, config)
-    assert result.returncode == 0, result.stderr[-4000:]
-    return workdir, config, workdir / "results" / "tiny"
 
 
 def test_summary_dataset(tiny_campaign):

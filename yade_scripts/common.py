@@ -95,28 +95,31 @@ def provenance(params: dict, started: float) -> dict:
 
 def add_materials(material: dict) -> dict[str, int]:
     """Append the grain and wheel materials; returns their ids by role."""
-    grain, wheel = material["grain"], material["wheel"]
-    ids = {
-        "grain": O.materials.append(
-            FrictMat(
-                young=grain["young"],
-                poisson=grain["poisson"],
-                density=grain["density"],
-                frictionAngle=math.atan(material["grain_grain"]["friction"]),
-                label="grain",
-            )
-        ),
-        "wheel": O.materials.append(
-            FrictMat(
-                young=wheel["young"],
-                poisson=wheel["poisson"],
-                density=wheel["density"],
-                frictionAngle=math.atan(material["grain_wheel"]["friction"]),
-                label="wheel",
-            )
-        ),
-    }
-    return ids
+    grain = material["grain"]
+    grain_id = O.materials.append(
+        FrictMat(
+            young=grain["young"],
+            poisson=grain["poisson"],
+            density=grain["density"],
+            frictionAngle=math.atan(material["grain_grain"]["friction"]),
+            label="grain",
+        )
+    )
+    return {"grain": grain_id, "wheel": wheel_material(material)}
+
+
+def wheel_material(material: dict) -> int:
+    """Append the wheel's material (a bed file holds only the grains'); returns its id."""
+    wheel = material["wheel"]
+    return O.materials.append(
+        FrictMat(
+            young=wheel["young"],
+            poisson=wheel["poisson"],
+            density=wheel["density"],
+            frictionAngle=math.atan(material["grain_wheel"]["friction"]),
+            label="wheel",
+        )
+    )
 
 
 def material_ids() -> dict[str, int]:
@@ -168,6 +171,17 @@ def build_engines(*, gravity: float, damping: float, physics, extra: list) -> li
         NewtonIntegrator(gravity=(0, 0, -gravity), damping=damping, label="newton"),
         *extra,
     ]
+
+
+def advance(steps: int) -> None:
+    """Run ``steps`` DEM steps and return when they are done.
+
+    ``O.step()`` in a loop rather than ``O.run(steps, True)``: on this build the
+    latter polls for completion and costs about 40 ms a call, which doubled the
+    cost of a run sampled every few steps.
+    """
+    for _ in range(int(steps)):
+        O.step()
 
 
 def critical_timestep() -> float:

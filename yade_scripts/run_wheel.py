@@ -25,6 +25,7 @@ import time
 import numpy as np
 from common import (
     Progress,
+    advance,
     build_engines,
     contact_functor,
     critical_timestep,
@@ -33,13 +34,14 @@ from common import (
     material_ids,
     provenance,
     sphere_count,
+    wheel_material,
     write_json_atomic,
 )
 from geometry import outer_radius, wheel_mesh
-from yade import FrictMat, O, Sphere, utils
+from yade import O, Sphere, utils
 from yade.minieigenHP import Vector3
 
-from analysis import gsl, steady
+from analysis import gsl, steady, validity
 
 CONTACT_LAW = "Hertz-Mindlin (Ip2_FrictMat_FrictMat_MindlinPhys, Law2_ScGeom_MindlinPhys_Mindlin)"
 SERIES_COLUMNS = (
@@ -111,20 +113,6 @@ def add_wheel(params: dict, wheel_material: int, centre: np.ndarray):
     return wheel, member_ids
 
 
-def wheel_material(material: dict) -> int:
-    """Append the wheel's material (the bed file holds only the grains'); returns its id."""
-    wheel = material["wheel"]
-    return O.materials.append(
-        FrictMat(
-            young=wheel["young"],
-            poisson=wheel["poisson"],
-            density=wheel["density"],
-            frictionAngle=math.atan(material["grain_wheel"]["friction"]),
-            label="wheel",
-        )
-    )
-
-
 class Wheel:
     """Reads the wheel's kinematics and the contact force and torque on it."""
 
@@ -154,44 +142,44 @@ class Wheel:
 def lower(wheel: Wheel, params: dict, gravity: float) -> dict:
     """Let the non-spinning wheel sink until its contact force carries its weight.
 
-    Only the wheel is damped meanwhile (local damping, every grain marked not
-    damped), so its landing bounce dies out without touching the bed's
-    dynamics; damping is off again before the drive starts.
+    A viscous damper on the wheel's vertical velocity alone (a permanent force
+    ``-c v_z``, updated every few steps) kills the landing bounce without
+    touching the grains or slowing the sinkage under load as local damping
+    would; it is removed before the drive starts.
     """
     drive = params["drive"]
     length = params["vehicle"]["diameter"]
+    mass = params["vehicle"]["mass"]
     body = wheel.body
     body.state.blockedDOFs = "xyXYZ"
     body.state.vel = Vector3(0, 0, 0)
     body.state.angVel = Vector3(0, 0, 0)
-    newton = O.engines[-1]
-    for b in O.bodies:
-        if b is not None and b.id != body.id:
-            b.state.isDamped = False
-    body.state.isDamped = True
-    newton.damping = drive["lower_damping"]
+    # Critical damping of a wheel resting on a contact that sinks l/10 under its weight.
+    coefficient = drive["lower_damping"] * 2 * mass * math.sqrt(10 * gravity / length)
     t_min = gsl.time_from_dimensionless(tau=drive["lower_tau_min"], gravity=gravity, length=length)
     t_max = gsl.time_from_dimensionless(tau=drive["lower_tau_max"], gravity=gravity, length=length)
-    weight = params["vehicle"]["mass"] * gravity
-    chunk = max(1, int(t_min / 40 / O.dt))
+    weight = mass * gravity
+    update = 5
+    block = max(1, int(t_min / 10 / (update * O.dt)))
     start = O.time
     progress = Progress("lowering", t_max)
     ratio = math.nan
     settled = False
     while O.time - start < t_max:
         normal, vertical = [], []
-        for _ in range(10):
-            O.run(chunk, True)
-            normal.append(wheel.force_and_torque()[0][2])
+        for _ in range(block):
+            damper = -coefficient * body.state.vel[2]
+            O.forces.setPermF(body.id, Vector3(0, 0, damper))
+            advance(update)
+            normal.append(wheel.force_and_torque()[0][2] - damper)
             vertical.append(body.state.vel[2])
         ratio = float(np.mean(normal)) / weight
-        progress(extra=f"carried weight {100 * ratio:.0f} %")
+        progress(extra=f"carried weight {100 * ratio:.0f} %, max |vz| {max(map(abs, vertical)):.2g} m/s")
         still = float(np.max(np.abs(vertical))) < drive["lower_still_velocity"] * math.sqrt(gravity * length)
         settled = still and abs(ratio - 1) < drive["lower_weight_tolerance"]
         if O.time - start >= t_min and settled:
             break
-    newton.damping = 0.0
-    body.state.isDamped = False
+    O.forces.setPermF(body.id, Vector3(0, 0, 0))
     return {"duration": O.time - start, "weight_ratio": ratio, "reached": settled}
 
 
@@ -239,7 +227,7 @@ def main() -> None:
     progress = Progress("driving", t_drive)
     reason = "duration"
     while O.time - t_start < t_drive:
-        O.run(interval, True)
+        advance(interval)
         force, torque = wheel.force_and_torque()
         state = wheel_body.state
         t = O.time - t_start
@@ -300,12 +288,34 @@ def main() -> None:
             **provenance(params, started),
         }
     )
+    summary.update(grouser_check(vehicle, summary))
     write_json_atomic(params["outputs"]["summary"], summary)
     log(
         f"run done: P = {summary['power_mean']:.4g} +- {summary['power_se']:.2g} W, "
         f"V = {summary['velocity_mean']:.4g} +- {summary['velocity_se']:.2g} m/s, "
         f"sinkage {summary['sinkage_grains']:.2f} grain diameters, steady = {summary['steady']}"
     )
+
+
+def grouser_check(vehicle: dict, summary: dict) -> dict:
+    """The spec's straight-grouser spacing criterion at the measured slip and sinkage; warns in the log."""
+    outline = vehicle["outline"]
+    if outline["type"] != "straight_grousers":
+        return {}
+    bound = validity.grouser_spacing_bound(
+        slip=summary["slip_mean"],
+        grouser_height=outline["height"],
+        sinkage=summary["sinkage_mean"],
+        rim_radius=vehicle["diameter"] / 2,
+    )
+    spacing = 2 * math.pi / outline["count"]
+    ok = spacing < bound
+    if not ok:
+        log(
+            f"WARNING: grouser spacing {spacing:.3f} rad exceeds the bound {bound:.3f} rad at the measured "
+            f"slip and sinkage: the rim meets soil before the next grouser (spec section 4)"
+        )
+    return {"grouser_spacing": spacing, "grouser_spacing_bound": bound, "grouser_spacing_ok": bool(ok)}
 
 
 def summarize(series: np.ndarray, params: dict, drive: dict) -> dict:

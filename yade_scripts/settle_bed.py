@@ -16,6 +16,7 @@ import numpy as np
 from common import (
     Progress,
     add_materials,
+    advance,
     build_engines,
     contact_functor,
     critical_timestep,
@@ -110,7 +111,7 @@ def run_until_settled(tolerance: float, max_time: float, label: str) -> dict:
     chunk = max(200, int(0.005 / O.dt))
     unbalanced = math.nan
     while O.time - start < max_time:
-        O.run(chunk, True)
+        advance(chunk)
         SPHERE_STEPS[0] += chunk * sphere_count()
         unbalanced = utils.unbalancedForce()
         progress(extra=f"unbalanced force {unbalanced:.3g}")
@@ -129,7 +130,7 @@ def relax_undamped(duration: float) -> dict:
     """Run ``duration`` seconds without local damping; the bed must stay at rest."""
     progress = Progress("relaxing", duration)
     steps = max(1, int(duration / O.dt))
-    O.run(steps, True)
+    advance(steps)
     SPHERE_STEPS[0] += steps * sphere_count()
     progress(force=True, extra=f"unbalanced force {utils.unbalancedForce():.3g}")
     return {"unbalanced_force": float(utils.unbalancedForce()), "time": duration}

@@ -145,8 +145,8 @@ properties:
       threads: {type: integer, minimum: 1, default: 1, description: "OpenMP threads of each YADE job"}
       sample_interval_tau: {$ref: "#/$defs/positive", default: 0.005, description: "sampling interval in t sqrt(g/l)"}
       lower_tau_min: {$ref: "#/$defs/positive", default: 0.5, description: "minimum lowering phase, t sqrt(g/l)"}
-      lower_tau_max: {$ref: "#/$defs/positive", default: 2.0, description: "maximum lowering phase, t sqrt(g/l)"}
-      lower_damping: {type: number, minimum: 0, maximum: 0.9, default: 0.4, description: "local damping of the wheel alone while it is lowered"}
+      lower_tau_max: {$ref: "#/$defs/positive", default: 3.0, description: "maximum lowering phase, t sqrt(g/l)"}
+      lower_damping: {type: number, minimum: 0, maximum: 2, default: 1.0, description: "damping ratio of the viscous damper on the wheel while it is lowered"}
       lower_still_velocity: {$ref: "#/$defs/positive", default: 0.01, description: "lowering ends when |vz| / sqrt(g l) stays below this"}
       lower_weight_tolerance: {$ref: "#/$defs/positive", default: 0.05, description: "... and the carried weight is within this fraction of m g"}
       drive_tau: {$ref: "#/$defs/positive", default: 8.0, description: "driving phase length, t sqrt(g/l)"}

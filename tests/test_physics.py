@@ -1,0 +1,85 @@
+"""Physics checks of the wheel model with real YADE (tests/yade_checks/wheel_checks.py)."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from analysis import campaign
+from tests.conftest import TINY_CONFIG, yade_available
+from workflows.yade_launch import ROOT, run_yade
+
+pytestmark = [pytest.mark.yade, pytest.mark.skipif(not yade_available(), reason="YADE not installed")]
+
+
+def run_check(tmp_path, check: str, **extra) -> dict:
+    config = campaign.validate(TINY_CONFIG)
+    params = {
+        "check": check,
+        "gravity": 9.81,
+        "material": config["material"],
+        "vehicle": {
+            "diameter": 0.1,
+            "width": 0.04,
+            "mass": 3.0,
+            "omega": 2.0,
+            "segments": 36,
+            "outline": {"type": "smooth"},
+        },
+        "outputs": {"result": str(tmp_path / "result.json")},
+        **extra,
+    }
+    path = tmp_path / "params.json"
+    path.write_text(json.dumps(params))
+    run_yade(
+        str(ROOT / "tests" / "yade_checks" / "wheel_checks.py"),
+        path,
+        threads=1,
+        log_path=tmp_path / "check.log",
+    )
+    return json.loads((tmp_path / "result.json").read_text())
+
+
+@pytest.mark.parametrize("damping", [0.0, 0.2])
+def test_free_fall_of_the_wheel_is_g_and_spin_is_held(tmp_path, damping):
+    # Global damping must not touch the wheel: it is marked not damped.
+    result = run_check(tmp_path, "free_fall", damping=damping)
+    assert result["acceleration"] == pytest.approx(9.81, rel=1e-3)
+    assert result["omega"] == pytest.approx(2.0, rel=1e-12)
+
+
+def test_smooth_wheel_rolls_on_a_rigid_floor(tmp_path):
+    result = run_check(
+        tmp_path,
+        "rolling",
+        floor_sphere_radius=0.004,
+        floor_length=0.5,
+        timestep=2e-5,
+        samples=200,
+        sample_every=25,
+    )
+    rolling_speed = result["omega_r"] * result["polygon_factor"]  # a 36-gon rolls on its mean radius
+    assert result["speed"] == pytest.approx(rolling_speed, rel=0.01)
+    assert result["mean_normal_force"] == pytest.approx(result["weight"], rel=0.01)
+    assert abs(result["mean_driving_torque"]) < 0.01 * result["torque_scale"]
+    # Free rolling carries almost no torque: compare the contact sum on the m g R scale.
+    assert result["max_torque_mismatch"] < 1e-3 * result["torque_scale"]
+
+
+def test_recorded_torque_is_the_sum_over_contacts_on_a_bed(tmp_path, tiny_campaign):
+    _, _, results = tiny_campaign
+    config = campaign.expand(campaign.validate(TINY_CONFIG))
+    spec = config.runs["set1_speed1_seed1"]
+    bed = results / "beds" / spec["bed_id"]
+    result = run_check(
+        tmp_path,
+        "bed_torque",
+        **{k: spec[k] for k in ("material", "timestep_safety", "rolling_radius", "gravity")},
+        inputs={"bed": str(bed / "bed.yade.gz"), "meta": str(bed / "bed.json")},
+        samples=20,
+        sample_every=20,
+    )
+    assert result["mean_torque_norm"] > 0
+    assert result["max_relative_mismatch"] < 1e-3
+    assert result["member_sum_relative"] < 1e-3

@@ -1,0 +1,174 @@
+"""Physics checks of the wheel model, run inside YADE by tests/test_physics.py.
+
+Usage: ``python3 wheel_checks.py PARAMS.json``; ``params["check"]`` names the check,
+``params["outputs"]["result"]`` receives its measurements as JSON. Each check
+builds its scene with the same functions as ``yade_scripts/run_wheel.py``.
+"""
+
+import json
+import math
+import sys
+
+import numpy as np
+from common import (
+    add_materials,
+    advance,
+    build_engines,
+    contact_functor,
+    critical_timestep,
+    load_params,
+    material_ids,
+    wheel_material,
+)
+from run_wheel import Wheel, add_wheel
+from yade import O, utils
+from yade.minieigenHP import Vector3
+
+
+def free_fall(params: dict) -> dict:
+    """The wheel alone under gravity, with the drive's blocked DOFs and the run's engines."""
+    ids = add_materials(params["material"])
+    O.engines = build_engines(
+        gravity=params["gravity"],
+        damping=params["damping"],
+        physics=contact_functor(params["material"], ids, 0.001),
+        extra=[],
+    )
+    O.dt = 1e-5
+    body, _ = add_wheel(params, ids["wheel"], np.array([0.0, 0.0, 1.0]))
+    body.state.blockedDOFs = "yXYZ"
+    body.state.angVel = Vector3(0, params["vehicle"]["omega"], 0)
+    advance(10)
+    v0, t0 = body.state.vel[2], O.time
+    advance(2000)
+    return {"acceleration": -(body.state.vel[2] - v0) / (O.time - t0), "omega": body.state.angVel[1]}
+
+
+def _floor(ids: dict, radius: float, length: float, width: float) -> None:
+    """A rigid floor of fixed spheres on a square grid, tops at z = 0."""
+    for x in np.arange(radius, length, 2 * radius):
+        for y in np.arange(-width / 2, width / 2 + 1e-12, 2 * radius):
+            O.bodies.append(
+                utils.sphere((float(x), float(y), -radius), radius, fixed=True, material=ids["grain"])
+            )
+
+
+def rolling(params: dict) -> dict:
+    """A smooth wheel driven across a rigid floor of fixed spheres; also sums contact torques."""
+    ids = {**add_materials(params["material"])}
+    radius = params["floor_sphere_radius"]
+    _floor(ids, radius, params["floor_length"], params["vehicle"]["width"] + 4 * radius)
+    O.engines = build_engines(
+        gravity=params["gravity"],
+        damping=0.0,
+        physics=contact_functor(params["material"], ids, radius),
+        extra=[],
+    )
+    O.dt = params["timestep"]
+    rim = params["vehicle"]["diameter"] / 2
+    body, members = add_wheel(params, ids["wheel"], np.array([0.1, 0.0, rim + 1e-4]))
+    wheel = Wheel(body, members)
+    # Settle without spin, the wheel alone damped, as the run's lowering does.
+    body.state.blockedDOFs = "xyXYZ"
+    for b in O.bodies:
+        b.state.isDamped = b.id == body.id
+    O.engines[-1].damping = 0.5
+    advance(int(0.3 / O.dt))
+    O.engines[-1].damping = 0.0
+    body.state.blockedDOFs = "yXYZ"
+    omega = params["vehicle"]["omega"]
+    body.state.angVel = Vector3(0, omega, 0)
+    advance(int(0.2 / O.dt))  # reach steady rolling
+    x0, t0 = body.state.pos[0], O.time
+    normal, torque, mismatch = [], [], []
+    for _ in range(params["samples"]):
+        advance(params["sample_every"])
+        force, tq = wheel.force_and_torque()
+        normal.append(force[2])
+        torque.append(-tq[1])
+        mismatch.append(contact_torque_mismatch(body, set(members), tq))
+    speed = (body.state.pos[0] - x0) / (O.time - t0)
+    return {
+        "speed": speed,
+        "omega_r": omega * rim,
+        "mean_normal_force": float(np.mean(normal)),
+        "weight": params["vehicle"]["mass"] * params["gravity"],
+        "mean_driving_torque": float(np.mean(torque)),
+        "torque_scale": params["vehicle"]["mass"] * params["gravity"] * rim,
+        "max_torque_mismatch": float(np.max(mismatch)),
+        "polygon_factor": math.sin(math.pi / params["vehicle"]["segments"])
+        / (math.pi / params["vehicle"]["segments"]),
+    }
+
+
+def contact_torque_mismatch(body, member_ids: set, recorded: np.ndarray) -> float:
+    """Norm of the difference between the recorded wheel torque and the sum over its contacts (N m).
+
+    For each contact on a wheel facet: lever arm (contact point minus wheel centre)
+    times the contact force on the wheel, plus the contact's rolling and twisting
+    moments; the law applies ``-(Fn + Fs)`` and ``-(Mb + Mt)`` to ``id1``.
+    """
+    # Contact points and forces are those of the step just done, computed before the
+    # integrator moved the wheel: take the centre where it was then.
+    centre = np.array(body.state.pos) - np.array(body.state.vel) * O.dt
+    total = np.zeros(3)
+    for inter in O.interactions:
+        if not inter.isReal:
+            continue
+        if inter.id1 in member_ids:
+            sign = -1.0
+        elif inter.id2 in member_ids:
+            sign = 1.0
+        else:
+            continue
+        phys, geom = inter.phys, inter.geom
+        force = sign * (np.array(phys.normalForce) + np.array(phys.shearForce))
+        moment = sign * (np.array(phys.momentBend) + np.array(phys.momentTwist))
+        total += np.cross(np.array(geom.contactPoint) - centre, force) + moment
+    return float(np.linalg.norm(total - recorded))
+
+
+def bed_torque(params: dict) -> dict:
+    """The wheel driven on a settled bed: recorded torque against the sum over contacts."""
+    O.load(params["inputs"]["bed"])
+    ids = material_ids()
+    ids["wheel"] = wheel_material(params["material"])
+    O.engines = build_engines(
+        gravity=params["gravity"],
+        damping=0.0,
+        physics=contact_functor(params["material"], ids, params["rolling_radius"]),
+        extra=[],
+    )
+    O.dt = params["timestep_safety"] * critical_timestep()
+    with open(params["inputs"]["meta"]) as handle:
+        surface = json.load(handle)["surface_z"]
+    vehicle = params["vehicle"]
+    body, members = add_wheel(
+        params, ids["wheel"], np.array([vehicle["diameter"], 0.0, surface + 0.45 * vehicle["diameter"]])
+    )
+    wheel = Wheel(body, members)
+    body.state.blockedDOFs = "yXYZ"
+    body.state.angVel = Vector3(0, vehicle["omega"], 0)
+    advance(int(0.05 / O.dt))
+    mismatch, norms = [], []
+    for _ in range(params["samples"]):
+        advance(params["sample_every"])
+        _, tq = wheel.force_and_torque()
+        mismatch.append(contact_torque_mismatch(body, set(members), tq))
+        norms.append(float(np.linalg.norm(tq)))
+    member_force, member_torque = wheel.member_force_and_torque()
+    return {
+        "max_relative_mismatch": float(np.max(np.array(mismatch) / np.array(norms))),
+        "mean_torque_norm": float(np.mean(norms)),
+        "member_sum_relative": float(np.linalg.norm(member_torque - wheel.force_and_torque()[1]) / norms[-1]),
+    }
+
+
+CHECKS = {"free_fall": free_fall, "rolling": rolling, "bed_torque": bed_torque}
+
+if __name__ == "__main__":
+    params = load_params(sys.argv)
+    result = CHECKS[params["check"]](params)
+    with open(params["outputs"]["result"], "w") as handle:
+        json.dump(result, handle, indent=2)
+    print(json.dumps(result, indent=2))
