@@ -17,6 +17,7 @@ import math
 import re
 import sys
 from dataclasses import dataclass, field
+from functools import cached_property
 from pathlib import Path
 
 import jsonschema
@@ -132,6 +133,22 @@ class Campaign:
         """Results directory of the campaign, relative to the project root."""
         return f"results/{self.name}"
 
+    @cached_property
+    def _run_ranks(self) -> dict[str, int]:
+        return _rank(self.runs, lambda r: math.sqrt(r["vehicle"]["diameter"] / r["gravity"]))
+
+    @cached_property
+    def _bed_ranks(self) -> dict[str, int]:
+        return _rank(self.beds, lambda b: 1.0 / math.sqrt(b["gravity"]))
+
+    def run_cost_rank(self, run_id: str) -> int:
+        """Scheduling priority of a run: its rank by simulated time, which scales as sqrt(l/g)."""
+        return self._run_ranks[run_id]
+
+    def bed_cost_rank(self, bed_id: str) -> int:
+        """Scheduling priority of a bed: settling time scales as sqrt(depth/g)."""
+        return self._bed_ranks[bed_id]
+
     def run_rows(self) -> list[dict]:
         """One flat row per run (the run table)."""
         return [
@@ -154,6 +171,12 @@ class Campaign:
             }
             for run_id, run in self.runs.items()
         ]
+
+
+def _rank(items: dict[str, dict], cost) -> dict[str, int]:
+    """Rank (0 = cheapest) of every item by ``cost``; ties keep their order."""
+    order = sorted(items, key=lambda key: cost(items[key]))
+    return {key: rank for rank, key in enumerate(order)}
 
 
 def seeds_of(config: dict) -> list[int]:

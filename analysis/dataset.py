@@ -46,6 +46,11 @@ SUMMARY_VARIABLES: dict[str, tuple[str, str]] = {
     "total_steps": ("1", "DEM steps of the scene since bed generation"),
     "wall_time_s": ("s", "wall-clock time of the YADE run"),
     "bed_porosity": ("1", "porosity of the settled bed"),
+    "grouser_spacing": ("rad", "angular spacing of the straight grousers"),
+    "grouser_spacing_bound": (
+        "rad",
+        "largest grouser spacing meeting the spec criterion at the measured slip and sinkage",
+    ),
 }
 
 

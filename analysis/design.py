@@ -13,7 +13,7 @@ import argparse
 import json
 import math
 import sys
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import yaml
@@ -59,94 +59,53 @@ def parse_set(text: str, index: int, scalar_names: Sequence[str]) -> ScalarSet:
     return ScalarSet(name, values[length_name], values[mass_name], values[gravity_name])
 
 
-def wheel_design(
+@dataclass(frozen=True)
+class VehicleKind:
+    """How one vehicle kind names its scalars and geometry, and which law functions serve it."""
+
+    scalar_names: tuple[str, str, str]
+    geometry_keys: tuple[str, ...]
+    scale: Callable[..., dict[str, float]]
+    predict: Callable[..., tuple[float, float]]
+
+
+KINDS = {
+    "wheel": VehicleKind(WHEEL_SCALARS, ("diameter", "width", "mass"), gsl.scale_wheel, gsl.predict_wheel),
+    "screw": VehicleKind(
+        SCREW_SCALARS, ("pitch", "r_inner", "r_outer", "length", "mass"), gsl.scale_screw, gsl.predict_screw
+    ),
+}
+
+
+def design_rows(
+    kind: str,
     *,
-    diameter: float,
-    width: float,
-    mass: float,
+    geometry: dict[str, float],
     rpm: Sequence[float],
     gravity: float,
     sets: Sequence[ScalarSet],
 ) -> list[dict]:
-    """Design rows of a wheel campaign: the reference set ``1`` first, then ``sets``."""
+    """Design rows of a campaign: the reference set ``1`` first, then ``sets``.
+
+    ``geometry`` holds the reference design (``diameter, width, mass`` for a
+    wheel; ``pitch, r_inner, r_outer, length, mass`` for a screw).
+    """
+    spec = KINDS[kind]
     rows = []
     for scalar_set in (ScalarSet("1", 1.0, 1.0, 1.0), *sets):
-        scaled = [
-            gsl.scale_wheel(
-                diameter=diameter,
-                width=width,
-                mass=mass,
-                omega=gsl.rpm_to_rad_per_s(w),
-                gravity=gravity,
-                r=scalar_set.length,
-                s=scalar_set.mass,
-                q=scalar_set.gravity,
-            )
-            for w in rpm
-        ]
-        p_ratio, v_ratio = gsl.predict_wheel(
-            power=1.0, velocity=1.0, r=scalar_set.length, s=scalar_set.mass, q=scalar_set.gravity
+        scalars = dict(
+            zip(spec.scalar_names, (scalar_set.length, scalar_set.mass, scalar_set.gravity), strict=True)
         )
-        first = scaled[0]
+        scaled = [
+            spec.scale(**geometry, omega=gsl.rpm_to_rad_per_s(w), gravity=gravity, **scalars) for w in rpm
+        ]
+        p_ratio, v_ratio = spec.predict(power=1.0, velocity=1.0, **scalars)
         rows.append(
             {
                 "set": scalar_set.name,
-                "r": scalar_set.length,
-                "s": scalar_set.mass,
-                "q": scalar_set.gravity,
-                "diameter": first["diameter"],
-                "width": first["width"],
-                "mass": first["mass"],
-                "gravity": first["gravity"],
-                "rpm": [gsl.rad_per_s_to_rpm(x["omega"]) for x in scaled],
-                "power_ratio": p_ratio,
-                "velocity_ratio": v_ratio,
-            }
-        )
-    return rows
-
-
-def screw_design(
-    *,
-    pitch: float,
-    r_inner: float,
-    r_outer: float,
-    length: float,
-    mass: float,
-    rpm: Sequence[float],
-    gravity: float,
-    sets: Sequence[ScalarSet],
-) -> list[dict]:
-    """Design rows of a screw-pontoon campaign: reference set ``1`` first."""
-    rows = []
-    for scalar_set in (ScalarSet("1", 1.0, 1.0, 1.0), *sets):
-        scaled = [
-            gsl.scale_screw(
-                pitch=pitch,
-                r_inner=r_inner,
-                r_outer=r_outer,
-                length=length,
-                mass=mass,
-                omega=gsl.rpm_to_rad_per_s(w),
-                gravity=gravity,
-                a=scalar_set.length,
-                b=scalar_set.mass,
-                c=scalar_set.gravity,
-            )
-            for w in rpm
-        ]
-        p_ratio, v_ratio = gsl.predict_screw(
-            power=1.0, velocity=1.0, a=scalar_set.length, b=scalar_set.mass, c=scalar_set.gravity
-        )
-        first = scaled[0]
-        rows.append(
-            {
-                "set": scalar_set.name,
-                "a": scalar_set.length,
-                "b": scalar_set.mass,
-                "c": scalar_set.gravity,
-                **{k: first[k] for k in ("pitch", "r_inner", "r_outer", "length", "mass")},
-                "gravity": first["gravity"],
+                **scalars,
+                **{key: scaled[0][key] for key in spec.geometry_keys},
+                "gravity": scaled[0]["gravity"],
                 "rpm": [gsl.rad_per_s_to_rpm(x["omega"]) for x in scaled],
                 "power_ratio": p_ratio,
                 "velocity_ratio": v_ratio,
@@ -190,12 +149,8 @@ def format_table(rows: Sequence[dict]) -> str:
 
 def config_fragment(kind: str, args: argparse.Namespace, rows: Sequence[dict]) -> object:
     """The part of a campaign config this design defines, with the derived table."""
-    scalar_names = WHEEL_SCALARS if kind == "wheel" else SCREW_SCALARS
-    geometry_keys = (
-        ("diameter", "width", "mass")
-        if kind == "wheel"
-        else ("pitch", "r_inner", "r_outer", "length", "mass")
-    )
+    spec = KINDS[kind]
+    scalar_names, geometry_keys = spec.scalar_names, spec.geometry_keys
     vehicle: dict = {"kind": kind, **{k: getattr(args, k) for k in geometry_keys}}
     vehicle["sets"] = [{"name": row["set"], **{k: row[k] for k in scalar_names}} for row in rows]
     fragment = {"gravity": args.gravity, "rpm": list(args.rpm), "vehicle": vehicle, "design": rows}
@@ -273,34 +228,16 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Entry point; returns the process exit status."""
     parser = build_parser()
     args = parser.parse_args(argv)
-    scalar_names = WHEEL_SCALARS if args.kind == "wheel" else SCREW_SCALARS
+    scalar_names = KINDS[args.kind].scalar_names
     try:
         sets = [parse_set(text, i + 2, scalar_names) for i, text in enumerate(args.sets)]
         names = ["1", *(s.name for s in sets)]
         if len(set(names)) != len(names):
             raise ValueError(f"--set: set names must be unique, got {names}")
-        if args.kind == "wheel":
-            rows = wheel_design(
-                diameter=args.diameter,
-                width=args.width,
-                mass=args.mass,
-                rpm=args.rpm,
-                gravity=args.gravity,
-                sets=sets,
-            )
-        else:
-            if args.r_inner >= args.r_outer:
-                raise ValueError("--r-inner must be smaller than --r-outer")
-            rows = screw_design(
-                pitch=args.pitch,
-                r_inner=args.r_inner,
-                r_outer=args.r_outer,
-                length=args.length,
-                mass=args.mass,
-                rpm=args.rpm,
-                gravity=args.gravity,
-                sets=sets,
-            )
+        if args.kind == "screw" and args.r_inner >= args.r_outer:
+            raise ValueError("--r-inner must be smaller than --r-outer")
+        geometry = {key: getattr(args, key) for key in KINDS[args.kind].geometry_keys}
+        rows = design_rows(args.kind, geometry=geometry, rpm=args.rpm, gravity=args.gravity, sets=sets)
     except (ValueError, gsl.ScalingError) as exc:
         parser.exit(2, f"{parser.prog}: error: {exc}\n")
     if args.format == "table":

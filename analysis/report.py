@@ -54,16 +54,56 @@ def predicted_vs_measured(errors: xr.Dataset):
                 label=f"set {name}",
             )
             everything += [*x, *y]
-        finite = [v for v in everything if np.isfinite(v)]
-        if finite:
-            lo, hi = min(finite), max(finite)
-            pad = 0.1 * (hi - lo or hi or 1.0)
-            ax.plot([lo - pad, hi + pad], [lo - pad, hi + pad], "k--", lw=1, label="perfect prediction")
+        _perfect_line(ax, everything)
         ax.set_xlabel(f"predicted {quantity} [{unit}]")
         ax.set_ylabel(f"measured {quantity} [{unit}]")
         ax.set_title(f"{quantity.capitalize()}: scaling-law prediction")
         ax.legend(fontsize=8)
         ax.grid(alpha=0.3)
+    fig.tight_layout()
+    return fig
+
+
+def _perfect_line(ax, values: list[float]) -> None:
+    """Line of perfect prediction over the data; log axes when the data span a decade or more."""
+    finite = [v for v in values if np.isfinite(v)]
+    if not finite:
+        return
+    lo, hi = min(finite), max(finite)
+    if lo > 0 and hi / lo >= 10:
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ends = [lo / 1.3, hi * 1.3]
+    else:
+        pad = 0.1 * (hi - lo or hi or 1.0)
+        ends = [lo - pad, hi + pad]
+    ax.plot(ends, ends, "k--", lw=1, label="perfect prediction")
+
+
+def ratio_plot(errors: xr.Dataset):
+    """Measured power and velocity ratios P'/P, V'/V against the ratios the law predicts."""
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4.5))
+    for ax, quantity, symbol in zip(axes, ("power", "velocity"), ("P", "V"), strict=True):
+        everything = []
+        for k, name in enumerate(errors["set"].values):
+            sub = errors.sel(set=name)
+            x = sub[f"{quantity}_ratio_predicted"].values
+            y = sub[f"{quantity}_ratio_measured"].values
+            # Relative uncertainty of a ratio of two independent means.
+            rel = np.hypot(
+                sub[f"{quantity}_measured_se"].values / sub[f"{quantity}_measured"].values,
+                sub[f"{quantity}_predicted_se"].values / sub[f"{quantity}_predicted"].values,
+            )
+            ax.errorbar(
+                x, y, yerr=np.abs(y) * rel, fmt=MARKERS[k % len(MARKERS)], capsize=3, label=f"set {name}"
+            )
+            everything += [*x, *y]
+        _perfect_line(ax, everything)
+        ax.set_xlabel(f"predicted ratio {symbol}'/{symbol}")
+        ax.set_ylabel(f"measured ratio {symbol}'/{symbol}")
+        ax.set_title(f"{quantity.capitalize()} ratio, scaled set over reference")
+        ax.legend(fontsize=8)
+        ax.grid(alpha=0.3, which="both")
     fig.tight_layout()
     return fig
 
@@ -215,6 +255,7 @@ def write_report(
         "predicted_vs_measured": _save(
             predicted_vs_measured(errors), figures, "predicted_vs_measured", formats
         ),
+        "ratios": _save(ratio_plot(errors), figures, "ratios", formats),
         "error_vs_rpm": _save(error_vs_rpm(errors), figures, "error_vs_rpm", formats),
         "power_velocity_vs_rpm": _save(
             power_velocity_vs_rpm(summary), figures, "power_velocity_vs_rpm", formats
@@ -235,6 +276,13 @@ def write_report(
             f"{len(unsteady)} comparisons include a run whose window was not steady: treat them "
             "with suspicion."
         )
+    if "grouser_spacing" in summary:
+        sparse = int((summary["grouser_spacing"] >= summary["grouser_spacing_bound"]).sum())
+        if sparse:
+            notes.append(
+                f"{sparse} runs have straight grousers spaced wider than the spec's criterion at their "
+                "measured slip and sinkage: the rim meets soil before the next grouser."
+            )
     attrs = summary.attrs
     provenance = [
         ("campaign", attrs.get("campaign")),
@@ -264,6 +312,7 @@ steady.</p>
 {_table(rows, ERROR_COLUMNS, warn=_row_class)}
 <h2>Predicted against measured</h2>
 <img src="{images["predicted_vs_measured"]}" alt="predicted vs measured">
+<h2>Measured against predicted ratios</h2><img src="{images["ratios"]}" alt="ratios">
 <h2>Error against speed</h2><img src="{images["error_vs_rpm"]}" alt="error vs rpm">
 <h2>Power and velocity against speed</h2>
 <img src="{images["power_velocity_vs_rpm"]}" alt="power and velocity">

@@ -11,31 +11,15 @@ import time
 
 import numpy as np
 from common import (
-    build_engines,
-    contact_functor,
-    critical_timestep,
     load_params,
-    material_ids,
     sphere_count,
-    wheel_material,
 )
-from run_wheel import add_wheel
+from run_wheel import add_wheel, load_bed_scene
 from yade import O
 from yade.minieigenHP import Vector3
 
 params = load_params(sys.argv)
-O.load(params["inputs"]["bed"])
-ids = material_ids()
-ids["wheel"] = wheel_material(params["material"])
-O.engines = build_engines(
-    gravity=params["gravity"],
-    damping=0.0,
-    physics=contact_functor(params["material"], ids, params["rolling_radius"]),
-    extra=[],
-)
-O.dt = params["timestep_safety"] * critical_timestep()
-with open(params["inputs"]["meta"]) as handle:
-    meta = json.load(handle)
+ids, _, meta = load_bed_scene(params)
 vehicle = params["vehicle"]
 centre = np.array([vehicle["diameter"], 0.0, meta["surface_z"] + vehicle["diameter"] / 2])
 wheel, _ = add_wheel(params, ids["wheel"], centre)

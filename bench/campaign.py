@@ -70,7 +70,9 @@ def main(argv: list[str] | None = None) -> int:
         b["sphere_steps"] for b in bed_meta
     )
     threads = campaign.config["simulation"]["threads"]
-    cpu = float(runs["cpu_time"].sum() + beds["cpu_time"].sum())
+    # CPU seconds as the YADE processes measured themselves (Snakemake's benchmark
+    # samples the process tree periodically and misses the end of each job).
+    cpu = sum(s["cpu_time_s"] for s in summaries.values()) + sum(b["cpu_time_s"] for b in bed_meta)
     yade_wall = float(runs["s"].sum() + beds["s"].sum())
     drive_rate = sum(s["sphere_steps"] for s in summaries.values()) / sum(
         s["drive_wall_time_s"] for s in summaries.values()
@@ -95,7 +97,7 @@ def main(argv: list[str] | None = None) -> int:
         f"wall time                     {wall:.1f} s on {args.cores} cores",
         f"YADE jobs                     {len(runs)} runs + {len(beds)} beds",
         f"sphere-steps simulated        {sphere_steps:.3e}",
-        f"sphere-steps/s per thread     {sphere_steps / (cpu / 1.0) / 1.0:.3e} (over YADE CPU time)",
+        f"sphere-steps/s per thread     {sphere_steps / cpu:.3e} (over YADE CPU time, {threads} thread/job)",
         f"campaign efficiency           {cpu / (wall * args.cores):.2f}  (sum YADE CPU s / (wall x cores))",
         f"YADE jobs' wall / campaign    {yade_wall / (wall * args.cores):.2f}  (job wall s / (wall x cores))",
         f"driving-phase throughput      {drive_rate:.3e} sphere-steps/s",

@@ -163,3 +163,12 @@ def test_campaign_cli_reports_bad_file(tmp_path, tiny_config):
     )
     assert result.returncode == 2
     assert "vehicle.mass" in result.stderr
+
+
+def test_longest_runs_are_scheduled_first(tiny_config):
+    tiny_config["vehicle"]["sets"].append({"name": "moon", "r": 1, "s": 1, "q": 1 / 6})
+    c = expand(tiny_config)
+    assert c.run_cost_rank("setmoon_speed1_seed1") > c.run_cost_rank("setheavy_speed1_seed1")
+    lunar_bed = c.runs["setmoon_speed1_seed1"]["bed_id"]
+    earth_bed = c.runs["set1_speed1_seed1"]["bed_id"]
+    assert c.bed_cost_rank(lunar_bed) > c.bed_cost_rank(earth_bed)

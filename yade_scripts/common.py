@@ -87,6 +87,7 @@ def provenance(params: dict, started: float) -> dict:
         "host": socket.gethostname(),
         "threads": int(os.environ.get("OMP_NUM_THREADS", "1")),
         "wall_time_s": time.time() - started,
+        "cpu_time_s": time.process_time(),
         "seed": params.get("seed"),
         "config_hash": params.get("config_hash"),
         "git_revision": params.get("git_revision"),

@@ -183,21 +183,30 @@ def lower(wheel: Wheel, params: dict, gravity: float) -> dict:
     return {"duration": O.time - start, "weight_ratio": ratio, "reached": settled}
 
 
-def main() -> None:
-    started = time.time()
-    params = load_params(sys.argv)
-    vehicle, drive, bed = params["vehicle"], params["drive"], params["bed"]
-    gravity = params["gravity"]
+def load_bed_scene(params: dict) -> tuple[dict[str, int], float, dict]:
+    """Load the settled bed, add the wheel material, set the run's engines and time step.
+
+    Returns the material ids, the critical time step and the bed's metadata.
+    """
     O.load(params["inputs"]["bed"])
     with open(params["inputs"]["meta"]) as handle:
         bed_meta = json.load(handle)
     ids = material_ids()
     ids["wheel"] = wheel_material(params["material"])
-    grain_size = params["grain_size"]
     physics = contact_functor(params["material"], ids, params["rolling_radius"])
-    O.engines = build_engines(gravity=gravity, damping=0.0, physics=physics, extra=[])
+    O.engines = build_engines(gravity=params["gravity"], damping=0.0, physics=physics, extra=[])
     critical = critical_timestep()
     O.dt = params["timestep_safety"] * critical
+    return ids, critical, bed_meta
+
+
+def main() -> None:
+    started = time.time()
+    params = load_params(sys.argv)
+    vehicle, drive, bed = params["vehicle"], params["drive"], params["bed"]
+    gravity = params["gravity"]
+    ids, critical, bed_meta = load_bed_scene(params)
+    grain_size = params["grain_size"]
 
     radius = vehicle["diameter"] / 2
     r_out = outer_radius(diameter=vehicle["diameter"], outline=vehicle["outline"])

@@ -15,12 +15,9 @@ from common import (
     advance,
     build_engines,
     contact_functor,
-    critical_timestep,
     load_params,
-    material_ids,
-    wheel_material,
 )
-from run_wheel import Wheel, add_wheel
+from run_wheel import Wheel, add_wheel, load_bed_scene
 from yade import O, utils
 from yade.minieigenHP import Vector3
 
@@ -130,18 +127,8 @@ def contact_torque_mismatch(body, member_ids: set, recorded: np.ndarray) -> floa
 
 def bed_torque(params: dict) -> dict:
     """The wheel driven on a settled bed: recorded torque against the sum over contacts."""
-    O.load(params["inputs"]["bed"])
-    ids = material_ids()
-    ids["wheel"] = wheel_material(params["material"])
-    O.engines = build_engines(
-        gravity=params["gravity"],
-        damping=0.0,
-        physics=contact_functor(params["material"], ids, params["rolling_radius"]),
-        extra=[],
-    )
-    O.dt = params["timestep_safety"] * critical_timestep()
-    with open(params["inputs"]["meta"]) as handle:
-        surface = json.load(handle)["surface_z"]
+    ids, _, meta = load_bed_scene(params)
+    surface = meta["surface_z"]
     vehicle = params["vehicle"]
     body, members = add_wheel(
         params, ids["wheel"], np.array([vehicle["diameter"], 0.0, surface + 0.45 * vehicle["diameter"]])

@@ -13,6 +13,7 @@ rule settle_bed:
     benchmark:
         f"{RESULTS}/benchmarks/beds/{{bed_id}}.tsv"
     threads: yade_threads
+    priority: bed_priority
     resources:
         mem_mb=1000,
     script:

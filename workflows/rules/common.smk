@@ -39,6 +39,15 @@ def run_bed(wildcards):
     }
 
 
+def run_priority(wildcards):
+    """Longest runs first (simulated time grows as sqrt(l/g)), so no core idles at the end."""
+    return CAMPAIGN.run_cost_rank(wildcards.run_id)
+
+
+def bed_priority(wildcards):
+    return CAMPAIGN.bed_cost_rank(wildcards.bed_id)
+
+
 def yade_threads(wildcards):
     return CAMPAIGN.config["simulation"]["threads"]
 

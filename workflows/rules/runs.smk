@@ -15,6 +15,7 @@ rule wheel_run:
     benchmark:
         f"{RESULTS}/benchmarks/runs/{{run_id}}.tsv"
     threads: yade_threads
+    priority: run_priority
     resources:
         mem_mb=1000,
     script:
