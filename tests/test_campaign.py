@@ -172,3 +172,19 @@ def test_longest_runs_are_scheduled_first(tiny_config):
     lunar_bed = c.runs["setmoon_speed1_seed1"]["bed_id"]
     earth_bed = c.runs["set1_speed1_seed1"]["bed_id"]
     assert c.bed_cost_rank(lunar_bed) > c.bed_cost_rank(earth_bed)
+
+
+def test_bihelix_outline_scales_lengths_but_not_angles(tiny_config):
+    tiny_config["vehicle"]["outline"] = {
+        "type": "bihelix",
+        "windings": 4,
+        "height": 0.004,
+        "thickness": 0.002,
+        "sweep": 0.6,
+    }
+    tiny_config["vehicle"]["sets"][1].update(r=1.1, s=1.4)
+    tiny_config["bed"]["length"] = 0.3
+    c = expand(tiny_config)
+    outline = c.runs["setheavy_speed1_seed1"]["vehicle"]["outline"]
+    assert outline["height"] == pytest.approx(0.0044) and outline["thickness"] == pytest.approx(0.0022)
+    assert (outline["sweep"], outline["band"], outline["windings"]) == (0.6, 0.2, 4)

@@ -85,3 +85,57 @@ def test_mean_grain_size_weights_by_fraction():
     assert geometry.smallest_member_radius(recipe) == pytest.approx(
         min(0.001, 0.008 / (2 * (1 + math.sqrt(1.5))))
     )
+
+
+BIHELIX = {"type": "bihelix", "windings": 4, "height": 0.004, "thickness": 0.002, "sweep": 0.6, "band": 0.2}
+
+
+def test_bihelix_plates_have_the_configured_shape():
+    tris = geometry.bihelix_grousers(
+        radius=0.05,
+        width=0.06,
+        windings=4,
+        height=0.004,
+        thickness=0.002,
+        sweep=0.6,
+        band=0.2,
+        segments=36,
+        steps=8,
+    )
+    pts = tris.reshape(-1, 3)
+    assert np.abs(pts[:, 1]).max() == pytest.approx(0.03)
+    assert np.abs(pts[:, 1]).min() == pytest.approx(0.2 * 0.03)  # the bare middle band
+    assert np.hypot(pts[:, 0], pts[:, 2]).max() == pytest.approx(math.hypot(0.054, 0.001))
+    counts = edge_counts(tris)
+    open_edges = [e for e, n in counts.items() if n == 1]
+    # 8 plates, each open only along its inner face (inside the rim): 2 per step + 2 caps.
+    assert len(open_edges) == 8 * (2 * 8 + 2)
+    assert all(math.hypot(p[0], p[2]) < 0.05 for e in open_edges for p in e)
+
+
+def test_bihelix_inner_end_leads_in_forward_rotation():
+    tris = geometry.bihelix_grousers(
+        radius=0.05,
+        width=0.06,
+        windings=1,
+        height=0.004,
+        thickness=0.002,
+        sweep=0.6,
+        band=0.2,
+        segments=36,
+        steps=8,
+    )
+    pts = tris.reshape(-1, 3)
+    angle = np.unwrap(np.arctan2(pts[:, 2], pts[:, 0]))
+    inner = np.abs(pts[:, 1]) < 0.2 * 0.03 + 1e-9
+    outer = np.abs(pts[:, 1]) > 0.03 - 1e-9
+    # Forward driving turns angles downward: the leading (inner) end sits at smaller angles.
+    assert angle[inner].mean() < angle[outer].mean()
+
+
+def test_bihelix_mesh_scales_exactly():
+    r, s = 1.5, 2.0
+    ref = geometry.wheel_mesh(diameter=0.1, width=0.04, outline=BIHELIX, segments=24)
+    scaled = {**BIHELIX, "height": BIHELIX["height"] * r, "thickness": BIHELIX["thickness"] * r}
+    new = geometry.wheel_mesh(diameter=0.1 * r, width=0.04 * s / r**2, outline=scaled, segments=24)
+    np.testing.assert_allclose(new, ref * np.array([r, s / r**2, r]), rtol=1e-12, atol=1e-15)

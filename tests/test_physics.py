@@ -41,10 +41,10 @@ def run_check(tmp_path, check: str, **extra) -> dict:
     return json.loads((tmp_path / "result.json").read_text())
 
 
-@pytest.mark.parametrize("damping", [0.0, 0.2])
-def test_free_fall_of_the_wheel_is_g_and_spin_is_held(tmp_path, damping):
+@pytest.mark.parametrize(("outline", "damping"), [("smooth", 0.0), ("straight", 0.2), ("bihelix", 0.2)])
+def test_free_fall_of_the_wheel_is_g_and_spin_is_held(tmp_path, outline, damping):
     # Global damping must not touch the wheel: it is marked not damped.
-    result = run_check(tmp_path, "free_fall", damping=damping)
+    result = run_check(tmp_path, "free_fall", outline=outline, damping=damping)
     assert result["acceleration"] == pytest.approx(9.81, rel=1e-3)
     assert result["omega"] == pytest.approx(2.0, rel=1e-12)
 
@@ -67,7 +67,8 @@ def test_smooth_wheel_rolls_on_a_rigid_floor(tmp_path):
     assert result["max_torque_mismatch"] < 1e-3 * result["torque_scale"]
 
 
-def test_recorded_torque_is_the_sum_over_contacts_on_a_bed(tmp_path, tiny_campaign):
+@pytest.mark.parametrize("outline", ["straight", "bihelix"])
+def test_recorded_torque_is_the_sum_over_contacts_on_a_bed(tmp_path, tiny_campaign, outline):
     _, _, results = tiny_campaign
     config = campaign.expand(campaign.validate(TINY_CONFIG))
     spec = config.runs["set1_speed1_seed1"]
@@ -75,6 +76,7 @@ def test_recorded_torque_is_the_sum_over_contacts_on_a_bed(tmp_path, tiny_campai
     result = run_check(
         tmp_path,
         "bed_torque",
+        outline=outline,
         **{k: spec[k] for k in ("material", "timestep_safety", "rolling_radius", "gravity")},
         inputs={"bed": str(bed / "bed.yade.gz"), "meta": str(bed / "bed.json")},
         samples=20,
@@ -83,3 +85,24 @@ def test_recorded_torque_is_the_sum_over_contacts_on_a_bed(tmp_path, tiny_campai
     assert result["mean_torque_norm"] > 0
     assert result["max_relative_mismatch"] < 1e-3
     assert result["member_sum_relative"] < 1e-3
+
+
+def test_settled_bed_meets_its_tolerances_and_stays_put(tmp_path, tiny_campaign):
+    _, _, results = tiny_campaign
+    config = campaign.expand(campaign.validate(TINY_CONFIG))
+    spec = config.runs["set1_speed1_seed1"]
+    bed = results / "beds" / spec["bed_id"]
+    meta = json.loads((bed / "bed.json").read_text())
+    assert meta["kinetic_over_potential"] < meta["kinetic_tolerance"]
+    assert meta["max_top_z"] <= config.config["bed"]["depth"]
+    assert 0.3 < meta["porosity"] < 0.8
+    result = run_check(
+        tmp_path,
+        "bed_stability",
+        duration=0.05,
+        **{k: spec[k] for k in ("material", "timestep_safety", "rolling_radius", "gravity")},
+        inputs={"bed": str(bed / "bed.yade.gz"), "meta": str(bed / "bed.json")},
+    )
+    assert abs(result["contacts_after"] - result["contacts_before"]) <= 0.02 * result["contacts_before"]
+    assert result["kinetic_after"] <= max(2 * result["kinetic_before"], 1e-9)
+    assert result["max_top_z"] <= config.config["bed"]["depth"] + 1e-4

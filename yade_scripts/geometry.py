@@ -41,59 +41,120 @@ def rim(*, radius: float, width: float, segments: int) -> Triangles:
     return np.concatenate([band, disks])
 
 
-def straight_grousers(
-    *, radius: float, width: float, count: int, height: float, thickness: float
-) -> Triangles:
-    """``count`` flat plates along the axle, from the rim out to ``radius + height``.
+def _station(angle: float, y: float, r_in: float, r_out: float, half_thickness: float) -> np.ndarray:
+    """Cross-section of a grouser plate at angle ``angle`` and axle position ``y``.
 
-    Each plate is a closed box (two radial faces, the tip, two end caps); its
-    inner face lies inside the rim and is left open, since grains cannot reach it.
+    Corners in order: inner and outer on one side, outer and inner on the other
+    (tangential offsets of ``half_thickness``).
     """
+    radial = np.array([math.cos(angle), 0.0, math.sin(angle)])
+    tangent = np.array([-math.sin(angle), 0.0, math.cos(angle)])
+    axle = np.array([0.0, y, 0.0])
+    return np.array(
+        [
+            r_in * radial - half_thickness * tangent + axle,
+            r_out * radial - half_thickness * tangent + axle,
+            r_out * radial + half_thickness * tangent + axle,
+            r_in * radial + half_thickness * tangent + axle,
+        ]
+    )
+
+
+def _swept_plate(stations: list[np.ndarray]) -> list:
+    """Triangles of a plate swept through ``stations``: both faces, the tip and two end caps.
+
+    The inner face lies inside the rim and is left open: grains cannot reach it.
+    """
+    triangles = []
+    for s0, s1 in zip(stations[:-1], stations[1:], strict=True):
+        for a, b in ((0, 1), (1, 2), (2, 3)):
+            triangles += [[s0[a], s0[b], s1[b]], [s0[a], s1[b], s1[a]]]
+    for cap in (stations[0], stations[-1]):
+        triangles += [[cap[0], cap[1], cap[2]], [cap[0], cap[2], cap[3]]]
+    return triangles
+
+
+def _plate_radii(radius: float, height: float, thickness: float, segments: int) -> tuple[float, float]:
+    """Inner and outer radius of a grouser: from inside the rim polygon's flats, so no grain slips under."""
+    return radius * math.cos(math.pi / segments) - thickness / 2, radius + height
+
+
+def straight_grousers(
+    *, radius: float, width: float, count: int, height: float, thickness: float, segments: int = 64
+) -> Triangles:
+    """``count`` flat plates along the axle, from inside the rim out to ``radius + height``."""
+    r_in, r_out = _plate_radii(radius, height, thickness, segments)
     plates = []
-    half_t = thickness / 2
     for k in range(count):
         angle = 2.0 * math.pi * k / count
-        radial = np.array([math.cos(angle), 0.0, math.sin(angle)])
-        tangent = np.array([-math.sin(angle), 0.0, math.cos(angle)])
-        axle = np.array([0.0, 1.0, 0.0])
-        # The plate starts slightly inside the rim so no grain slips between them.
-        r_in = radius * math.cos(math.pi / 64) - half_t
-        r_out = radius + height
-        corners = {}
-        for i, r in enumerate((r_in, r_out)):
-            for j, t in enumerate((-half_t, half_t)):
-                for m, y in enumerate((-width / 2, width / 2)):
-                    corners[i, j, m] = r * radial + t * tangent + y * axle
+        plates += _swept_plate(
+            [_station(angle, y, r_in, r_out, thickness / 2) for y in (-width / 2, width / 2)]
+        )
+    return np.asarray(plates, dtype=float)
 
-        def quad(a, b, c, d, corners=corners):
-            return [[corners[a], corners[b], corners[c]], [corners[a], corners[c], corners[d]]]
 
-        plates += quad((0, 0, 0), (1, 0, 0), (1, 0, 1), (0, 0, 1))  # trailing face
-        plates += quad((0, 1, 0), (0, 1, 1), (1, 1, 1), (1, 1, 0))  # leading face
-        plates += quad((1, 0, 0), (1, 1, 0), (1, 1, 1), (1, 0, 1))  # tip
-        plates += quad((0, 0, 0), (0, 1, 0), (1, 1, 0), (1, 0, 0))  # end cap y-
-        plates += quad((0, 0, 1), (1, 0, 1), (1, 1, 1), (0, 1, 1))  # end cap y+
+def bihelix_grousers(
+    *,
+    radius: float,
+    width: float,
+    windings: int,
+    height: float,
+    thickness: float,
+    sweep: float,
+    band: float,
+    segments: int = 64,
+    steps: int = 8,
+) -> Triangles:
+    """Helical grousers in two mirrored halves, with a bare band of ``band`` x width in the middle.
+
+    Each of the ``windings`` plates per half runs from the band's edge to the rim's
+    side, turning by ``sweep`` rad; its inner end leads in the rotation of forward
+    driving (omega_y > 0 turns angles downward), so grains are pushed outward.
+    Angles do not change with scaling, so the mesh scales exactly: x, z by r, y by s/r^2.
+    """
+    r_in, r_out = _plate_radii(radius, height, thickness, segments)
+    inner, outer = band * width / 2, width / 2
+    plates = []
+    for k in range(windings):
+        start = 2.0 * math.pi * k / windings
+        for side in (-1.0, 1.0):
+            stations = []
+            for j in range(steps + 1):
+                f = j / steps
+                y = side * (inner + f * (outer - inner))
+                stations.append(_station(start + f * sweep, y, r_in, r_out, thickness / 2))
+            if side < 0:
+                stations.reverse()  # keep every plate's faces oriented the same way
+            plates += _swept_plate(stations)
     return np.asarray(plates, dtype=float)
 
 
 def wheel_mesh(*, diameter: float, width: float, outline: dict, segments: int) -> Triangles:
     """Triangles of a wheel of ``diameter`` and ``width`` with the given outline.
 
-    ``outline`` is the config's outline mapping: ``{"type": "smooth"}`` or
-    ``{"type": "straight_grousers", "count", "height", "thickness"}`` with
-    lengths already scaled to this set.
+    ``outline`` is the config's outline mapping, lengths already scaled to this set:
+    ``{"type": "smooth"}``, ``{"type": "straight_grousers", "count", "height", "thickness"}``
+    or ``{"type": "bihelix", "windings", "height", "thickness", "sweep", "band"}``.
     """
     radius = diameter / 2
     parts = [rim(radius=radius, width=width, segments=segments)]
     kind = outline["type"]
+    common = {
+        "radius": radius,
+        "width": width,
+        "height": float(outline.get("height", 0.0)),
+        "thickness": float(outline.get("thickness", 0.0)),
+        "segments": segments,
+    }
     if kind == "straight_grousers":
+        parts.append(straight_grousers(count=int(outline["count"]), **common))
+    elif kind == "bihelix":
         parts.append(
-            straight_grousers(
-                radius=radius,
-                width=width,
-                count=int(outline["count"]),
-                height=float(outline["height"]),
-                thickness=float(outline["thickness"]),
+            bihelix_grousers(
+                windings=int(outline["windings"]),
+                sweep=float(outline["sweep"]),
+                band=float(outline["band"]),
+                **common,
             )
         )
     elif kind != "smooth":

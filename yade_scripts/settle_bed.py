@@ -126,14 +126,37 @@ def run_until_settled(tolerance: float, max_time: float, label: str) -> dict:
     return {"unbalanced_force": float(unbalanced), "time": O.time - start}
 
 
-def relax_undamped(duration: float) -> dict:
-    """Run ``duration`` seconds without local damping; the bed must stay at rest."""
-    progress = Progress("relaxing", duration)
-    steps = max(1, int(duration / O.dt))
-    advance(steps)
-    SPHERE_STEPS[0] += steps * sphere_count()
-    progress(force=True, extra=f"unbalanced force {utils.unbalancedForce():.3g}")
-    return {"unbalanced_force": float(utils.unbalancedForce()), "time": duration}
+def kinetic_ratio(potential_scale: float) -> float:
+    """Kinetic energy of the scene over the bed's potential-energy scale ``M g h``."""
+    return float(utils.kineticEnergy()) / potential_scale
+
+
+def relax_undamped(bed: dict, potential_scale: float) -> dict:
+    """Run without local damping until the bed is at rest under the wheel run's own law.
+
+    At least ``bed.relax_time``; then in chunks of it until the kinetic energy is
+    below ``bed.kinetic_tolerance`` of ``M g h``, failing after ``bed.max_settle_time``.
+    """
+    progress = Progress("relaxing", bed["max_settle_time"])
+    steps = max(1, int(bed["relax_time"] / O.dt))
+    start = O.time
+    while True:
+        advance(steps)
+        SPHERE_STEPS[0] += steps * sphere_count()
+        ratio = kinetic_ratio(potential_scale)
+        progress(extra=f"kinetic energy {ratio:.2g} of M g h")
+        if ratio < bed["kinetic_tolerance"]:
+            break
+        if O.time - start >= bed["max_settle_time"]:
+            raise SystemExit(
+                f"relaxing: kinetic energy {ratio:.3g} of M g h after {O.time - start:.3f} s without damping "
+                f"is above bed.kinetic_tolerance {bed['kinetic_tolerance']}"
+            )
+    return {
+        "unbalanced_force": float(utils.unbalancedForce()),
+        "time": O.time - start,
+        "kinetic_ratio": ratio,
+    }
 
 
 def main() -> None:
@@ -161,15 +184,16 @@ def main() -> None:
     # from a bed at rest under the law it will be driven with.
     refill = run_until_settled(bed["settle_tolerance"], bed["max_settle_time"], "resettling")
     O.engines[-1].damping = 0.0
-    relax = relax_undamped(bed["relax_time"])
-
     ids_top, tops = grain_tops()
     clumps = [O.bodies[int(i)] for i in ids_top]
+    potential_scale = sum(b.state.mass for b in clumps) * gravity * float(tops.max())
+    relax = relax_undamped(bed, potential_scale)
+
+    ids_top, tops = grain_tops()
     solid_volume = sum(b.state.mass for b in clumps) / material["grain"]["density"]
     surface = float(np.mean(np.sort(tops)[-max(1, tops.size // 10) :]))
     porosity = 1.0 - solid_volume / (bed["length"] * bed["width"] * surface)
     kinetic = float(utils.kineticEnergy())
-    potential_scale = sum(b.state.mass for b in clumps) * gravity * surface
     meta = {
         "clumps": len(clumps),
         "spheres": sphere_count(),
@@ -180,6 +204,7 @@ def main() -> None:
         "porosity": porosity,
         "kinetic_energy": kinetic,
         "kinetic_over_potential": kinetic / potential_scale,
+        "kinetic_tolerance": bed["kinetic_tolerance"],
         "unbalanced_force": relax["unbalanced_force"],
         "settle_time": fall["time"] + refill["time"] + relax["time"],
         "timestep": O.dt,

@@ -151,7 +151,28 @@ def bed_torque(params: dict) -> dict:
     }
 
 
-CHECKS = {"free_fall": free_fall, "rolling": rolling, "bed_torque": bed_torque}
+def bed_stability(params: dict) -> dict:
+    """A settled bed under the wheel run's engines, no wheel: contacts and energy before and after."""
+    load_bed_scene(params)
+    advance(1)  # forces and contact counts are valid once a step has run after a load
+    contacts_before = sum(1 for i in O.interactions if i.isReal)
+    kinetic_before = utils.kineticEnergy()
+    advance(int(params["duration"] / O.dt))
+    return {
+        "contacts_before": contacts_before,
+        "contacts_after": sum(1 for i in O.interactions if i.isReal),
+        "kinetic_before": kinetic_before,
+        "kinetic_after": utils.kineticEnergy(),
+        "max_top_z": max(b.state.pos[2] + b.shape.radius for b in O.bodies if hasattr(b.shape, "radius")),
+    }
+
+
+CHECKS = {
+    "free_fall": free_fall,
+    "rolling": rolling,
+    "bed_torque": bed_torque,
+    "bed_stability": bed_stability,
+}
 
 if __name__ == "__main__":
     params = load_params(sys.argv)

@@ -88,7 +88,8 @@ properties:
       settle_tolerance: {$ref: "#/$defs/positive", default: 0.02, description: "unbalanced-force ratio that ends settling"}
       max_settle_time: {$ref: "#/$defs/positive", default: 3.0, description: "simulated s before settling is declared failed"}
       settle_damping: {type: number, minimum: 0, maximum: 0.9, default: 0.3, description: "local damping while settling only"}
-      relax_time: {$ref: "#/$defs/positive", default: 0.05, description: "undamped relaxation after settling, s"}
+      relax_time: {$ref: "#/$defs/positive", default: 0.05, description: "undamped relaxation after settling (at least, and per check), s"}
+      kinetic_tolerance: {$ref: "#/$defs/positive", default: 1.0e-4, description: "a settled bed's kinetic energy over M g h must be below this"}
       overfill: {type: number, minimum: 1, default: 1.15, description: "generated material / nominal depth"}
       expected_porosity: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.6}
   vehicle:
@@ -116,6 +117,16 @@ properties:
               count: {type: integer, minimum: 1}
               height: {$ref: "#/$defs/positive", description: "m, reference set; scales with r"}
               thickness: {$ref: "#/$defs/positive", description: "m, reference set; scales with r"}
+          - type: object
+            additionalProperties: false
+            required: [type, windings, height, thickness, sweep]
+            properties:
+              type: {const: bihelix}
+              windings: {type: integer, minimum: 1, description: "helical plates per half of the rim"}
+              height: {$ref: "#/$defs/positive", description: "m, reference set; scales with r"}
+              thickness: {$ref: "#/$defs/positive", description: "m, reference set; scales with r"}
+              sweep: {type: number, exclusiveMinimum: 0, maximum: 6.3, description: "rad each plate turns across its half"}
+              band: {type: number, minimum: 0, exclusiveMaximum: 1, default: 0.2, description: "bare middle band, fraction of the width"}
       sets:
         type: array
         minItems: 2
