@@ -139,3 +139,39 @@ def test_bihelix_mesh_scales_exactly():
     scaled = {**BIHELIX, "height": BIHELIX["height"] * r, "thickness": BIHELIX["thickness"] * r}
     new = geometry.wheel_mesh(diameter=0.1 * r, width=0.04 * s / r**2, outline=scaled, segments=24)
     np.testing.assert_allclose(new, ref * np.array([r, s / r**2, r]), rtol=1e-12, atol=1e-15)
+
+
+def test_screw_mesh_has_the_configured_pitch_radii_and_length():
+    tris = geometry.screw_mesh(
+        pitch=0.05, r_inner=0.02, r_outer=0.035, length=0.3, flight_thickness=0.003, handedness=1, segments=24
+    )
+    pts = tris.reshape(-1, 3)
+    radial = np.hypot(pts[:, 1], pts[:, 2])
+    assert radial.max() == pytest.approx(0.035)
+    assert pts[:, 0].min() == pytest.approx(-0.15) and pts[:, 0].max() == pytest.approx(0.15)
+    # Outer flight edge: its angle advances 2 pi per pitch along x.
+    tip = pts[np.isclose(radial, 0.035)]
+    tip = tip[np.argsort(tip[:, 0])]
+    angle = np.unwrap(np.arctan2(tip[:, 2], tip[:, 1]))
+    slope = np.polyfit(tip[:, 0], angle, 1)[0]
+    assert slope == pytest.approx(2 * math.pi / 0.05, rel=0.02)
+    counts = edge_counts(tris)
+    open_edges = [e for e, n in counts.items() if n == 1]
+    assert open_edges and all(math.hypot(p[1], p[2]) < 0.02 for e in open_edges for p in e)
+
+
+def test_screw_pair_is_mirrored():
+    right = geometry.screw_mesh(
+        pitch=0.05, r_inner=0.02, r_outer=0.035, length=0.2, flight_thickness=0.003, handedness=1, segments=24
+    )
+    left = geometry.screw_mesh(
+        pitch=0.05,
+        r_inner=0.02,
+        r_outer=0.035,
+        length=0.2,
+        flight_thickness=0.003,
+        handedness=-1,
+        segments=24,
+    )
+    mirrored = {tuple(v) for v in np.round((left * [1, 1, -1]).reshape(-1, 3), 12)}
+    assert mirrored == {tuple(v) for v in np.round(right.reshape(-1, 3), 12)}

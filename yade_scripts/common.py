@@ -145,14 +145,30 @@ def contact_functor(
             matches=((g, g, transform(gg[key])), (g, w, transform(gw[key]))), algo="val", val=math.nan
         )
 
-    young = material["grain"]["young"]
     return Ip2_FrictMat_FrictMat_MindlinPhys(
         en=pairs("restitution"),
         es=pairs("restitution"),
         frictAngle=pairs("friction", math.atan),
         eta=float(gg["rolling_friction"]),
-        krot=ROLLING_STIFFNESS_FACTOR * young * grain_radius**3,
+        krot=contact_description(material, grain_radius)["contact_rolling_stiffness"],
     )
+
+
+def contact_description(material: dict, grain_radius: float) -> dict:
+    """The contact law and every parameter it was given, for run logs and summaries."""
+    gg, gw = material["grain_grain"], material["grain_wheel"]
+    return {
+        "contact_law": "Hertz-Mindlin: Ip2_FrictMat_FrictMat_MindlinPhys + Law2_ScGeom_MindlinPhys_Mindlin",
+        "contact_restitution_grain_grain": gg["restitution"],
+        "contact_restitution_grain_wheel": gw["restitution"],
+        "contact_friction_grain_grain": gg["friction"],
+        "contact_friction_grain_wheel": gw["friction"],
+        "contact_rolling_friction_all_pairs": gg["rolling_friction"],
+        "contact_rolling_stiffness": ROLLING_STIFFNESS_FACTOR * material["grain"]["young"] * grain_radius**3,
+        "grain_young": material["grain"]["young"],
+        "wheel_young": material["wheel"]["young"],
+        "local_damping": 0.0,
+    }
 
 
 def build_engines(*, gravity: float, damping: float, physics, extra: list) -> list:

@@ -162,6 +162,49 @@ def wheel_mesh(*, diameter: float, width: float, outline: dict, segments: int) -
     return np.concatenate(parts)
 
 
+def screw_mesh(
+    *,
+    pitch: float,
+    r_inner: float,
+    r_outer: float,
+    length: float,
+    flight_thickness: float,
+    handedness: int,
+    segments: int,
+    steps_per_turn: int = 24,
+) -> Triangles:
+    """One screw pontoon along ``x``: a closed core cylinder of ``r_inner`` and a helical flight.
+
+    The flight is a plate of axial ``flight_thickness`` swept from inside the core out
+    to ``r_outer`` along a helix of ``pitch`` over the core's ``length``;
+    ``handedness`` +1 or -1 picks a right- or left-handed helix (the two pontoons of a
+    vehicle are mirror images and spin in opposite senses). Centred at the origin.
+    """
+    core = rim(radius=r_inner, width=length, segments=segments)[:, :, [1, 0, 2]]  # axle y -> x
+    r_in = r_inner * math.cos(math.pi / segments) - flight_thickness / 2
+    turns = length / pitch
+    count = max(2, int(math.ceil(turns * steps_per_turn)) + 1)
+    half_t = flight_thickness / 2
+    x_start, x_end = -length / 2 + half_t, length / 2 - half_t
+    stations = []
+    for j in range(count):
+        x = x_start + (x_end - x_start) * j / (count - 1)
+        angle = handedness * 2.0 * math.pi * (x - x_start) / pitch
+        radial = np.array([0.0, math.cos(angle), math.sin(angle)])
+        axial = np.array([1.0, 0.0, 0.0])
+        stations.append(
+            np.array(
+                [
+                    x * axial + r_in * radial - half_t * axial,
+                    x * axial + r_outer * radial - half_t * axial,
+                    x * axial + r_outer * radial + half_t * axial,
+                    x * axial + r_in * radial + half_t * axial,
+                ]
+            )
+        )
+    return np.concatenate([core, np.asarray(_swept_plate(stations), dtype=float)])
+
+
 def outer_radius(*, diameter: float, outline: dict) -> float:
     """Radius of the outermost point of the outline (rim plus grousers)."""
     extra = float(outline.get("height", 0.0)) if outline["type"] != "smooth" else 0.0

@@ -27,6 +27,7 @@ from common import (
     Progress,
     advance,
     build_engines,
+    contact_description,
     contact_functor,
     critical_timestep,
     load_params,
@@ -43,7 +44,6 @@ from yade.minieigenHP import Vector3
 
 from analysis import gsl, steady, validity
 
-CONTACT_LAW = "Hertz-Mindlin (Ip2_FrictMat_FrictMat_MindlinPhys, Law2_ScGeom_MindlinPhys_Mindlin)"
 SERIES_COLUMNS = (
     ("time", "s"),
     ("tau", "1"),
@@ -207,6 +207,8 @@ def main() -> None:
     gravity = params["gravity"]
     ids, critical, bed_meta = load_bed_scene(params)
     grain_size = params["grain_size"]
+    contact = contact_description(params["material"], params["rolling_radius"])
+    log("contact model: " + ", ".join(f"{k} = {v}" for k, v in contact.items()))
 
     radius = vehicle["diameter"] / 2
     r_out = outer_radius(diameter=vehicle["diameter"], outline=vehicle["outline"])
@@ -293,7 +295,7 @@ def main() -> None:
             "grain_size": grain_size,
             "bed_porosity": bed_meta["porosity"],
             "bed_surface_z": bed_meta["surface_z"],
-            "contact_law": CONTACT_LAW,
+            **contact,
             **provenance(params, started),
         }
     )
