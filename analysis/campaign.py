@@ -109,13 +109,26 @@ def config_hash(config: dict) -> str:
     return hashlib.sha256(json.dumps(config, sort_keys=True).encode()).hexdigest()
 
 
-def _scaled_outline(outline: dict, r: float) -> dict:
-    """The outline of a set: every length of the reference outline times ``r``."""
-    out = dict(outline)
-    for key in ("height", "thickness"):
-        if key in out:
-            out[key] = outline[key] * r
-    return out
+# Per-kind shape data a run needs beyond the law's geometry keys.
+SHAPE_KEYS = {"wheel": ("outline",), "screw": ("flight_thickness", "separation")}
+
+
+def _set_shape(vehicle: dict, geometry: dict, length_scalar: float) -> dict:
+    """A set's shape beyond the law's keys, every length scaled by the length scalar, and its footprint."""
+    if vehicle["kind"] == "wheel":
+        outline = dict(vehicle["outline"])
+        for key in ("height", "thickness"):
+            if key in outline:
+                outline[key] = vehicle["outline"][key] * length_scalar
+        outer = geometry["diameter"] + 2 * outline.get("height", 0.0)
+        return {"outline": outline, "footprint_width": geometry["width"], "footprint_length": outer}
+    separation = vehicle["separation"] * length_scalar
+    return {
+        "flight_thickness": vehicle["flight_thickness"] * length_scalar,
+        "separation": separation,
+        "footprint_width": separation + 2 * geometry["r_outer"],
+        "footprint_length": geometry["length"],
+    }
 
 
 @dataclass
@@ -135,7 +148,8 @@ class Campaign:
 
     @cached_property
     def _run_ranks(self) -> dict[str, int]:
-        return _rank(self.runs, lambda r: math.sqrt(r["vehicle"]["diameter"] / r["gravity"]))
+        length_key = vehicle_kind(self.config).length_key
+        return _rank(self.runs, lambda r: math.sqrt(r["vehicle"][length_key] / r["gravity"]))
 
     @cached_property
     def _bed_ranks(self) -> dict[str, int]:
@@ -150,14 +164,14 @@ class Campaign:
         return self._bed_ranks[bed_id]
 
     def run_rows(self) -> list[dict]:
-        """One flat row per run (the run table)."""
+        """One flat row per run (the run table): ids, scalars, speeds, gravity and geometry."""
+        kind = vehicle_kind(self.config)
         return [
             {
                 "run_id": run_id,
+                "kind": run["vehicle"]["kind"],
                 "set": run["set"],
-                "r": run["scalars"]["r"],
-                "s": run["scalars"]["s"],
-                "q": run["scalars"]["q"],
+                **run["scalars"],
                 "speed": run["speed"],
                 "seed": run["seed"],
                 "bed_id": run["bed_id"],
@@ -165,9 +179,7 @@ class Campaign:
                 "rpm": run["rpm"],
                 "omega": run["vehicle"]["omega"],
                 "gravity": run["gravity"],
-                "diameter": run["vehicle"]["diameter"],
-                "width": run["vehicle"]["width"],
-                "mass": run["vehicle"]["mass"],
+                **{key: run["vehicle"][key] for key in kind.geometry_keys},
             }
             for run_id, run in self.runs.items()
         ]
@@ -185,26 +197,58 @@ def seeds_of(config: dict) -> list[int]:
     return list(range(1, seeds + 1)) if isinstance(seeds, int) else list(seeds)
 
 
+def vehicle_kind(config: dict) -> gsl.VehicleKind:
+    """The law parameterisation of the config's vehicle."""
+    return gsl.KINDS[config["vehicle"]["kind"]]
+
+
+def set_scalars(config: dict, index: int) -> dict[str, float]:
+    """Scalars of ``vehicle.sets[index]`` under the vehicle kind's names, gravity scalar defaulting to 1."""
+    kind = vehicle_kind(config)
+    item = config["vehicle"]["sets"][index]
+    length_name, mass_name, gravity_name = kind.scalar_names
+    other = {"r", "s", "q", "a", "b", "c"} - set(kind.scalar_names)
+    stray = sorted(other & set(item))
+    if stray:
+        raise ConfigError(
+            f"config key vehicle.sets[{index}].{stray[0]}: a {config['vehicle']['kind']} set takes "
+            f"the scalars {', '.join(kind.scalar_names)}"
+        )
+    for key in (length_name, mass_name):
+        if key not in item:
+            raise ConfigError(f"config key vehicle.sets[{index}]: '{key}' is a required property")
+    return {
+        length_name: item[length_name],
+        mass_name: item[mass_name],
+        gravity_name: item.get(gravity_name, 1.0),
+    }
+
+
 def _check_sets(config: dict) -> None:
     vehicle = config["vehicle"]
+    kind = vehicle_kind(config)
     sets = vehicle["sets"]
-    first = sets[0]
-    if (first["r"], first["s"], first["q"]) != (1, 1, 1):
+    if any(v != 1 for v in set_scalars(config, 0).values()):
+        names = " = ".join(kind.scalar_names)
         raise ConfigError(
-            "config key vehicle.sets[0]: the first set is the reference and must have r = s = q = 1"
+            f"config key vehicle.sets[0]: the first set is the reference and must have {names} = 1"
         )
     names = [s["name"] for s in sets]
     duplicates = sorted({n for n in names if names.count(n) > 1})
     if duplicates:
         raise ConfigError(f"config key vehicle.sets: set names must be unique, repeated: {duplicates}")
-    reference = {k: vehicle[k] for k in ("diameter", "width", "mass")}
-    for i, s in enumerate(sets):
-        law = gsl.scale_wheel(**reference, omega=1.0, gravity=config["gravity"], r=s["r"], s=s["s"], q=s["q"])
-        for key in ("diameter", "width", "mass"):
-            if key in s and not math.isclose(s[key], law[key], rel_tol=REL_TOL):
+    if vehicle["kind"] == "screw" and vehicle["r_inner"] >= vehicle["r_outer"]:
+        raise ConfigError("config key vehicle.r_inner: must be smaller than vehicle.r_outer")
+    reference = {k: vehicle[k] for k in kind.geometry_keys}
+    for i, item in enumerate(sets):
+        scalars = set_scalars(config, i)
+        law = kind.scale(**reference, omega=1.0, gravity=config["gravity"], **scalars)
+        for key in kind.geometry_keys:
+            if key in item and not math.isclose(item[key], law[key], rel_tol=REL_TOL):
+                given = ", ".join(f"{k} = {v}" for k, v in scalars.items())
                 raise ConfigError(
-                    f"config key vehicle.sets[{i}].{key}: {s[key]} does not follow the scaling law "
-                    f"(r = {s['r']}, s = {s['s']} give {law[key]:.6g})"
+                    f"config key vehicle.sets[{i}].{key}: {item[key]} does not follow the scaling law "
+                    f"({given} give {law[key]:.6g})"
                 )
 
 
@@ -225,7 +269,7 @@ def _check_design(config: dict, sets: list[dict]) -> None:
         if name not in by_name:
             raise ConfigError(f"config key design[{i}].set: no set named {name!r} in vehicle.sets")
         derived = by_name[name]
-        for key in ("diameter", "width", "mass", "gravity"):
+        for key in (*vehicle_kind(config).geometry_keys, "gravity"):
             if key in row and not math.isclose(row[key], derived[key], rel_tol=REL_TOL):
                 raise ConfigError(
                     f"config key design[{i}].{key}: {row[key]} differs from the law's {derived[key]:.6g}"
@@ -243,16 +287,16 @@ def _check_design(config: dict, sets: list[dict]) -> None:
 def _check_box(config: dict, sets: list[dict], grain: float) -> None:
     bed = config["bed"]
     for i, s in enumerate(sets):
-        if bed["width"] < s["width"] + 4 * grain:
+        if bed["width"] < s["footprint_width"] + 4 * grain:
             raise ConfigError(
                 f"config key bed.width: {bed['width']} m is too narrow for set {s['name']} "
-                f"(vehicle.sets[{i}]): its wheel is {s['width']:.4g} m wide and needs two grain "
+                f"(vehicle.sets[{i}]): the vehicle is {s['footprint_width']:.4g} m wide and needs two grain "
                 f"sizes ({grain:.3g} m) of clearance to each side wall"
             )
-        if bed["length"] < 3 * s["outer_diameter"]:
+        if bed["length"] < 3 * s["footprint_length"]:
             raise ConfigError(
                 f"config key bed.length: {bed['length']} m leaves no room to drive set {s['name']} "
-                f"(vehicle.sets[{i}], outer diameter {s['outer_diameter']:.4g} m); use at least 3 diameters"
+                f"(vehicle.sets[{i}], {s['footprint_length']:.4g} m long); use at least 3 vehicle lengths"
             )
     if bed["depth"] < 3 * grain:
         raise ConfigError(
@@ -267,38 +311,24 @@ def expand(config: dict) -> Campaign:
     vehicle, sim = config["vehicle"], config["simulation"]
     material = config["material"]
     grain = mean_grain_size(material["clumps"])
-    outline = vehicle["outline"]
+    kind = vehicle_kind(config)
+    reference = {k: vehicle[k] for k in kind.geometry_keys}
     sets = []
-    for s in vehicle["sets"]:
+    for i, item in enumerate(vehicle["sets"]):
+        scalars = set_scalars(config, i)
         scaled = [
-            gsl.scale_wheel(
-                diameter=vehicle["diameter"],
-                width=vehicle["width"],
-                mass=vehicle["mass"],
-                omega=gsl.rpm_to_rad_per_s(rpm),
-                gravity=config["gravity"],
-                r=s["r"],
-                s=s["s"],
-                q=s["q"],
-            )
+            kind.scale(**reference, omega=gsl.rpm_to_rad_per_s(rpm), gravity=config["gravity"], **scalars)
             for rpm in config["rpm"]
         ]
-        set_outline = _scaled_outline(outline, s["r"])
-        height = set_outline.get("height", 0.0)
         sets.append(
             {
-                "name": s["name"],
-                "r": s["r"],
-                "s": s["s"],
-                "q": s["q"],
-                "diameter": scaled[0]["diameter"],
-                "width": scaled[0]["width"],
-                "mass": scaled[0]["mass"],
+                "name": item["name"],
+                "scalars": scalars,
+                **{k: scaled[0][k] for k in kind.geometry_keys},
                 "gravity": scaled[0]["gravity"],
                 "omega": [x["omega"] for x in scaled],
                 "rpm": [gsl.rad_per_s_to_rpm(x["omega"]) for x in scaled],
-                "outline": set_outline,
-                "outer_diameter": scaled[0]["diameter"] + 2 * height,
+                **_set_shape(vehicle, scaled[0], scalars[kind.scalar_names[0]]),
             }
         )
     _check_design(config, sets)
@@ -317,10 +347,10 @@ def expand(config: dict) -> Campaign:
             campaign.beds.setdefault(bed_id, {**bed_common, "seed": seed, "gravity": s["gravity"]})
             for k, (ref_rpm, rpm, omega) in enumerate(zip(config["rpm"], s["rpm"], s["omega"], strict=True)):
                 run_id = f"set{s['name']}_speed{k + 1}_seed{seed}"
-                length, g = s["diameter"], s["gravity"]
+                length, g = s[kind.length_key], s["gravity"]
                 campaign.runs[run_id] = {
                     "set": s["name"],
-                    "scalars": {"r": s["r"], "s": s["s"], "q": s["q"]},
+                    "scalars": s["scalars"],
                     "speed": k + 1,
                     "seed": seed,
                     "bed_id": bed_id,
@@ -333,11 +363,10 @@ def expand(config: dict) -> Campaign:
                     "material": material,
                     "bed": config["bed"],
                     "vehicle": {
-                        "diameter": length,
-                        "width": s["width"],
-                        "mass": s["mass"],
+                        "kind": vehicle["kind"],
+                        **{key: s[key] for key in kind.geometry_keys},
+                        **{key: s[key] for key in SHAPE_KEYS[vehicle["kind"]]},
                         "omega": omega,
-                        "outline": s["outline"],
                         "segments": vehicle["segments"],
                     },
                     "drive": {

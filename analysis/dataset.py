@@ -54,6 +54,31 @@ SUMMARY_VARIABLES: dict[str, tuple[str, str]] = {
 }
 
 
+GEOMETRY_UNITS = {
+    "diameter": "m",
+    "width": "m",
+    "pitch": "m",
+    "r_inner": "m",
+    "r_outer": "m",
+    "length": "m",
+    "mass": "kg",
+}
+GEOMETRY_LONG_NAMES = {
+    "wheel": {"diameter": "wheel rim diameter", "width": "wheel width", "mass": "wheel load mass"},
+    "screw": {
+        "pitch": "screw pitch",
+        "r_inner": "screw core radius",
+        "r_outer": "screw flight tip radius",
+        "length": "screw pontoon length",
+        "mass": "vehicle mass",
+    },
+}
+SCALAR_LONG_NAMES = {
+    "wheel": {"r": "length scalar r", "s": "mass scalar s", "q": "gravity scalar q"},
+    "screw": {"a": "pitch scalar a", "b": "mass scalar b", "c": "gravity scalar c"},
+}
+
+
 def read_series(path: str | Path) -> pd.DataFrame:
     """A run's time-series CSV; the ``name [unit]`` header becomes names, units in ``attrs``."""
     frame = pd.read_csv(path)
@@ -93,6 +118,7 @@ def build_summary(table: pd.DataFrame, summaries: Mapping[str, dict], provenance
     ``table`` is the run table (one row per run); ``summaries`` maps run id to
     the run's summary JSON.
     """
+    kind_name = str(table["kind"].iloc[0])
     sets = list(dict.fromkeys(table["set"].astype(str)))
     speeds = sorted(table["speed"].unique())
     seeds = sorted(table["seed"].unique())
@@ -147,22 +173,21 @@ def build_summary(table: pd.DataFrame, summaries: Mapping[str, dict], provenance
         "rpm": (("set", "speed"), rpm, {"units": "min-1", "long_name": "angular speed of the set"}),
         "omega": (("set", "speed"), omega, {"units": "rad s-1", "long_name": "angular speed of the set"}),
         "gravity": ("set", per_set["gravity"].to_numpy(), {"units": "m s-2", "long_name": "gravity"}),
-        "diameter": (
-            "set",
-            per_set["diameter"].to_numpy(),
-            {"units": "m", "long_name": "wheel rim diameter"},
-        ),
-        "width": ("set", per_set["width"].to_numpy(), {"units": "m", "long_name": "wheel width"}),
-        "mass": ("set", per_set["mass"].to_numpy(), {"units": "kg", "long_name": "wheel load mass"}),
-        "r": ("set", per_set["r"].to_numpy(), {"units": "1", "long_name": "length scalar r"}),
-        "s": ("set", per_set["s"].to_numpy(), {"units": "1", "long_name": "mass scalar s"}),
-        "q": ("set", per_set["q"].to_numpy(), {"units": "1", "long_name": "gravity scalar q"}),
+        **{
+            key: ("set", per_set[key].to_numpy(), {"units": GEOMETRY_UNITS[key], "long_name": long_name})
+            for key, long_name in GEOMETRY_LONG_NAMES[kind_name].items()
+        },
+        **{
+            key: ("set", per_set[key].to_numpy(), {"units": "1", "long_name": long_name})
+            for key, long_name in SCALAR_LONG_NAMES[kind_name].items()
+        },
     }
     ds = xr.Dataset(data_vars, coords=coords)
     ds.attrs = _global_attrs(
         provenance, summaries, "Steady-state power and velocity of a granular scaling-law campaign"
     )
     ds.attrs["run_ids"] = " ".join(table["run_id"])
+    ds.attrs["vehicle_kind"] = kind_name
     return ds
 
 

@@ -13,7 +13,7 @@ import argparse
 import json
 import math
 import sys
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import yaml
@@ -59,22 +59,7 @@ def parse_set(text: str, index: int, scalar_names: Sequence[str]) -> ScalarSet:
     return ScalarSet(name, values[length_name], values[mass_name], values[gravity_name])
 
 
-@dataclass(frozen=True)
-class VehicleKind:
-    """How one vehicle kind names its scalars and geometry, and which law functions serve it."""
-
-    scalar_names: tuple[str, str, str]
-    geometry_keys: tuple[str, ...]
-    scale: Callable[..., dict[str, float]]
-    predict: Callable[..., tuple[float, float]]
-
-
-KINDS = {
-    "wheel": VehicleKind(WHEEL_SCALARS, ("diameter", "width", "mass"), gsl.scale_wheel, gsl.predict_wheel),
-    "screw": VehicleKind(
-        SCREW_SCALARS, ("pitch", "r_inner", "r_outer", "length", "mass"), gsl.scale_screw, gsl.predict_screw
-    ),
-}
+KINDS = gsl.KINDS
 
 
 def design_rows(

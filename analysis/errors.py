@@ -27,15 +27,17 @@ def seed_mean(summary: xr.Dataset, name: str) -> tuple[xr.DataArray, xr.DataArra
     return mean, se
 
 
+def vehicle_kind(summary: xr.Dataset) -> gsl.VehicleKind:
+    """The law parameterisation of the campaign behind ``summary``."""
+    return gsl.KINDS[summary.attrs.get("vehicle_kind", "wheel")]
+
+
 def reference_set(summary: xr.Dataset) -> str:
-    """Name of the reference set (r = s = q = 1)."""
-    ref = [
-        str(s)
-        for s in summary["set"].values
-        if summary["r"].sel(set=s) == 1 and summary["s"].sel(set=s) == 1 and summary["q"].sel(set=s) == 1
-    ]
+    """Name of the reference set (all scalars 1)."""
+    names = vehicle_kind(summary).scalar_names
+    ref = [str(s) for s in summary["set"].values if all(float(summary[k].sel(set=s)) == 1 for k in names)]
     if not ref:
-        raise ValueError("summary has no reference set with r = s = q = 1")
+        raise ValueError(f"summary has no reference set with {' = '.join(names)} = 1")
     return ref[0]
 
 
@@ -45,6 +47,7 @@ def _attrs(units: str, long_name: str) -> dict:
 
 def error_table(summary: xr.Dataset, *, sinkage_criterion_grains: float) -> xr.Dataset:
     """Predicted vs measured power and velocity of each scaled set, on ``(set, speed)``."""
+    kind = vehicle_kind(summary)
     ref = reference_set(summary)
     scaled = [str(s) for s in summary["set"].values if str(s) != ref]
     power, power_se = seed_mean(summary, "power")
@@ -77,13 +80,13 @@ def error_table(summary: xr.Dataset, *, sinkage_criterion_grains: float) -> xr.D
     }
     flags = {k: np.zeros(shape, dtype=np.int8) for k in ("sinkage_ok", "steady")}
     for i, name in enumerate(scaled):
-        r, s, q = (float(summary[k].sel(set=name)) for k in ("r", "s", "q"))
+        scalars = {k: float(summary[k].sel(set=name)) for k in kind.scalar_names}
         for j, speed in enumerate(summary["speed"].values):
             p_ref, v_ref = float(power.sel(set=ref, speed=speed)), float(velocity.sel(set=ref, speed=speed))
             p_ref_se = float(power_se.sel(set=ref, speed=speed))
             v_ref_se = float(velocity_se.sel(set=ref, speed=speed))
-            p_pred, v_pred = gsl.predict_wheel(power=p_ref, velocity=v_ref, r=r, s=s, q=q)
-            p_factor, v_factor = gsl.predict_wheel(power=1.0, velocity=1.0, r=r, s=s, q=q)
+            p_pred, v_pred = kind.predict(power=p_ref, velocity=v_ref, **scalars)
+            p_factor, v_factor = kind.predict(power=1.0, velocity=1.0, **scalars)
             p_meas, v_meas = (
                 float(power.sel(set=name, speed=speed)),
                 float(velocity.sel(set=name, speed=speed)),
@@ -165,9 +168,7 @@ def error_table(summary: xr.Dataset, *, sinkage_criterion_grains: float) -> xr.D
         "speed": summary["speed"],
         "reference_rpm": summary["reference_rpm"],
         "rpm": summary["rpm"].sel(set=scaled),
-        "r": summary["r"].sel(set=scaled),
-        "s": summary["s"].sel(set=scaled),
-        "q": summary["q"].sel(set=scaled),
+        **{k: summary[k].sel(set=scaled) for k in kind.scalar_names},
     }
     ds = xr.Dataset(data_vars, coords=coords)
     ds.attrs = {
@@ -175,8 +176,8 @@ def error_table(summary: xr.Dataset, *, sinkage_criterion_grains: float) -> xr.D
         "title": "Granular scaling-law prediction errors",
         "history": f"{utc_now()} created by analysis.errors from summary.nc",
         "reference_set": ref,
-        "prediction_method": "reference set's seed-mean at the same speed index, scaled by analysis.gsl."
-        "predict_wheel; speeds derived by the law, so no interpolation",
+        "prediction_method": f"reference set's seed-mean at the same speed index, scaled by analysis.gsl."
+        f"{kind.predict.__name__}; speeds derived by the law, so no interpolation",
         "sinkage_criterion_grains": float(sinkage_criterion_grains),
     }
     return ds
@@ -185,4 +186,5 @@ def error_table(summary: xr.Dataset, *, sinkage_criterion_grains: float) -> xr.D
 def error_frame(errors: xr.Dataset):
     """The error table as a flat pandas DataFrame, one row per (set, speed)."""
     frame = errors.to_dataframe().reset_index()
-    return frame[["set", "speed", "reference_rpm", "rpm", "r", "s", "q", *[k for k in errors.data_vars]]]
+    scalars = [k for k in ("r", "s", "q", "a", "b", "c") if k in errors.coords]
+    return frame[["set", "speed", "reference_rpm", "rpm", *scalars, *[k for k in errors.data_vars]]]

@@ -15,7 +15,7 @@ can be imported from the venv and from YADE's Debian python alike.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -176,6 +176,40 @@ def predict_screw(
     """Predicted ``(power, velocity)`` of the scaled screw: ``P' = a^1/2 b c^3/2 P``, ``V' = (a c)^1/2 V``."""
     f = law_factors(length=a, mass=b, gravity=c)
     return power * f.power, velocity * f.velocity
+
+
+# ------------------------------------------------------- vehicle kinds
+
+
+@dataclass(frozen=True)
+class VehicleKind:
+    """One parameterisation of the law: its scalar names, design keys and functions.
+
+    ``length_key`` is the law's characteristic length (``L`` of the groups),
+    ``width_key`` the extent tied to mass by ``s r^-2`` (``b a^-2``).
+    """
+
+    scalar_names: tuple[str, str, str]
+    geometry_keys: tuple[str, ...]
+    length_key: str
+    width_key: str
+    scale: Callable[..., dict[str, float]]
+    predict: Callable[..., tuple[float, float]]
+
+
+KINDS: dict[str, VehicleKind] = {
+    "wheel": VehicleKind(
+        ("r", "s", "q"), ("diameter", "width", "mass"), "diameter", "width", scale_wheel, predict_wheel
+    ),
+    "screw": VehicleKind(
+        ("a", "b", "c"),
+        ("pitch", "r_inner", "r_outer", "length", "mass"),
+        "pitch",
+        "length",
+        scale_screw,
+        predict_screw,
+    ),
+}
 
 
 # ----------------------------------------------------- dimensionless groups

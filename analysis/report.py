@@ -286,6 +286,7 @@ def write_report(
     attrs = summary.attrs
     provenance = [
         ("campaign", attrs.get("campaign")),
+        ("vehicle", attrs.get("vehicle_kind", "wheel")),
         ("reference set", reference_set(summary)),
         ("material", attrs.get("material")),
         ("YADE", attrs.get("yade_version")),

@@ -87,3 +87,30 @@ def tiny_campaign(tmp_path_factory):
     result = snakemake(workdir, config)
     assert result.returncode == 0, result.stderr[-4000:]
     return workdir, config, workdir / "results" / "tiny"
+
+
+# A tiny screw-pontoon campaign: one bed, two sets, one speed.
+TINY_SCREW_CONFIG = {
+    **copy.deepcopy(TINY_CONFIG),
+    "campaign": "tiny-screw",
+    "rpm": [60],
+    "bed": {"length": 0.27, "width": 0.15, "depth": 0.047, "max_settle_time": 2.0},
+    "vehicle": {
+        "kind": "screw",
+        "pitch": 0.025,
+        "r_inner": 0.01,
+        "r_outer": 0.02,
+        "length": 0.08,
+        "flight_thickness": 0.003,
+        "separation": 0.045,
+        "mass": 1.0,
+        "segments": 16,
+        "sets": [{"name": "1", "a": 1, "b": 1}, {"name": "heavy", "a": 1, "b": 1.1}],
+    },
+}
+
+
+@pytest.fixture
+def tiny_screw_config() -> dict:
+    """A fresh copy of the tiny screw campaign config."""
+    return copy.deepcopy(TINY_SCREW_CONFIG)

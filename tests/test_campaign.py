@@ -21,7 +21,7 @@ def test_defaults_are_filled_and_material_is_bp1(tiny_config):
     assert config["material"]["grain_wheel"]["friction"] == 0.57
     assert config["material"]["clumps"]["bisphere_fraction"] == 0.5
     assert config["simulation"]["threads"] == 1
-    assert config["vehicle"]["sets"][0]["q"] == 1.0
+    assert campaign.set_scalars(config, 1) == {"r": 1, "s": 1.4, "q": 1.0}
 
 
 def test_yaml11_exponent_strings_are_numbers(tiny_config):
@@ -188,3 +188,56 @@ def test_bihelix_outline_scales_lengths_but_not_angles(tiny_config):
     outline = c.runs["setheavy_speed1_seed1"]["vehicle"]["outline"]
     assert outline["height"] == pytest.approx(0.0044) and outline["thickness"] == pytest.approx(0.0022)
     assert (outline["sweep"], outline["band"], outline["windings"]) == (0.6, 0.2, 4)
+
+
+def test_screw_sets_are_derived_by_the_helical_law(tiny_screw_config):
+    tiny_screw_config["vehicle"]["sets"].append({"name": "big-moon", "a": 1.2, "b": 1.5, "c": 1 / 6})
+    tiny_screw_config["bed"].update(length=0.4, width=0.2)
+    c = expand(tiny_screw_config)
+    run = c.runs["setbig-moon_speed1_seed1"]
+    law = gsl.scale_screw(
+        pitch=0.025,
+        r_inner=0.01,
+        r_outer=0.02,
+        length=0.08,
+        mass=1.0,
+        omega=gsl.rpm_to_rad_per_s(60),
+        gravity=9.81,
+        a=1.2,
+        b=1.5,
+        c=1 / 6,
+    )
+    for key in ("pitch", "r_inner", "r_outer", "length", "mass", "omega"):
+        assert math.isclose(run["vehicle"][key], law[key], rel_tol=1e-12), key
+    assert run["vehicle"]["separation"] == pytest.approx(0.045 * 1.2)
+    assert run["vehicle"]["flight_thickness"] == pytest.approx(0.003 * 1.2)
+    assert run["scalars"] == {"a": 1.2, "b": 1.5, "c": pytest.approx(1 / 6)}
+    tau = gsl.dimensionless_time(
+        time=run["drive"]["sample_interval"], gravity=run["gravity"], length=run["vehicle"]["pitch"]
+    )
+    assert math.isclose(tau, c.config["simulation"]["sample_interval_tau"], rel_tol=1e-12)
+    rows = c.run_rows()
+    assert {"a", "b", "c", "pitch", "length"} <= set(rows[0]) and "r" not in rows[0]
+
+
+@pytest.mark.parametrize(
+    ("mutate", "key"),
+    [
+        (lambda c: c["vehicle"]["sets"][1].update(r=2), "vehicle.sets[1].r"),
+        (lambda c: c["vehicle"]["sets"][1].pop("b"), "vehicle.sets[1]"),
+        (lambda c: c["vehicle"]["sets"][1].update(length=0.08), "vehicle.sets[1].length"),
+        (lambda c: c["vehicle"].update(r_inner=0.03), "vehicle.r_inner"),
+        (lambda c: c["bed"].update(width=0.1), "bed.width"),
+    ],
+)
+def test_screw_config_errors_name_the_key(tiny_screw_config, mutate, key):
+    mutate(tiny_screw_config)
+    with pytest.raises(campaign.ConfigError) as info:
+        expand(tiny_screw_config)
+    assert f"config key {key}" in str(info.value)
+
+
+def test_screw_config_needs_its_geometry(tiny_screw_config):
+    del tiny_screw_config["vehicle"]["pitch"]
+    with pytest.raises(campaign.ConfigError, match="config key vehicle: 'pitch' is a required property"):
+        campaign.validate(tiny_screw_config)

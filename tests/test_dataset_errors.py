@@ -15,14 +15,18 @@ def synthetic(tiny_config, power_error=0.05, velocity_error=-0.02):
     """Run table and summaries where the scaled set misses the law by known fractions."""
     tiny_config["rpm"] = [20, 40]
     tiny_config["seeds"] = 2
-    tiny_config["vehicle"]["sets"].append({"name": "moon", "r": 1, "s": 1, "q": 1 / 6})
+    kind = gsl.KINDS[tiny_config["vehicle"].get("kind", "wheel")]
+    moon = dict(zip(kind.scalar_names, (1, 1, 1 / 6), strict=True))
+    tiny_config["vehicle"]["sets"].append({"name": "moon", **moon})
     c = campaign.expand(campaign.validate(tiny_config))
     table = pd.DataFrame(c.run_rows())
     summaries = {}
-    for row in table.itertuples():
+    for row in table.to_dict("records"):
+        row = type("Row", (), row)
         p_ref = 0.1 * row.reference_rpm + 0.01 * row.seed
         v_ref = 0.002 * row.reference_rpm
-        p, v = gsl.predict_wheel(power=p_ref, velocity=v_ref, r=row.r, s=row.s, q=row.q)
+        scalars = {k: getattr(row, k) for k in kind.scalar_names}
+        p, v = kind.predict(power=p_ref, velocity=v_ref, **scalars)
         if row.set != "1":
             p, v = p * (1 + power_error), v * (1 + velocity_error)
         summaries[row.run_id] = {
@@ -101,3 +105,16 @@ def test_timeseries_dataset_pads_shorter_runs(tiny_config):
     assert ds.sizes["run"] == len(table) and ds.sizes["sample"] == 5 + len(table) - 1
     assert np.isnan(ds["power"].isel(run=0).values[-1])
     assert ds["power"].attrs["long_name"] == "driving power"
+
+
+def test_screw_errors_use_the_helical_law(tiny_screw_config):
+    table, summaries = synthetic(tiny_screw_config, power_error=-0.03, velocity_error=0.01)
+    ds = dataset.build_summary(table, summaries, PROVENANCE)
+    assert ds.attrs["vehicle_kind"] == "screw"
+    assert {"a", "b", "c", "pitch", "r_inner", "r_outer", "length"} <= set(ds.coords)
+    table_ds = errors.error_table(ds, sinkage_criterion_grains=10)
+    np.testing.assert_allclose(table_ds["power_error"].values, -3.0, rtol=1e-9)
+    np.testing.assert_allclose(table_ds["velocity_error"].values, 1.0, rtol=1e-9)
+    p_ratio, _ = gsl.predict_screw(power=1, velocity=1, a=1, b=1.1, c=1)
+    assert table_ds["power_ratio_predicted"].sel(set="heavy").values == pytest.approx([p_ratio] * 2)
+    assert "predict_screw" in table_ds.attrs["prediction_method"]

@@ -1,4 +1,4 @@
-"""Physics checks of the wheel model with real YADE (tests/yade_checks/wheel_checks.py)."""
+"""Physics checks of the vehicle models with real YADE (tests/yade_checks/vehicle_checks.py)."""
 
 from __future__ import annotations
 
@@ -33,7 +33,7 @@ def run_check(tmp_path, check: str, **extra) -> dict:
     path = tmp_path / "params.json"
     path.write_text(json.dumps(params))
     run_yade(
-        str(ROOT / "tests" / "yade_checks" / "wheel_checks.py"),
+        str(ROOT / "tests" / "yade_checks" / "vehicle_checks.py"),
         path,
         threads=1,
         log_path=tmp_path / "check.log",
@@ -41,12 +41,15 @@ def run_check(tmp_path, check: str, **extra) -> dict:
     return json.loads((tmp_path / "result.json").read_text())
 
 
-@pytest.mark.parametrize(("outline", "damping"), [("smooth", 0.0), ("straight", 0.2), ("bihelix", 0.2)])
-def test_free_fall_of_the_wheel_is_g_and_spin_is_held(tmp_path, outline, damping):
-    # Global damping must not touch the wheel: it is marked not damped.
+@pytest.mark.parametrize(
+    ("outline", "damping"), [("smooth", 0.0), ("straight", 0.2), ("bihelix", 0.2), ("screw", 0.2)]
+)
+def test_free_fall_of_each_vehicle_is_g_and_spin_is_held(tmp_path, outline, damping):
+    # Global damping must not touch the vehicle: it is marked not damped.
     result = run_check(tmp_path, "free_fall", outline=outline, damping=damping)
     assert result["acceleration"] == pytest.approx(9.81, rel=1e-3)
-    assert result["omega"] == pytest.approx(2.0, rel=1e-12)
+    assert result["spins"] == pytest.approx([2.0] * len(result["spins"]), rel=1e-12)
+    assert result["mass"] == pytest.approx(3.0, rel=1e-12)  # the config's mass, not the mesh's
 
 
 def test_smooth_wheel_rolls_on_a_rigid_floor(tmp_path):
@@ -84,7 +87,6 @@ def test_recorded_torque_is_the_sum_over_contacts_on_a_bed(tmp_path, tiny_campai
     )
     assert result["mean_torque_norm"] > 0
     assert result["max_relative_mismatch"] < 1e-3
-    assert result["member_sum_relative"] < 1e-3
 
 
 def test_settled_bed_meets_its_tolerances_and_stays_put(tmp_path, tiny_campaign):

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 import subprocess
 import sys
 
@@ -58,7 +59,10 @@ def test_errors_are_the_law_applied_to_the_reference(tiny_campaign):
 def test_report_is_self_contained(tiny_campaign):
     _, _, results = tiny_campaign
     index = (results / "report" / "index.html").read_text()
-    assert "data:image/png;base64," in index and "http" not in index.replace("https://json", "")
+    assert "data:image/png;base64," in index
+    # Nothing is fetched from elsewhere: every image is embedded, no external script or style.
+    assert not re.search(r"""(src|href)=["'](https?:)?//""", index)
+    assert "<script" not in index
     assert (results / "report" / "figures" / "predicted_vs_measured.pdf").stat().st_size > 0
     assert (results / "report" / "figures" / "error_vs_rpm.png").stat().st_size > 0
     assert "seth" not in index or "heavy" in index
@@ -106,3 +110,23 @@ def test_second_invocation_has_nothing_to_do_and_status_says_done(tiny_campaign)
     )
     assert status.returncode == 0, status.stderr
     assert "done: 2" in status.stdout and "to run: 0" in status.stdout
+
+
+def test_tiny_screw_campaign_runs_end_to_end(tmp_path):
+    from tests.conftest import TINY_SCREW_CONFIG, write_config
+
+    config = write_config(tmp_path / "screw.yaml", TINY_SCREW_CONFIG)
+    result = snakemake(tmp_path, config)
+    assert result.returncode == 0, result.stderr[-4000:]
+    results = tmp_path / "results" / "tiny-screw"
+    with xr.open_dataset(results / "summary.nc") as ds, xr.open_dataset(results / "errors.nc") as err:
+        assert ds.attrs["vehicle_kind"] == "screw"
+        assert np.all(ds["power_mean"].values > 0)
+        assert np.all(ds["velocity_mean"].values > 0), "screws must drive the vehicle forward"
+        ref = ds.sel(set="1", speed=1, seed=1)
+        p_pred, v_pred = gsl.predict_screw(
+            power=float(ref["power_mean"]), velocity=float(ref["velocity_mean"]), a=1, b=1.1, c=1
+        )
+        assert float(err["power_predicted"].sel(set="heavy", speed=1)) == pytest.approx(p_pred, rel=1e-12)
+        assert float(err["velocity_predicted"].sel(set="heavy", speed=1)) == pytest.approx(v_pred, rel=1e-12)
+    assert (results / "report" / "index.html").exists()

@@ -39,14 +39,16 @@ def main(argv: list[str] | None = None) -> int:
     """Exit 0 when the campaign may start (after unlocking a stale lock), 1 when one is running."""
     parser = argparse.ArgumentParser(prog="unlock")
     parser.add_argument("--configfile", required=True)
+    parser.add_argument("--workdir", default=str(ROOT), help="Snakemake working directory (default: project)")
     args = parser.parse_args(argv)
-    locks = ROOT / ".snakemake" / "locks"
+    workdir = Path(args.workdir)
+    locks = workdir / ".snakemake" / "locks"
     if not locks.is_dir() or not any(locks.iterdir()):
         return 0
-    pids = running_snakemakes()
+    pids = running_snakemakes(workdir)
     if pids:
         print(
-            f"A campaign is already running in {ROOT} (Snakemake pid {', '.join(map(str, pids))}); "
+            f"A campaign is already running in {workdir} (Snakemake pid {', '.join(map(str, pids))}); "
             "wait for it or stop it first.",
             file=sys.stderr,
         )
@@ -56,12 +58,9 @@ def main(argv: list[str] | None = None) -> int:
         "Unlocking, then resuming (finished runs are kept)."
     )
     snakemake = Path(sys.executable).with_name("snakemake")
-    subprocess.run(
-        [str(snakemake), "--unlock", "--configfile", args.configfile, "--cores", "1"],
-        cwd=ROOT,
-        check=True,
-        stdout=subprocess.DEVNULL,
-    )
+    command = [str(snakemake), "-s", str(ROOT / "Snakefile"), "--directory", str(workdir), "--unlock"]
+    command += ["--configfile", str(Path(args.configfile).resolve()), "--cores", "1"]
+    subprocess.run(command, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     return 0
 
 

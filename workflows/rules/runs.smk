@@ -1,7 +1,7 @@
-# One YADE wheel run per (set, speed, seed); its gravity is the set's.
+# One YADE vehicle run per (set, speed, seed); its gravity is the set's.
 
 
-rule wheel_run:
+rule vehicle_run:
     input:
         unpack(run_bed),
     output:
@@ -9,7 +9,7 @@ rule wheel_run:
         summary=f"{RESULTS}/runs/{{run_id}}/summary.json",
     params:
         spec=run_spec,
-        script="run_wheel.py",
+        script="run_vehicle.py",
     log:
         f"{RESULTS}/logs/runs/{{run_id}}.log",
     benchmark:

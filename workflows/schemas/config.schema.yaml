@@ -95,14 +95,26 @@ properties:
   vehicle:
     type: object
     additionalProperties: false
-    required: [diameter, width, mass, sets]
+    required: [mass, sets]
+    description: "a wheel (GSL: diameter, width, outline; sets by r, s, q) or a pair of screw pontoons (HGSL: pitch, r_inner, r_outer, length, flight_thickness, separation; sets by a, b, c)"
+    allOf:
+      - if: {properties: {kind: {const: screw}}, required: [kind]}
+        then: {required: [pitch, r_inner, r_outer, length, flight_thickness, separation]}
+        else: {required: [diameter, width]}
     properties:
-      kind: {const: wheel, default: wheel}
-      diameter: {$ref: "#/$defs/positive", description: "rim diameter of the reference wheel, m"}
-      width: {$ref: "#/$defs/positive", description: "m"}
-      mass: {$ref: "#/$defs/positive", description: "load the wheel carries, kg"}
-      segments: {type: integer, minimum: 12, default: 36, description: "facets around the rim"}
+      kind: {enum: [wheel, screw], default: wheel}
+      diameter: {$ref: "#/$defs/positive", description: "wheel: rim diameter of the reference wheel, m"}
+      width: {$ref: "#/$defs/positive", description: "wheel: width, m"}
+      pitch: {$ref: "#/$defs/positive", description: "screw: pitch of the helical flight, m"}
+      r_inner: {$ref: "#/$defs/positive", description: "screw: core radius, m"}
+      r_outer: {$ref: "#/$defs/positive", description: "screw: flight tip radius, m"}
+      length: {$ref: "#/$defs/positive", description: "screw: pontoon length, m (scales with b a^-2)"}
+      flight_thickness: {$ref: "#/$defs/positive", description: "screw: axial thickness of the flight, m (scales with a)"}
+      separation: {$ref: "#/$defs/positive", description: "screw: distance between the two pontoon axes, m (scales with a)"}
+      mass: {$ref: "#/$defs/positive", description: "wheel: load it carries; screw: whole vehicle, kg"}
+      segments: {type: integer, minimum: 12, default: 36, description: "facets around the rim or screw core"}
       outline:
+        description: "wheel outline (ignored for screws)"
         default: {type: smooth}
         oneOf:
           - type: object
@@ -130,19 +142,26 @@ properties:
       sets:
         type: array
         minItems: 2
-        description: "the reference set (r = s = q = 1) first, then the scaled sets"
+        description: "the reference set (all scalars 1) first, then the scaled sets; wheels take r, s, q, screws a, b, c"
         items:
           type: object
           additionalProperties: false
-          required: [name, r, s]
+          required: [name]
           properties:
             name: {type: string, pattern: "^[A-Za-z0-9-]+$"}
-            r: {$ref: "#/$defs/positive"}
-            s: {$ref: "#/$defs/positive"}
-            q: {$ref: "#/$defs/positive", default: 1.0}
-            diameter: {$ref: "#/$defs/positive", description: "optional check: must equal r times the reference diameter"}
-            width: {$ref: "#/$defs/positive", description: "optional check: must equal s r^-2 times the reference width"}
-            mass: {$ref: "#/$defs/positive", description: "optional check: must equal s times the reference mass"}
+            r: {$ref: "#/$defs/positive", description: "wheel length scalar"}
+            s: {$ref: "#/$defs/positive", description: "wheel mass scalar"}
+            q: {$ref: "#/$defs/positive", description: "wheel gravity scalar (default 1)"}
+            a: {$ref: "#/$defs/positive", description: "screw pitch scalar"}
+            b: {$ref: "#/$defs/positive", description: "screw mass scalar"}
+            c: {$ref: "#/$defs/positive", description: "screw gravity scalar (default 1)"}
+            diameter: {$ref: "#/$defs/positive", description: "optional check against the law"}
+            width: {$ref: "#/$defs/positive", description: "optional check against the law"}
+            pitch: {$ref: "#/$defs/positive", description: "optional check against the law"}
+            r_inner: {$ref: "#/$defs/positive", description: "optional check against the law"}
+            r_outer: {$ref: "#/$defs/positive", description: "optional check against the law"}
+            length: {$ref: "#/$defs/positive", description: "optional check against the law"}
+            mass: {$ref: "#/$defs/positive", description: "optional check against the law"}
   design:
     type: array
     description: "optional design table from python -m analysis.design; checked against the law"

@@ -1,8 +1,8 @@
-"""Physics checks of the wheel model, run inside YADE by tests/test_physics.py.
+"""Physics checks of the vehicle models, run inside YADE by tests/test_physics.py.
 
-Usage: ``python3 wheel_checks.py PARAMS.json``; ``params["check"]`` names the check,
+Usage: ``python3 vehicle_checks.py PARAMS.json``; ``params["check"]`` names the check,
 ``params["outputs"]["result"]`` receives its measurements as JSON. Each check
-builds its scene with the same functions as ``yade_scripts/run_wheel.py``.
+builds its scene with the same functions as ``yade_scripts/run_vehicle.py``.
 """
 
 import json
@@ -17,13 +17,14 @@ from common import (
     contact_functor,
     load_params,
 )
-from run_wheel import Wheel, add_wheel, load_bed_scene
+from run_vehicle import load_bed_scene, step
+from vehicles import _force_and_torque, build_vehicle
 from yade import O, utils
 from yade.minieigenHP import Vector3
 
 
 def free_fall(params: dict) -> dict:
-    """The wheel alone under gravity, with the drive's blocked DOFs and the run's engines."""
+    """The vehicle alone under gravity, with the drive's blocked DOFs and the run's engines."""
     ids = add_materials(params["material"])
     O.engines = build_engines(
         gravity=params["gravity"],
@@ -32,13 +33,16 @@ def free_fall(params: dict) -> dict:
         extra=[],
     )
     O.dt = 1e-5
-    body, _ = add_wheel(params, ids["wheel"], np.array([0.0, 0.0, 1.0]))
-    body.state.blockedDOFs = "yXYZ"
-    body.state.angVel = Vector3(0, params["vehicle"]["omega"], 0)
-    advance(10)
-    v0, t0 = body.state.vel[2], O.time
-    advance(2000)
-    return {"acceleration": -(body.state.vel[2] - v0) / (O.time - t0), "omega": body.state.angVel[1]}
+    vehicle = build_vehicle(params["vehicle"], ids["wheel"], np.array([0.0, 0.0, 1.0]))
+    vehicle.drive(params["vehicle"]["omega"])
+    step(vehicle, 10)
+    v0, t0 = vehicle.velocity()[2], O.time
+    step(vehicle, 2000)
+    return {
+        "acceleration": -(vehicle.velocity()[2] - v0) / (O.time - t0),
+        "spins": [float(np.linalg.norm(np.array(b.state.angVel))) for b in vehicle.bodies],
+        "mass": sum(b.state.mass for b in vehicle.bodies),
+    }
 
 
 def _floor(ids: dict, radius: float, length: float, width: float) -> None:
@@ -63,8 +67,8 @@ def rolling(params: dict) -> dict:
     )
     O.dt = params["timestep"]
     rim = params["vehicle"]["diameter"] / 2
-    body, members = add_wheel(params, ids["wheel"], np.array([0.1, 0.0, rim + 1e-4]))
-    wheel = Wheel(body, members)
+    wheel = build_vehicle(params["vehicle"], ids["wheel"], np.array([0.1, 0.0, rim + 1e-4]))
+    body, members = wheel.body, wheel.members
     # Settle without spin, the wheel alone damped, as the run's lowering does.
     body.state.blockedDOFs = "xyXYZ"
     for b in O.bodies:
@@ -80,7 +84,7 @@ def rolling(params: dict) -> dict:
     normal, torque, mismatch = [], [], []
     for _ in range(params["samples"]):
         advance(params["sample_every"])
-        force, tq = wheel.force_and_torque()
+        force, tq = _force_and_torque(body)
         normal.append(force[2])
         torque.append(-tq[1])
         mismatch.append(contact_torque_mismatch(body, set(members), tq))
@@ -130,24 +134,22 @@ def bed_torque(params: dict) -> dict:
     ids, _, meta = load_bed_scene(params)
     surface = meta["surface_z"]
     vehicle = params["vehicle"]
-    body, members = add_wheel(
-        params, ids["wheel"], np.array([vehicle["diameter"], 0.0, surface + 0.45 * vehicle["diameter"]])
+    wheel = build_vehicle(
+        vehicle, ids["wheel"], np.array([vehicle["diameter"], 0.0, surface + 0.45 * vehicle["diameter"]])
     )
-    wheel = Wheel(body, members)
+    body, members = wheel.body, wheel.members
     body.state.blockedDOFs = "yXYZ"
     body.state.angVel = Vector3(0, vehicle["omega"], 0)
     advance(int(0.05 / O.dt))
     mismatch, norms = [], []
     for _ in range(params["samples"]):
         advance(params["sample_every"])
-        _, tq = wheel.force_and_torque()
+        _, tq = _force_and_torque(body)
         mismatch.append(contact_torque_mismatch(body, set(members), tq))
         norms.append(float(np.linalg.norm(tq)))
-    member_force, member_torque = wheel.member_force_and_torque()
     return {
         "max_relative_mismatch": float(np.max(np.array(mismatch) / np.array(norms))),
         "mean_torque_norm": float(np.mean(norms)),
-        "member_sum_relative": float(np.linalg.norm(member_torque - wheel.force_and_torque()[1]) / norms[-1]),
     }
 
 

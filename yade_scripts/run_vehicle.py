@@ -1,12 +1,12 @@
-"""One wheel run: a rigid facet wheel lowered onto a settled bed, then driven at constant spin.
+"""One vehicle run: a wheel or a pair of screw pontoons lowered onto a settled bed, then driven.
 
-Usage (through the launcher): ``python3 run_wheel.py PARAMS.json``.
+Usage (through the launcher): ``python3 run_vehicle.py PARAMS.json``.
 
 Phases:
-1. lowering: the wheel, not spinning, free only to sink, until it carries its
+1. lowering: the vehicle, not spinning, free only to sink, until it carries its
    weight (a wheel dropped already spinning runs backwards while it lands);
-2. driving: spin held exactly at ``omega`` about the axle (y), forward motion
-   (x) and sinkage (z) free, every other degree of freedom held.
+2. driving: spin held exactly at ``omega`` about each axle, forward motion (x)
+   and sinkage (z) free, every other degree of freedom held.
 
 Samples (every ``sample_interval`` s of the driving phase) are read after the
 integrator of a step, so forces are complete. Writes the time series (CSV) and
@@ -38,9 +38,9 @@ from common import (
     wheel_material,
     write_json_atomic,
 )
-from geometry import outer_radius, wheel_mesh
-from yade import O, Sphere, utils
-from yade.minieigenHP import Vector3
+from vehicles import VEHICLES as VEHICLE_CLASSES
+from vehicles import build_vehicle
+from yade import O, Sphere
 
 from analysis import gsl, steady, validity
 
@@ -87,74 +87,29 @@ def surface_profile(band_half_width: float, cell: float, length: float) -> tuple
     return centres, np.nanmean(grid, axis=1)
 
 
-def add_wheel(params: dict, wheel_material: int, centre: np.ndarray):
-    """Append the wheel as one clump of facets; mass and inertia set from the config, not the mesh."""
-    vehicle = params["vehicle"]
-    triangles = wheel_mesh(
-        diameter=vehicle["diameter"],
-        width=vehicle["width"],
-        outline=vehicle["outline"],
-        segments=vehicle["segments"],
-    )
-    facets = []
-    for tri in triangles:
-        f = utils.facet([Vector3(*(v + centre)) for v in tri], material=wheel_material, fixed=False)
-        f.state.mass = 1.0  # appendClumped needs positive member masses; overridden below
-        facets.append(f)
-    clump_id, member_ids = O.bodies.appendClumped(facets)
-    wheel = O.bodies[clump_id]
-    mass, radius, width = vehicle["mass"], vehicle["diameter"] / 2, vehicle["width"]
-    wheel.state.mass = mass
-    axial = 0.5 * mass * radius**2
-    transverse = mass * (3 * radius**2 + width**2) / 12
-    wheel.state.inertia = Vector3(transverse, axial, transverse)
-    wheel.state.pos = Vector3(*centre)
-    wheel.state.isDamped = False
-    return wheel, member_ids
+def step(vehicle, steps: int) -> None:
+    """Advance ``steps`` DEM steps, keeping a multi-body vehicle rigid after each one."""
+    if len(vehicle.bodies) == 1:
+        advance(steps)
+        return
+    for _ in range(int(steps)):
+        O.step()
+        vehicle.couple()
 
 
-class Wheel:
-    """Reads the wheel's kinematics and the contact force and torque on it."""
+def lower(vehicle, params: dict, gravity: float) -> dict:
+    """Let the non-spinning vehicle sink until its contact force carries its weight.
 
-    def __init__(self, body, member_ids: list[int]) -> None:
-        self.body, self.members = body, list(member_ids)
-
-    def force_and_torque(self) -> tuple[np.ndarray, np.ndarray]:
-        """Total contact force and torque about the wheel centre, as the integrator summed them.
-
-        NewtonIntegrator accumulates the facets' forces and moments into the
-        clump's own entry; ``sync=True`` makes that entry valid under OpenMP.
-        """
-        wid = self.body.id
-        return np.array(O.forces.f(wid, sync=True)), np.array(O.forces.t(wid, sync=True))
-
-    def member_force_and_torque(self) -> tuple[np.ndarray, np.ndarray]:
-        """The same total summed here over the facets: the independent check of the torque reading."""
-        centre = self.body.state.pos
-        force, torque = Vector3(0, 0, 0), Vector3(0, 0, 0)
-        for mid in self.members:
-            f = O.forces.f(mid, sync=True)
-            force += f
-            torque += O.forces.t(mid, sync=True) + (O.bodies[mid].state.pos - centre).cross(f)
-        return np.array(force), np.array(torque)
-
-
-def lower(wheel: Wheel, params: dict, gravity: float) -> dict:
-    """Let the non-spinning wheel sink until its contact force carries its weight.
-
-    A viscous damper on the wheel's vertical velocity alone (a permanent force
+    A viscous damper on the vehicle's vertical velocity alone (a permanent force
     ``-c v_z``, updated every few steps) kills the landing bounce without
     touching the grains or slowing the sinkage under load as local damping
     would; it is removed before the drive starts.
     """
     drive = params["drive"]
-    length = params["vehicle"]["diameter"]
+    length = vehicle.length
     mass = params["vehicle"]["mass"]
-    body = wheel.body
-    body.state.blockedDOFs = "xyXYZ"
-    body.state.vel = Vector3(0, 0, 0)
-    body.state.angVel = Vector3(0, 0, 0)
-    # Critical damping of a wheel resting on a contact that sinks l/10 under its weight.
+    vehicle.hold()
+    # Critical damping of a vehicle resting on a contact that sinks l/10 under its weight.
     coefficient = drive["lower_damping"] * 2 * mass * math.sqrt(10 * gravity / length)
     t_min = gsl.time_from_dimensionless(tau=drive["lower_tau_min"], gravity=gravity, length=length)
     t_max = gsl.time_from_dimensionless(tau=drive["lower_tau_max"], gravity=gravity, length=length)
@@ -168,18 +123,18 @@ def lower(wheel: Wheel, params: dict, gravity: float) -> dict:
     while O.time - start < t_max:
         normal, vertical = [], []
         for _ in range(block):
-            damper = -coefficient * body.state.vel[2]
-            O.forces.setPermF(body.id, Vector3(0, 0, damper))
-            advance(update)
-            normal.append(wheel.force_and_torque()[0][2] - damper)
-            vertical.append(body.state.vel[2])
+            damper = -coefficient * vehicle.velocity()[2]
+            vehicle.set_vertical_force(damper)
+            step(vehicle, update)
+            normal.append(vehicle.force_and_drive_torque()[0][2] - damper)
+            vertical.append(vehicle.velocity()[2])
         ratio = float(np.mean(normal)) / weight
         progress(extra=f"carried weight {100 * ratio:.0f} %, max |vz| {max(map(abs, vertical)):.2g} m/s")
         still = float(np.max(np.abs(vertical))) < drive["lower_still_velocity"] * math.sqrt(gravity * length)
         settled = still and abs(ratio - 1) < drive["lower_weight_tolerance"]
         if O.time - start >= t_min and settled:
             break
-    O.forces.setPermF(body.id, Vector3(0, 0, 0))
+    vehicle.set_vertical_force(0.0)
     return {"duration": O.time - start, "weight_ratio": ratio, "reached": settled}
 
 
@@ -203,73 +158,69 @@ def load_bed_scene(params: dict) -> tuple[dict[str, int], float, dict]:
 def main() -> None:
     started = time.time()
     params = load_params(sys.argv)
-    vehicle, drive, bed = params["vehicle"], params["drive"], params["bed"]
+    spec, drive, bed = params["vehicle"], params["drive"], params["bed"]
     gravity = params["gravity"]
     ids, critical, bed_meta = load_bed_scene(params)
     grain_size = params["grain_size"]
     contact = contact_description(params["material"], params["rolling_radius"])
     log("contact model: " + ", ".join(f"{k} = {v}" for k, v in contact.items()))
 
-    radius = vehicle["diameter"] / 2
-    r_out = outer_radius(diameter=vehicle["diameter"], outline=vehicle["outline"])
-    xs, surface = surface_profile(vehicle["width"] / 2, grain_size, bed["length"])
-    x0 = r_out + 2 * grain_size
-    under = np.abs(xs - x0) <= r_out
-    z0 = float(np.nanmax(surface[under])) + r_out + 0.25 * grain_size
-    wheel_body, members = add_wheel(params, ids["wheel"], np.array([x0, 0.0, z0]))
-    iter_before_wheel = O.iter
-    wheel = Wheel(wheel_body, members)
+    vehicle_class = VEHICLE_CLASSES[spec.get("kind", "wheel")]
+    reach = vehicle_class.reach_of(spec)
+    xs, surface = surface_profile(vehicle_class.footprint_half_width(spec), grain_size, bed["length"])
+    x0 = reach + 2 * grain_size
+    under = np.abs(xs - x0) <= reach
+    z0 = float(np.nanmax(surface[under])) + vehicle_class.depth_of(spec) + 0.25 * grain_size
+    vehicle = build_vehicle(spec, ids["wheel"], np.array([x0, 0.0, z0]))
+    iter_before_vehicle = O.iter
     log(
-        f"run: {sphere_count()} spheres, {len(members)} wheel facets, dt = {O.dt:.3e} s "
+        f"run: {sphere_count()} spheres, {vehicle.kind} of {vehicle.facet_count} facets, dt = {O.dt:.3e} s "
         f"({params['timestep_safety']} of critical {critical:.3e} s), g = {gravity} m/s2, "
-        f"omega = {vehicle['omega']:.4f} rad/s, mass = {vehicle['mass']} kg"
+        f"omega = {spec['omega']:.4f} rad/s, mass = {spec['mass']} kg"
     )
-    landing = lower(wheel, params, gravity)
+    landing = lower(vehicle, params, gravity)
     log(f"lowering done: {landing['duration']:.3f} s, weight carried {100 * landing['weight_ratio']:.1f} %")
 
-    omega = vehicle["omega"]
-    wheel_body.state.blockedDOFs = "yXYZ"
-    wheel_body.state.angVel = Vector3(0, omega, 0)
-    t_drive = gsl.time_from_dimensionless(tau=drive["drive_tau"], gravity=gravity, length=vehicle["diameter"])
+    omega = spec["omega"]
+    vehicle.drive(omega)
+    t_drive = gsl.time_from_dimensionless(tau=drive["drive_tau"], gravity=gravity, length=vehicle.length)
     interval = max(1, int(round(drive["sample_interval"] / O.dt)))
-    x_stop = bed["length"] - r_out - 2 * grain_size
+    x_stop = bed["length"] - reach - 2 * grain_size
+    no_slip = vehicle.no_slip_speed(omega)
     rows: list[list[float]] = []
     t_start, iter_start, wall_start = O.time, O.iter, time.time()
     progress = Progress("driving", t_drive)
     reason = "duration"
     while O.time - t_start < t_drive:
-        advance(interval)
-        force, torque = wheel.force_and_torque()
-        state = wheel_body.state
+        step(vehicle, interval)
+        force, drive_torque = vehicle.force_and_drive_torque()
+        (x, _, z), (v, _, vz) = vehicle.position(), vehicle.velocity()
         t = O.time - t_start
-        x, z = state.pos[0], state.pos[2]
-        v = state.vel[0]
-        drive_torque = -torque[1]
-        sink = float(np.interp(x, xs, surface)) - (z - radius)
+        sink = float(np.interp(x, xs, surface)) - (z - vehicle.bottom_offset)
         rows.append(
             [
                 t,
-                gsl.dimensionless_time(time=t, gravity=gravity, length=vehicle["diameter"]),
+                gsl.dimensionless_time(time=t, gravity=gravity, length=vehicle.length),
                 x,
                 z,
                 v,
-                state.vel[2],
+                vz,
                 sink,
                 drive_torque,
                 drive_torque * omega,
-                1.0 - v / (omega * radius),
+                1.0 - v / no_slip,
                 force[2],
                 force[0],
             ]
         )
         if not all(math.isfinite(value) for value in rows[-1]):
             raise SystemExit(f"run: non-finite sample at t = {t:.4f} s: {rows[-1]}")
-        if z < 0 or z > bed["depth"] + 10 * radius:
-            raise SystemExit(f"run: wheel left the bed (z = {z:.4f} m at t = {t:.4f} s)")
+        if z < 0 or z > bed["depth"] + 10 * reach:
+            raise SystemExit(f"run: vehicle left the bed (z = {z:.4f} m at t = {t:.4f} s)")
         progress(extra=f"x = {x:.3f} m, P = {drive_torque * omega:.3g} W")
         if x >= x_stop:
             reason = "end_of_bed"
-            log(f"driving: wheel reached the end of the bed at t = {t:.4f} s")
+            log(f"driving: vehicle reached the end of the bed at t = {t:.4f} s")
             break
     progress(force=True)
 
@@ -278,11 +229,12 @@ def main() -> None:
     summary = summarize(series, params, drive)
     summary.update(
         {
+            "vehicle_kind": vehicle.kind,
             "termination": reason,
             "drive_time": float(O.time - t_start),
             "drive_steps": int(O.iter - iter_start),
             "drive_wall_time_s": time.time() - wall_start,
-            "sphere_steps_total": int(sphere_count() * (O.iter - iter_before_wheel)),
+            "sphere_steps_total": int(sphere_count() * (O.iter - iter_before_vehicle)),
             "total_steps": int(O.iter),
             "timestep": O.dt,
             "critical_timestep": critical,
@@ -299,7 +251,7 @@ def main() -> None:
             **provenance(params, started),
         }
     )
-    summary.update(grouser_check(vehicle, summary))
+    summary.update(grouser_check(spec, summary))
     write_json_atomic(params["outputs"]["summary"], summary)
     log(
         f"run done: P = {summary['power_mean']:.4g} +- {summary['power_se']:.2g} W, "
@@ -310,7 +262,7 @@ def main() -> None:
 
 def grouser_check(vehicle: dict, summary: dict) -> dict:
     """The spec's straight-grouser spacing criterion at the measured slip and sinkage; warns in the log."""
-    outline = vehicle["outline"]
+    outline = vehicle.get("outline", {"type": "none"})
     if outline["type"] != "straight_grousers":
         return {}
     bound = validity.grouser_spacing_bound(

@@ -1,0 +1,230 @@
+"""The vehicles a run drives: a wheel (GSL) or a pair of screw pontoons (HGSL).
+
+Each vehicle is built from facets (meshes of ``geometry.py``) clumped into rigid
+bodies whose mass and inertia are set from the config, not derived from the
+mesh, and exposes what the run needs: its placement, its DOF handling for the
+lowering and driving phases, its kinematics, and the contact force and
+driving torque on it. Runs inside YADE (Debian python3, numpy, yade).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from geometry import outer_radius, screw_mesh, wheel_mesh
+from yade import O, utils
+from yade.minieigenHP import Vector3
+
+
+def _clump(triangles: np.ndarray, material_id: int, centre: np.ndarray, mass: float, inertia: Vector3):
+    """Append ``triangles`` (vehicle frame) at ``centre`` as one clump of the given mass and inertia."""
+    facets = []
+    for tri in triangles:
+        facet = utils.facet([Vector3(*(v + centre)) for v in tri], material=material_id, fixed=False)
+        facet.state.mass = 1.0  # appendClumped needs positive member masses; overridden below
+        facets.append(facet)
+    clump_id, member_ids = O.bodies.appendClumped(facets)
+    body = O.bodies[clump_id]
+    body.state.mass = mass
+    body.state.inertia = inertia
+    body.state.pos = Vector3(*centre)
+    body.state.isDamped = False
+    return body, list(member_ids)
+
+
+def _force_and_torque(body) -> tuple[np.ndarray, np.ndarray]:
+    """Contact force and torque on a clump, as NewtonIntegrator summed its facets' (``sync`` for OpenMP)."""
+    return np.array(O.forces.f(body.id, sync=True)), np.array(O.forces.t(body.id, sync=True))
+
+
+class Wheel:
+    """A rigid facet wheel, axle along y, driven about +y (forward is +x)."""
+
+    kind = "wheel"
+
+    def __init__(self, vehicle: dict, material_id: int, centre: np.ndarray) -> None:
+        self.spec = vehicle
+        self.length = vehicle["diameter"]  # the law's characteristic length
+        self.rim_radius = vehicle["diameter"] / 2
+        self.reach = outer_radius(diameter=vehicle["diameter"], outline=vehicle["outline"])
+        mass, width = vehicle["mass"], vehicle["width"]
+        triangles = wheel_mesh(
+            diameter=vehicle["diameter"],
+            width=width,
+            outline=vehicle["outline"],
+            segments=vehicle["segments"],
+        )
+        r = self.rim_radius
+        inertia = Vector3(
+            mass * (3 * r**2 + width**2) / 12, 0.5 * mass * r**2, mass * (3 * r**2 + width**2) / 12
+        )
+        self.body, self.members = _clump(triangles, material_id, centre, mass, inertia)
+        self.bodies = [self.body]
+        self.facet_count = len(self.members)
+
+    @staticmethod
+    def footprint_half_width(vehicle: dict) -> float:
+        """Half the width of the track the vehicle runs on."""
+        return vehicle["width"] / 2
+
+    @staticmethod
+    def reach_of(vehicle: dict) -> float:
+        """Largest distance from the vehicle centre to its outline, below and ahead."""
+        return outer_radius(diameter=vehicle["diameter"], outline=vehicle["outline"])
+
+    @staticmethod
+    def depth_of(vehicle: dict) -> float:
+        """Distance from the centre down to the lowest point of the outline."""
+        return outer_radius(diameter=vehicle["diameter"], outline=vehicle["outline"])
+
+    @property
+    def bottom_offset(self) -> float:
+        """Distance from the centre down to the point sinkage is measured at (the rim)."""
+        return self.rim_radius
+
+    def no_slip_speed(self, omega: float) -> float:
+        """Forward speed at zero slip: omega R."""
+        return omega * self.rim_radius
+
+    def hold(self) -> None:
+        """Lowering: not spinning, free only to sink."""
+        self.body.state.blockedDOFs = "xyXYZ"
+        self.body.state.vel = Vector3(0, 0, 0)
+        self.body.state.angVel = Vector3(0, 0, 0)
+
+    def drive(self, omega: float) -> None:
+        """Driving: spin held exactly about the axle, forward motion and sinkage free."""
+        self.body.state.blockedDOFs = "yXYZ"
+        self.body.state.angVel = Vector3(0, omega, 0)
+
+    def couple(self) -> None:
+        """One rigid body: nothing to couple."""
+
+    def position(self) -> np.ndarray:
+        return np.array(self.body.state.pos)
+
+    def velocity(self) -> np.ndarray:
+        return np.array(self.body.state.vel)
+
+    def force_and_drive_torque(self) -> tuple[np.ndarray, float]:
+        """Contact force on the vehicle and the driving torque (minus the contact torque about the axle)."""
+        force, torque = _force_and_torque(self.body)
+        return force, -torque[1]
+
+    def set_vertical_force(self, force: float) -> None:
+        """An extra (permanent) vertical force on the vehicle, e.g. the lowering damper."""
+        O.forces.setPermF(self.body.id, Vector3(0, 0, force))
+
+
+class ScrewPair:
+    """Two counter-rotating screw pontoons on one rigid vehicle, axes along x (the direction of travel).
+
+    The screws are two clumps of half the vehicle mass; after every step their
+    forward and vertical motion is projected onto a common one (mean velocity
+    and position, which conserves momentum), so they move as one rigid body
+    while each spins at its prescribed rate: +omega for the right-handed screw
+    at +y, -omega for its mirror image at -y, both driving the vehicle to +x.
+    """
+
+    kind = "screw"
+
+    def __init__(self, vehicle: dict, material_id: int, centre: np.ndarray) -> None:
+        self.spec = vehicle
+        self.length = vehicle["pitch"]  # the law's characteristic length
+        self.reach = vehicle["r_outer"]
+        half_mass = vehicle["mass"] / 2
+        r, length = vehicle["r_outer"], vehicle["length"]
+        inertia = Vector3(
+            0.5 * half_mass * r**2,
+            half_mass * (3 * r**2 + length**2) / 12,
+            half_mass * (3 * r**2 + length**2) / 12,
+        )
+        self.bodies, self.handedness = [], []
+        self.facet_count = 0
+        for side in (1, -1):
+            triangles = screw_mesh(
+                pitch=vehicle["pitch"],
+                r_inner=vehicle["r_inner"],
+                r_outer=vehicle["r_outer"],
+                length=length,
+                flight_thickness=vehicle["flight_thickness"],
+                handedness=side,
+                segments=vehicle["segments"],
+            )
+            offset = np.array([0.0, side * vehicle["separation"] / 2, 0.0])
+            body, members = _clump(triangles, material_id, centre + offset, half_mass, inertia)
+            self.bodies.append(body)
+            self.handedness.append(side)
+            self.facet_count += len(members)
+
+    @staticmethod
+    def footprint_half_width(vehicle: dict) -> float:
+        return vehicle["separation"] / 2 + vehicle["r_outer"]
+
+    @staticmethod
+    def reach_of(vehicle: dict) -> float:
+        """Half the pontoon length ahead, the flight radius below."""
+        return max(vehicle["length"] / 2, vehicle["r_outer"])
+
+    @staticmethod
+    def depth_of(vehicle: dict) -> float:
+        return vehicle["r_outer"]
+
+    @property
+    def bottom_offset(self) -> float:
+        """Sinkage is the engagement of the flight tips below the surface."""
+        return self.spec["r_outer"]
+
+    def no_slip_speed(self, omega: float) -> float:
+        """Forward speed of a screw advancing like a nut: omega p / (2 pi)."""
+        return omega * self.spec["pitch"] / (2 * math.pi)
+
+    def hold(self) -> None:
+        for body in self.bodies:
+            body.state.blockedDOFs = "xyXYZ"
+            body.state.vel = Vector3(0, 0, 0)
+            body.state.angVel = Vector3(0, 0, 0)
+
+    def drive(self, omega: float) -> None:
+        for body, side in zip(self.bodies, self.handedness, strict=True):
+            body.state.blockedDOFs = "yXYZ"
+            body.state.angVel = Vector3(side * omega, 0, 0)
+
+    def couple(self) -> None:
+        """Project both screws' x and z motion onto their mean: the rigid link of the vehicle."""
+        a, b = (body.state for body in self.bodies)
+        for i in (0, 2):
+            v = 0.5 * (a.vel[i] + b.vel[i])
+            p = 0.5 * (a.pos[i] + b.pos[i])
+            for state in (a, b):
+                vel, pos = state.vel, state.pos
+                vel[i], pos[i] = v, p
+                state.vel, state.pos = vel, pos
+
+    def position(self) -> np.ndarray:
+        return np.mean([np.array(b.state.pos) for b in self.bodies], axis=0)
+
+    def velocity(self) -> np.ndarray:
+        return np.mean([np.array(b.state.vel) for b in self.bodies], axis=0)
+
+    def force_and_drive_torque(self) -> tuple[np.ndarray, float]:
+        """Total contact force and the summed driving torques of both screws about their own axes."""
+        force, torque = np.zeros(3), 0.0
+        for body, side in zip(self.bodies, self.handedness, strict=True):
+            f, t = _force_and_torque(body)
+            force += f
+            torque += -side * t[0]
+        return force, torque
+
+    def set_vertical_force(self, force: float) -> None:
+        for body in self.bodies:
+            O.forces.setPermF(body.id, Vector3(0, 0, force / len(self.bodies)))
+
+
+VEHICLES = {"wheel": Wheel, "screw": ScrewPair}
+
+
+def build_vehicle(vehicle: dict, material_id: int, centre: np.ndarray):
+    """The vehicle of a run's ``vehicle`` parameters, placed with its centre at ``centre``."""
+    return VEHICLES[vehicle.get("kind", "wheel")](vehicle, material_id, centre)
