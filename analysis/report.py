@@ -276,6 +276,12 @@ def write_report(
             f"{len(unsteady)} comparisons include a run whose window was not steady: treat them "
             "with suspicion."
         )
+    unsettled = int((abs(summary["lowering_weight_ratio"] - 1) > 0.1).sum())
+    if unsettled:
+        notes.append(
+            f"{unsettled} runs started driving before the vehicle carried its weight within 10 % "
+            "(lowering_weight_ratio in summary.nc): lengthen simulation.lower_tau_max."
+        )
     if "grouser_spacing" in summary:
         sparse = int((summary["grouser_spacing"] >= summary["grouser_spacing_bound"]).sum())
         if sparse:

@@ -108,3 +108,21 @@ def test_settled_bed_meets_its_tolerances_and_stays_put(tmp_path, tiny_campaign)
     assert abs(result["contacts_after"] - result["contacts_before"]) <= 0.02 * result["contacts_before"]
     assert result["kinetic_after"] <= max(2 * result["kinetic_before"], 1e-9)
     assert result["max_top_z"] <= config.config["bed"]["depth"] + 1e-4
+
+
+def test_driving_power_balances_the_energy_books(tmp_path, tiny_campaign):
+    _, _, results = tiny_campaign
+    config = campaign.expand(campaign.validate(TINY_CONFIG))
+    spec = config.runs["set1_speed1_seed1"]
+    bed = results / "beds" / spec["bed_id"]
+    result = run_check(
+        tmp_path,
+        "power_balance",
+        outline="straight",
+        **{k: spec[k] for k in ("material", "timestep_safety", "rolling_radius", "gravity", "drive")},
+        inputs={"bed": str(bed / "bed.yade.gz"), "meta": str(bed / "bed.json")},
+        settle_time=0.25,
+        steps=6000,
+    )
+    assert result["motor_work"] > 0
+    assert result["booked"] == pytest.approx(result["motor_work"], rel=0.05)

@@ -17,7 +17,7 @@ from common import (
     contact_functor,
     load_params,
 )
-from run_vehicle import load_bed_scene, step
+from run_vehicle import load_bed_scene, lower, step
 from vehicles import _force_and_torque, build_vehicle
 from yade import O, utils
 from yade.minieigenHP import Vector3
@@ -169,11 +169,60 @@ def bed_stability(params: dict) -> dict:
     }
 
 
+def power_balance(params: dict) -> dict:
+    """Motor work against the energy bookkeeping of the whole scene over a driving window.
+
+    Motor work (driving torque times omega, integrated every step) must equal the
+    change of kinetic, gravitational and elastic (Hertz normal 2/5 F delta, shear
+    elastic) energy plus what friction and viscous damping dissipated, as the law
+    books them. Rolling resistance is switched off here: the law does not book its
+    dissipation, and this check is about the power reading, not that channel.
+    """
+    ids, _, meta = load_bed_scene(params)
+    law = O.engines[2].lawDispatcher.functors[0]
+    law.includeMoment = False
+    law.calcEnergy = True
+    spec = params["vehicle"]
+    vehicle = build_vehicle(
+        spec, ids["wheel"], np.array([spec["diameter"], 0.0, meta["surface_z"] + 0.55 * spec["diameter"]])
+    )
+    lower(vehicle, params, params["gravity"])
+    vehicle.drive(spec["omega"])
+    step(vehicle, int(params["settle_time"] / O.dt))
+    gravity = params["gravity"]
+
+    def energies() -> dict:
+        bodies = [b for b in O.bodies if b is not None and (b.isClump or b.isStandalone) and b.dynamic]
+        normal = sum(
+            0.4 * np.linalg.norm(np.array(i.phys.normalForce)) * i.geom.penetrationDepth
+            for i in O.interactions
+            if i.isReal
+        )
+        return {
+            "kinetic": utils.kineticEnergy(),
+            "gravity": sum(b.state.mass * gravity * b.state.pos[2] for b in bodies),
+            "normal_elastic": normal,
+            "shear_elastic": law.shearEnergy,
+            "friction": law.frictionDissipation,
+            "normal_damping": law.normDampDissip,
+            "shear_damping": law.shearDampDissip,
+        }
+
+    before = energies()
+    motor = 0.0
+    for _ in range(params["steps"]):
+        step(vehicle, 1)
+        motor += vehicle.force_and_drive_torque()[1] * spec["omega"] * O.dt
+    change = {k: v - before[k] for k, v in energies().items()}
+    return {"motor_work": motor, **change, "booked": sum(change.values())}
+
+
 CHECKS = {
     "free_fall": free_fall,
     "rolling": rolling,
     "bed_torque": bed_torque,
     "bed_stability": bed_stability,
+    "power_balance": power_balance,
 }
 
 if __name__ == "__main__":
