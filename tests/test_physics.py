@@ -87,6 +87,9 @@ def test_recorded_torque_is_the_sum_over_contacts_on_a_bed(tmp_path, tiny_campai
     )
     assert result["mean_torque_norm"] > 0
     assert result["max_relative_mismatch"] < 1e-3
+    # Rolling resistance per material pair (spec: grain-grain 0.07, grain-wheel 0.17).
+    assert result["wheel_contact_eta"] == [spec["material"]["grain_wheel"]["rolling_friction"]]
+    assert result["bed_contact_eta"] == [spec["material"]["grain_grain"]["rolling_friction"]]
 
 
 def test_settled_bed_meets_its_tolerances_and_stays_put(tmp_path, tiny_campaign):

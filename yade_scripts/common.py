@@ -133,9 +133,9 @@ def contact_functor(
 ) -> Ip2_FrictMat_FrictMat_MindlinPhys:
     """Hertz-Mindlin physics with per-pair restitution and friction.
 
-    Rolling resistance: this Ip2 takes one coefficient for all pairs, so the
-    grain-grain value is used (clump shape carries most of the rolling
-    resistance of the bed); docs/physics.md records the limitation.
+    Rolling resistance: this Ip2 takes one coefficient for all pairs; it gets the
+    grain-grain value, and the vehicle sets its own contacts to the grain-wheel
+    value (``vehicles._Vehicle.correct_rolling_limits``).
     """
     g, w = ids["grain"], ids["wheel"]
     gg, gw = material["grain_grain"], material["grain_wheel"]
@@ -163,7 +163,8 @@ def contact_description(material: dict, grain_radius: float) -> dict:
         "contact_restitution_grain_wheel": gw["restitution"],
         "contact_friction_grain_grain": gg["friction"],
         "contact_friction_grain_wheel": gw["friction"],
-        "contact_rolling_friction_all_pairs": gg["rolling_friction"],
+        "contact_rolling_friction_grain_grain": gg["rolling_friction"],
+        "contact_rolling_friction_grain_wheel": gw["rolling_friction"],
         "contact_rolling_stiffness": ROLLING_STIFFNESS_FACTOR * material["grain"]["young"] * grain_radius**3,
         "grain_young": material["grain"]["young"],
         "wheel_young": material["wheel"]["young"],

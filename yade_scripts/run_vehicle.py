@@ -91,10 +91,11 @@ def step(vehicle, steps: int) -> None:
     """Advance ``steps`` DEM steps, keeping a multi-body vehicle rigid after each one."""
     if len(vehicle.bodies) == 1:
         advance(steps)
-        return
-    for _ in range(int(steps)):
-        O.step()
-        vehicle.couple()
+    else:
+        for _ in range(int(steps)):
+            O.step()
+            vehicle.couple()
+    vehicle.correct_rolling_limits()
 
 
 def lower(vehicle, params: dict, gravity: float) -> dict:
@@ -171,7 +172,9 @@ def main() -> None:
     x0 = reach + 2 * grain_size
     under = np.abs(xs - x0) <= reach
     z0 = float(np.nanmax(surface[under])) + vehicle_class.depth_of(spec) + 0.25 * grain_size
-    vehicle = build_vehicle(spec, ids["wheel"], np.array([x0, 0.0, z0]))
+    vehicle = build_vehicle(
+        spec, ids["wheel"], np.array([x0, 0.0, z0]), params["material"]["grain_wheel"]["rolling_friction"]
+    )
     iter_before_vehicle = O.iter
     log(
         f"run: {sphere_count()} spheres, {vehicle.kind} of {vehicle.facet_count} facets, dt = {O.dt:.3e} s "

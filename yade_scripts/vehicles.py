@@ -38,7 +38,31 @@ def _force_and_torque(body) -> tuple[np.ndarray, np.ndarray]:
     return np.array(O.forces.f(body.id, sync=True)), np.array(O.forces.t(body.id, sync=True))
 
 
-class Wheel:
+class _Vehicle:
+    """What every vehicle shares: the per-pair rolling resistance of its contacts."""
+
+    members: list[int]
+    rolling_friction: float | None = None
+
+    def correct_rolling_limits(self) -> None:
+        """Give the vehicle's contacts the grain-wheel rolling coefficient.
+
+        The Hertz-Mindlin Ip2 of this YADE takes one rolling coefficient for all
+        pairs (the grain-grain one); its plastic rolling limit is ``eta * Rmean`` with
+        ``Rmean = (refR1 + refR2) / 2``, so the vehicle's contacts are set to the
+        grain-wheel ``eta`` with the same ``Rmean``. Called after every few steps, a new
+        contact runs with the grain-grain limit for those few steps at most.
+        """
+        if self.rolling_friction is None:
+            return
+        for member in self.members:
+            for inter in O.interactions.withBody(member):
+                if inter.isReal:
+                    geom = inter.geom
+                    inter.phys.maxBendPl = self.rolling_friction * 0.5 * (geom.refR1 + geom.refR2)
+
+
+class Wheel(_Vehicle):
     """A rigid facet wheel, axle along y, driven about +y (forward is +x)."""
 
     kind = "wheel"
@@ -117,7 +141,7 @@ class Wheel:
         O.forces.setPermF(self.body.id, Vector3(0, 0, force))
 
 
-class ScrewPair:
+class ScrewPair(_Vehicle):
     """Two counter-rotating screw pontoons on one rigid vehicle, axes along x (the direction of travel).
 
     The screws are two clumps of half the vehicle mass; after every step their
@@ -140,8 +164,7 @@ class ScrewPair:
             half_mass * (3 * r**2 + length**2) / 12,
             half_mass * (3 * r**2 + length**2) / 12,
         )
-        self.bodies, self.handedness = [], []
-        self.facet_count = 0
+        self.bodies, self.handedness, self.members = [], [], []
         for side in (1, -1):
             triangles = screw_mesh(
                 pitch=vehicle["pitch"],
@@ -156,7 +179,8 @@ class ScrewPair:
             body, members = _clump(triangles, material_id, centre + offset, half_mass, inertia)
             self.bodies.append(body)
             self.handedness.append(side)
-            self.facet_count += len(members)
+            self.members += members
+        self.facet_count = len(self.members)
 
     @staticmethod
     def footprint_half_width(vehicle: dict) -> float:
@@ -225,6 +249,12 @@ class ScrewPair:
 VEHICLES = {"wheel": Wheel, "screw": ScrewPair}
 
 
-def build_vehicle(vehicle: dict, material_id: int, centre: np.ndarray):
-    """The vehicle of a run's ``vehicle`` parameters, placed with its centre at ``centre``."""
-    return VEHICLES[vehicle.get("kind", "wheel")](vehicle, material_id, centre)
+def build_vehicle(vehicle: dict, material_id: int, centre: np.ndarray, rolling_friction: float | None = None):
+    """The vehicle of a run's ``vehicle`` parameters, placed with its centre at ``centre``.
+
+    ``rolling_friction``: the grain-wheel rolling coefficient its contacts get (see
+    :meth:`_Vehicle.correct_rolling_limits`); None leaves the Ip2's value.
+    """
+    built = VEHICLES[vehicle.get("kind", "wheel")](vehicle, material_id, centre)
+    built.rolling_friction = rolling_friction
+    return built

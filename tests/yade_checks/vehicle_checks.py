@@ -130,26 +130,42 @@ def contact_torque_mismatch(body, member_ids: set, recorded: np.ndarray) -> floa
 
 
 def bed_torque(params: dict) -> dict:
-    """The wheel driven on a settled bed: recorded torque against the sum over contacts."""
+    """The wheel driven on a settled bed: recorded torque against the sum over contacts.
+
+    Also reports the rolling coefficient its contacts and the bed's carry (per pair).
+    """
     ids, _, meta = load_bed_scene(params)
     surface = meta["surface_z"]
-    vehicle = params["vehicle"]
+    spec = params["vehicle"]
     wheel = build_vehicle(
-        vehicle, ids["wheel"], np.array([vehicle["diameter"], 0.0, surface + 0.45 * vehicle["diameter"]])
+        spec,
+        ids["wheel"],
+        np.array([spec["diameter"], 0.0, surface + 0.45 * spec["diameter"]]),
+        params["material"]["grain_wheel"]["rolling_friction"],
     )
-    body, members = wheel.body, wheel.members
-    body.state.blockedDOFs = "yXYZ"
-    body.state.angVel = Vector3(0, vehicle["omega"], 0)
-    advance(int(0.05 / O.dt))
+    body, members = wheel.body, set(wheel.members)
+    wheel.drive(spec["omega"])
+    step(wheel, int(0.05 / O.dt))
     mismatch, norms = [], []
     for _ in range(params["samples"]):
-        advance(params["sample_every"])
+        step(wheel, params["sample_every"])
         _, tq = _force_and_torque(body)
-        mismatch.append(contact_torque_mismatch(body, set(members), tq))
+        mismatch.append(contact_torque_mismatch(body, members, tq))
         norms.append(float(np.linalg.norm(tq)))
+
+    def eta(inter) -> float:
+        return inter.phys.maxBendPl / (0.5 * (inter.geom.refR1 + inter.geom.refR2))
+
+    real = [i for i in O.interactions if i.isReal and i.phys.maxBendPl > 0]
+    on_wheel = [eta(i) for i in real if i.id1 in members or i.id2 in members]
+    in_bed = [
+        eta(i) for i in real if i.id1 not in members and i.id2 not in members and hasattr(i.geom, "refR1")
+    ]
     return {
         "max_relative_mismatch": float(np.max(np.array(mismatch) / np.array(norms))),
         "mean_torque_norm": float(np.mean(norms)),
+        "wheel_contact_eta": sorted({round(v, 12) for v in on_wheel}),
+        "bed_contact_eta": sorted({round(v, 12) for v in in_bed}),
     }
 
 
