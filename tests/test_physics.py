@@ -129,3 +129,12 @@ def test_driving_power_balances_the_energy_books(tmp_path, tiny_campaign):
     )
     assert result["motor_work"] > 0
     assert result["booked"] == pytest.approx(result["motor_work"], rel=0.05)
+
+
+def test_sinkage_reference_is_the_beds_own_surface_under_the_track(tmp_path):
+    # Columns of grains whose tops are at known heights along x; one tall grain off the track.
+    columns = [[0.01 + 0.02 * i, 0.03 + 0.002 * i] for i in range(10)]
+    result = run_check(
+        tmp_path, "surface", radius=0.004, half_width=0.02, cell=0.02, length=0.2, columns=columns
+    )
+    assert result["surface"] == pytest.approx([top for _, top in columns], abs=1e-12)

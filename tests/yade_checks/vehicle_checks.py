@@ -233,12 +233,32 @@ def power_balance(params: dict) -> dict:
     return {"motor_work": motor, **change, "booked": sum(change.values())}
 
 
+def surface(params: dict) -> dict:
+    """Sinkage reference: the surface profile read from grains placed at known heights."""
+    from run_vehicle import surface_profile
+
+    ids = add_materials(params["material"])
+    radius = params["radius"]
+    for x, top in params["columns"]:
+        for y in np.arange(-params["half_width"] + radius, params["half_width"], 2 * radius):
+            O.bodies.append(
+                utils.sphere((x, float(y), top - radius), radius, material=ids["grain"], fixed=True)
+            )
+    # A tall grain outside the track must not count.
+    O.bodies.append(
+        utils.sphere((params["columns"][0][0], 3 * params["half_width"], 1.0), radius, fixed=True)
+    )
+    xs, heights = surface_profile(params["half_width"], params["cell"], params["length"])
+    return {"x": xs.tolist(), "surface": heights.tolist()}
+
+
 CHECKS = {
     "free_fall": free_fall,
     "rolling": rolling,
     "bed_torque": bed_torque,
     "bed_stability": bed_stability,
     "power_balance": power_balance,
+    "surface": surface,
 }
 
 if __name__ == "__main__":
