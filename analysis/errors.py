@@ -27,6 +27,13 @@ def seed_mean(summary: xr.Dataset, name: str) -> tuple[xr.DataArray, xr.DataArra
     return mean, se
 
 
+def seed_spread(summary: xr.Dataset, name: str) -> xr.DataArray:
+    """Seed-to-seed standard deviation of the run means (NaN with a single seed)."""
+    if summary.sizes["seed"] < 2:
+        return xr.full_like(summary[f"{name}_mean"].isel(seed=0, drop=True), np.nan)
+    return summary[f"{name}_mean"].std("seed", ddof=1)
+
+
 def vehicle_kind(summary: xr.Dataset) -> gsl.VehicleKind:
     """The law parameterisation of the campaign behind ``summary``."""
     return gsl.KINDS[summary.attrs.get("vehicle_kind", "wheel")]
@@ -53,6 +60,7 @@ def error_table(summary: xr.Dataset, *, sinkage_criterion_grains: float) -> xr.D
     power, power_se = seed_mean(summary, "power")
     velocity, velocity_se = seed_mean(summary, "velocity")
     sinkage_grains = summary["sinkage_grains"].mean("seed")
+    power_sd, velocity_sd = seed_spread(summary, "power"), seed_spread(summary, "velocity")
     steady = summary["steady"].astype(bool).all("seed")
     shape = (len(scaled), summary.sizes["speed"])
     out = {
@@ -60,6 +68,8 @@ def error_table(summary: xr.Dataset, *, sinkage_criterion_grains: float) -> xr.D
         for k in (
             "power_measured",
             "power_measured_se",
+            "power_seed_sd",
+            "velocity_seed_sd",
             "power_predicted",
             "power_predicted_se",
             "power_error",
@@ -96,6 +106,8 @@ def error_table(summary: xr.Dataset, *, sinkage_criterion_grains: float) -> xr.D
             row = {
                 "power_measured": p_meas,
                 "power_measured_se": p_meas_se,
+                "power_seed_sd": float(power_sd.sel(set=name, speed=speed)),
+                "velocity_seed_sd": float(velocity_sd.sel(set=name, speed=speed)),
                 "power_predicted": p_pred,
                 "power_predicted_se": p_ref_se * p_factor,
                 "velocity_measured": v_meas,
@@ -133,6 +145,8 @@ def error_table(summary: xr.Dataset, *, sinkage_criterion_grains: float) -> xr.D
     meta = {
         "power_measured": _attrs("W", "measured steady-state power of the scaled set (mean over seeds)"),
         "power_measured_se": _attrs("W", "standard error of the measured power"),
+        "power_seed_sd": _attrs("W", "seed-to-seed standard deviation of the scaled set's run means"),
+        "velocity_seed_sd": _attrs("m s-1", "seed-to-seed standard deviation of the scaled set's run means"),
         "power_predicted": _attrs("W", "power predicted by the scaling law from the reference set"),
         "power_predicted_se": _attrs("W", "standard error of the predicted power"),
         "power_error": _attrs("percent", "signed power prediction error (measured - predicted)/predicted"),

@@ -221,9 +221,11 @@ ERROR_COLUMNS = [
     ("power_measured", "P meas [W]"),
     ("power_predicted", "P pred [W]"),
     ("power_error_txt", "P error [%]"),
+    ("power_seed_sd", "P seed sd [W]"),
     ("velocity_measured", "V meas [m/s]"),
     ("velocity_predicted", "V pred [m/s]"),
     ("velocity_error_txt", "V error [%]"),
+    ("velocity_seed_sd", "V seed sd [m/s]"),
     ("power_ratio_measured", "P'/P meas"),
     ("power_ratio_predicted", "P'/P pred"),
     ("velocity_ratio_measured", "V'/V meas"),
@@ -314,7 +316,8 @@ def write_report(
 <h2>Validity flags</h2><ul>{notes_html}</ul>
 <h2>Prediction errors</h2>
 <p>Error = (measured − predicted) / predicted, in percent, ± its standard uncertainty (batch-means standard
-errors of both steady-state means). Rows in yellow: sinkage below {criterion:g} grain diameters; red: not
+errors of both steady-state means); "seed sd" is the spread of the scaled set's run means over bed
+seeds (blank with one seed). Rows in yellow: sinkage below {criterion:g} grain diameters; red: not
 steady.</p>
 {_table(rows, ERROR_COLUMNS, warn=_row_class)}
 <h2>Predicted against measured</h2>

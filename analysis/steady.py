@@ -47,22 +47,76 @@ def mean_and_se(values: np.ndarray, n_batches: int = DEFAULT_BATCHES) -> tuple[f
     return float(x.mean()), batch_means_se(x, n_batches)
 
 
-def drift_is_small(values: np.ndarray, n_batches: int = DEFAULT_BATCHES, z_max: float = 3.0) -> bool:
-    """True when the first and second halves of the window agree within ``z_max`` standard errors.
+def drift_is_small(values: np.ndarray, segments: int = 4, z_max: float = 3.0) -> bool:
+    """True when the window's segment means agree within ``z_max`` standard errors.
 
-    A cheap guard against averaging a signal that still trends (e.g. a wheel
-    still digging in); issue-level steady-state detection builds on this.
+    The window is cut into ``segments`` equal parts; each part's mean and
+    batch-means standard error are computed, and the spread of the means is
+    compared with the median standard error (a jump or trend inflates the error
+    of the part it falls in, not the others'). Catches a signal that still
+    trends (a wheel still digging in) and a late jump.
     """
     x = np.asarray(values, dtype=float)
-    half = x.size // 2
-    if half < 2 * n_batches // 2 or half < 4:
+    size = x.size // segments
+    if size < 10:
         return False
-    first, second = x[:half], x[half:]
-    m1, se1 = mean_and_se(first, max(2, n_batches // 2))
-    m2, se2 = mean_and_se(second, max(2, n_batches // 2))
-    spread = math.hypot(se1, se2)
-    if not math.isfinite(spread):
+    parts = x[x.size - size * segments :].reshape(segments, size)
+    means = parts.mean(axis=1)
+    errors = np.array([batch_means_se(part, 5) for part in parts])
+    scale = float(np.median(errors))
+    if not math.isfinite(scale):
         return False
-    if spread == 0.0:
-        return m1 == m2
-    return abs(m1 - m2) <= z_max * spread
+    spread = float(means.max() - means.min())
+    if scale == 0.0:
+        return spread == 0.0
+    return spread <= z_max * math.sqrt(2.0) * scale
+
+
+def mser_start(values: np.ndarray, batch: int = 5) -> tuple[int, bool]:
+    """Start of the steady part by MSER-``batch`` (White's marginal standard error rule).
+
+    The series is averaged in non-overlapping batches of ``batch`` samples; the
+    truncation ``d`` (in batches) minimising ``sum((Y_i - mean(Y_d:))^2) / (n - d)^2``
+    over ``d <= n/2`` is taken. Returns the sample index of the start and whether
+    the minimum was interior: a minimum at the half-way limit means the series
+    had not settled in its first half, and the truncation is not to be trusted.
+    """
+    x = np.asarray(values, dtype=float)
+    n = x.size // batch
+    if n < 4:
+        return 0, False
+    y = x[: n * batch].reshape(n, batch).mean(axis=1)
+    limit = n // 2
+    scores = np.empty(limit + 1)
+    for d in range(limit + 1):
+        tail = y[d:]
+        scores[d] = np.sum((tail - tail.mean()) ** 2) / (n - d) ** 2
+    best = int(np.argmin(scores))
+    return best * batch, best < limit
+
+
+def steady_window(
+    values: dict[str, np.ndarray], tau: np.ndarray, *, method: str, start_tau: float
+) -> tuple[int, bool, str]:
+    """Start index of the averaging window shared by ``values``, whether it is steady, and why.
+
+    ``method`` is ``"fixed"`` (the published practice: ``tau >= start_tau``, the same
+    dimensionless window for every set compared) or ``"mser5"`` (the latest MSER-5
+    start over all series, never earlier than ``start_tau``). Steady means the
+    truncation was interior (MSER) and no series still drifts in the window.
+    """
+    start = window_start(tau, start_tau)
+    reasons = []
+    if method == "mser5":
+        for name, series in values.items():
+            offset, interior = mser_start(np.asarray(series)[start:])
+            if not interior:
+                reasons.append(f"{name} not settled in the first half of the window (MSER-5)")
+        starts = [mser_start(np.asarray(series)[start:])[0] for series in values.values()]
+        start += max(starts, default=0)
+    elif method != "fixed":
+        raise ValueError(f"simulation.steady_method: unknown method {method!r}")
+    for name, series in values.items():
+        if not drift_is_small(np.asarray(series)[start:]):
+            reasons.append(f"{name} still drifting in the window")
+    return start, not reasons, "; ".join(reasons) or "ok"

@@ -118,3 +118,14 @@ def test_screw_errors_use_the_helical_law(tiny_screw_config):
     p_ratio, _ = gsl.predict_screw(power=1, velocity=1, a=1, b=1.1, c=1)
     assert table_ds["power_ratio_predicted"].sel(set="heavy").values == pytest.approx([p_ratio] * 2)
     assert "predict_screw" in table_ds.attrs["prediction_method"]
+
+
+def test_seed_spread_is_reported_beside_the_within_run_error(tiny_config):
+    table, summaries = synthetic(tiny_config, power_error=0.05)
+    ds = dataset.build_summary(table, summaries, PROVENANCE)
+    table_ds = errors.error_table(ds, sinkage_criterion_grains=10)
+    # Seeds 1 and 2 differ by 0.01 W in the reference; the heavy set (s = 1.4) by 1.4 x 1.05 that.
+    assert float(table_ds["power_seed_sd"].sel(set="heavy", speed=1)) == pytest.approx(
+        1.4 * 1.05 * 0.01 / math.sqrt(2), rel=1e-9
+    )
+    assert float(table_ds["velocity_seed_sd"].sel(set="heavy", speed=1)) == pytest.approx(0.0, abs=1e-15)

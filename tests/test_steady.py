@@ -1,0 +1,76 @@
+"""Steady-state statistics on synthetic series with known answers (analysis.steady)."""
+
+import math
+
+import numpy as np
+import pytest
+
+from analysis import steady
+
+
+def ar1(n: int, phi: float, sigma: float, rng: np.random.Generator) -> np.ndarray:
+    x = np.empty(n)
+    x[0] = rng.normal(0, sigma / math.sqrt(1 - phi**2))
+    noise = rng.normal(0, sigma, n)
+    for i in range(1, n):
+        x[i] = phi * x[i - 1] + noise[i]
+    return x
+
+
+def test_batch_means_matches_the_analytic_ar1_standard_error():
+    rng = np.random.default_rng(7)
+    phi, sigma, n = 0.9, 1.0, 4000
+    # Variance of the mean of an AR(1) series (large n): var(x) (1 + phi) / (1 - phi) / n.
+    analytic = math.sqrt(sigma**2 / (1 - phi**2) * (1 + phi) / (1 - phi) / n)
+    estimates = [steady.batch_means_se(ar1(n, phi, sigma, rng)) for _ in range(200)]
+    assert math.sqrt(np.mean(np.square(estimates))) == pytest.approx(analytic, rel=0.2)
+    naive = np.std(ar1(n, phi, sigma, rng)) / math.sqrt(n)
+    assert naive < 0.3 * analytic  # why batch means: the naive estimate is far too small
+
+
+def test_mser5_finds_the_end_of_a_ramp_before_a_plateau():
+    rng = np.random.default_rng(3)
+    ramp = np.linspace(-10.0, 0.0, 300)
+    series = np.concatenate([ramp, np.zeros(1200)]) + ar1(1500, 0.5, 0.5, rng)
+    start, interior = steady.mser_start(series)
+    assert interior
+    assert 250 <= start <= 400
+
+
+def test_a_series_that_never_settles_is_not_steady():
+    tau = np.linspace(0, 10, 2000)
+    drifting = np.linspace(0, 5, 2000) + np.random.default_rng(1).normal(0, 0.1, 2000)
+    for method in ("fixed", "mser5"):
+        _, ok, reason = steady.steady_window({"power": drifting}, tau, method=method, start_tau=2.0)
+        assert not ok and "power" in reason
+
+
+def test_a_late_jump_is_not_averaged_as_steady():
+    rng = np.random.default_rng(5)
+    series = ar1(2000, 0.5, 0.2, rng)
+    series[1700:] += 3.0
+    tau = np.linspace(0, 10, 2000)
+    _, ok, reason = steady.steady_window({"velocity": series}, tau, method="mser5", start_tau=1.0)
+    assert not ok and "velocity" in reason
+
+
+def test_a_plateau_is_steady_and_the_fixed_window_starts_at_its_tau():
+    rng = np.random.default_rng(11)
+    tau = np.linspace(0, 10, 2000)
+    plateau = {"power": 2.0 + ar1(2000, 0.6, 0.1, rng), "velocity": 0.1 + ar1(2000, 0.6, 0.01, rng)}
+    start, ok, reason = steady.steady_window(plateau, tau, method="fixed", start_tau=3.0)
+    assert ok and reason == "ok"
+    assert tau[start] >= 3.0 > tau[start - 1]
+    start_mser, ok_mser, _ = steady.steady_window(plateau, tau, method="mser5", start_tau=3.0)
+    assert ok_mser and start_mser >= start
+
+
+def test_unknown_method_is_named():
+    with pytest.raises(ValueError, match="steady_method"):
+        steady.steady_window({"power": np.ones(100)}, np.linspace(0, 1, 100), method="eyeball", start_tau=0)
+
+
+def test_plateaus_are_rarely_called_drifting():
+    rng = np.random.default_rng(13)
+    flagged = sum(not steady.drift_is_small(1.0 + ar1(1200, 0.7, 0.1, rng)) for _ in range(200))
+    assert flagged / 200 < 0.1
