@@ -377,7 +377,10 @@ def expand(config: dict) -> Campaign:
                         "lower_weight_tolerance": sim["lower_weight_tolerance"],
                         "drive_tau": sim["drive_tau"],
                         "steady_start_tau": sim["steady_start_tau"],
+                        "steady_method": sim["steady_method"],
+                        "early_stop": sim["early_stop"],
                         "min_window_samples": sim["min_window_samples"],
+                        "sample_interval_tau": sim["sample_interval_tau"],
                         "sample_interval": gsl.time_from_dimensionless(
                             tau=sim["sample_interval_tau"], gravity=g, length=length
                         ),

@@ -196,7 +196,10 @@ def _table(rows: list[dict], columns: list[tuple[str, str]], warn=None) -> str:
         cells = []
         for key, _ in columns:
             value = row[key]
-            text = f"{value:.4g}" if isinstance(value, float | np.floating) else html.escape(str(value))
+            if isinstance(value, float | np.floating):
+                text = f"{value:.4g}" if np.isfinite(value) else ""
+            else:
+                text = html.escape(str(value))
             cells.append(f"<td>{text}</td>")
         body.append(f"<tr{cls}>{''.join(cells)}</tr>")
     return f"<table><tr>{head}</tr>{''.join(body)}</table>"
@@ -303,6 +306,7 @@ def write_report(
         ("seeds", attrs.get("seeds")),
         ("created", attrs.get("date_created")),
         ("prediction", errors.attrs.get("prediction_method")),
+        ("averaging window", attrs.get("window_method")),
     ]
     prov_html = "".join(
         f"<tr><th class='l'>{html.escape(k)}</th><td class='l'>{html.escape(str(v))}</td></tr>"

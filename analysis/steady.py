@@ -47,29 +47,27 @@ def mean_and_se(values: np.ndarray, n_batches: int = DEFAULT_BATCHES) -> tuple[f
     return float(x.mean()), batch_means_se(x, n_batches)
 
 
-def drift_is_small(values: np.ndarray, segments: int = 4, z_max: float = 3.0) -> bool:
-    """True when the window's segment means agree within ``z_max`` standard errors.
+def drift_is_small(values: np.ndarray, z_max: float = 3.0) -> bool:
+    """True when the two halves of the window agree within ``z_max`` standard errors.
 
-    The window is cut into ``segments`` equal parts; each part's mean and
-    batch-means standard error are computed, and the spread of the means is
-    compared with the median standard error (a jump or trend inflates the error
-    of the part it falls in, not the others'). Catches a signal that still
-    trends (a wheel still digging in) and a late jump.
+    Each half's mean and batch-means standard error (5 batches) are computed; the
+    noise scale is the smaller of the two errors (times sqrt 2 for a difference),
+    since a jump or trend inflates the error of the half it falls in. Catches a
+    signal that still trends (a wheel still digging in) and a late jump.
     """
     x = np.asarray(values, dtype=float)
-    size = x.size // segments
-    if size < 10:
+    half = x.size // 2
+    if half < 10:
         return False
-    parts = x[x.size - size * segments :].reshape(segments, size)
-    means = parts.mean(axis=1)
-    errors = np.array([batch_means_se(part, 5) for part in parts])
-    scale = float(np.median(errors))
+    first, second = x[x.size - 2 * half : x.size - half], x[x.size - half :]
+    m1, se1 = mean_and_se(first, 5)
+    m2, se2 = mean_and_se(second, 5)
+    scale = math.sqrt(2.0) * min(se1, se2)
     if not math.isfinite(scale):
         return False
-    spread = float(means.max() - means.min())
     if scale == 0.0:
-        return spread == 0.0
-    return spread <= z_max * math.sqrt(2.0) * scale
+        return m1 == m2
+    return abs(m1 - m2) <= z_max * scale
 
 
 def mser_start(values: np.ndarray, batch: int = 5) -> tuple[int, bool]:
@@ -120,3 +118,36 @@ def steady_window(
         if not drift_is_small(np.asarray(series)[start:]):
             reasons.append(f"{name} still drifting in the window")
     return start, not reasons, "; ".join(reasons) or "ok"
+
+
+def relative_se(values: np.ndarray) -> float:
+    """Batch-means standard error of the mean over the mean's magnitude (inf for a zero mean)."""
+    mean, se = mean_and_se(values)
+    if not math.isfinite(se) or mean == 0:
+        return math.inf
+    return abs(se / mean)
+
+
+def converged(
+    values: dict[str, np.ndarray],
+    tau: np.ndarray,
+    *,
+    method: str,
+    start_tau: float,
+    tolerance: float,
+    min_window_tau: float,
+) -> tuple[bool, int]:
+    """The early-stop rule: a steady window of ``min_window_tau`` or more, its means known to ``tolerance``.
+
+    Every series in ``values`` (power and velocity) must have a relative standard
+    error of its window mean below ``tolerance``. Returns the decision and the
+    window's start index. The run applies this to its series so far; the same
+    function on a full series tells where such a run would have stopped.
+    """
+    tau = np.asarray(tau, dtype=float)
+    if tau.size == 0 or tau[-1] - start_tau < min_window_tau:
+        return False, tau.size
+    start, steady, _ = steady_window(values, tau, method=method, start_tau=start_tau)
+    if not steady or tau[-1] - tau[min(start, tau.size - 1)] < min_window_tau:
+        return False, start
+    return all(relative_se(np.asarray(v)[start:]) < tolerance for v in values.values()), start

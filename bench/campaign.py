@@ -78,6 +78,16 @@ def main(argv: list[str] | None = None) -> int:
         s["drive_wall_time_s"] for s in summaries.values()
     )
 
+    drive_sphere_steps = sum(s["sphere_steps"] for s in summaries.values())
+    max_sphere_steps = sum(
+        s["spheres"] * s.get("max_drive_steps", s["drive_steps"]) for s in summaries.values()
+    )
+    stopped = sum(1 for s in summaries.values() if s.get("termination") == "converged")
+    tolerance = next(iter(summaries.values())).get("early_stop_tolerance")
+    largest_se = max(
+        max(s["power_se"] / abs(s["power_mean"]), s["velocity_se"] / abs(s["velocity_mean"]))
+        for s in summaries.values()
+    )
     reference = next(r for r in campaign.runs.values() if r["set"] == campaign.sets[0]["name"])
     bare = dict(reference)
     bare["inputs"] = {
@@ -103,6 +113,10 @@ def main(argv: list[str] | None = None) -> int:
         f"driving-phase throughput      {drive_rate:.3e} sphere-steps/s",
         f"bare YADE, same bed and wheel {bare_rate:.3e} sphere-steps/s "
         f"(campaign at {100 * drive_rate / bare_rate:.0f} % of bare)",
+        f"early stop                    {stopped} of {len(summaries)} runs stopped at tolerance {tolerance}; "
+        f"{100 * (1 - drive_sphere_steps / max_sphere_steps):.0f} % fewer driving sphere-steps than every "
+        "run to its maximum",
+        f"largest relative SE left      {100 * largest_se:.1f} % (power or velocity mean of one run)",
     ]
     print("\n".join(lines))
     return 0

@@ -39,5 +39,8 @@ vehicle:
 simulation:
   timestep_safety: 0.5
   threads: 1
-  drive_tau: 7.0
+  drive_tau: 7.0                # the longest drive; runs stop earlier once converged
   steady_start_tau: 2.5
+  # Coarse grains make noisy signals: stop a run once its mean power and velocity
+  # are known to 10 % (the schema default, 2 %, is for fine beds).
+  early_stop: {tolerance: 0.1, min_window_tau: 3.0}

@@ -32,7 +32,13 @@ TINY_CONFIG = {
         "segments": 24,
         "sets": [{"name": "1", "r": 1, "s": 1}, {"name": "heavy", "r": 1, "s": 1.4}],
     },
-    "simulation": {"drive_tau": 3.0, "steady_start_tau": 1.0, "lower_tau_max": 2.0},
+    "simulation": {
+        "drive_tau": 3.0,
+        "steady_start_tau": 1.0,
+        "lower_tau_max": 2.0,
+        # Loose enough that a tiny run stops early by the rule (tests/test_workflow.py).
+        "early_stop": {"tolerance": 0.3, "min_window_tau": 0.5, "check_every_tau": 0.25},
+    },
 }
 
 

@@ -74,3 +74,27 @@ def test_plateaus_are_rarely_called_drifting():
     rng = np.random.default_rng(13)
     flagged = sum(not steady.drift_is_small(1.0 + ar1(1200, 0.7, 0.1, rng)) for _ in range(200))
     assert flagged / 200 < 0.1
+
+
+def test_early_stop_rule_waits_for_a_window_and_a_small_error():
+    rng = np.random.default_rng(17)
+    n = 4000
+    tau = np.linspace(0, 20, n)
+    power = 2.0 + ar1(n, 0.8, 0.2, rng)
+    velocity = 0.1 + ar1(n, 0.8, 0.005, rng)
+    rule = {"method": "fixed", "start_tau": 2.0, "tolerance": 0.01, "min_window_tau": 2.0}
+    # Not before the minimum window has passed.
+    stop, _ = steady.converged({"power": power[:500], "velocity": velocity[:500]}, tau[:500], **rule)
+    assert not stop
+    # The first prefix at which the rule fires has means known to 1 %.
+    first = next(
+        k
+        for k in range(600, n, 100)
+        if steady.converged({"power": power[:k], "velocity": velocity[:k]}, tau[:k], **rule)[0]
+    )
+    _, start = steady.converged({"power": power[:first], "velocity": velocity[:first]}, tau[:first], **rule)
+    assert steady.relative_se(power[start:first]) < 0.01
+    assert first < n  # it did stop early
+    # A noisier signal with the same rule runs on.
+    noisy = 2.0 + ar1(n, 0.8, 2.0, rng)
+    assert not steady.converged({"power": noisy, "velocity": velocity}, tau, **rule)[0]

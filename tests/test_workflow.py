@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import re
 import subprocess
 import sys
@@ -130,3 +131,37 @@ def test_tiny_screw_campaign_runs_end_to_end(tmp_path):
         assert float(err["power_predicted"].sel(set="heavy", speed=1)) == pytest.approx(p_pred, rel=1e-12)
         assert float(err["velocity_predicted"].sel(set="heavy", speed=1)) == pytest.approx(v_pred, rel=1e-12)
     assert (results / "report" / "index.html").exists()
+
+
+def test_runs_apply_the_early_stop_rule_at_each_check(tiny_campaign):
+    from analysis import dataset, steady
+    from tests.conftest import TINY_CONFIG
+
+    _, _, results = tiny_campaign
+    rule = TINY_CONFIG["simulation"]["early_stop"]
+    sample_tau = 0.005  # the schema default sampling interval
+    check_every = round(rule["check_every_tau"] / sample_tau)
+    kwargs = {
+        "method": "fixed",
+        "start_tau": 1.0,
+        "tolerance": rule["tolerance"],
+        "min_window_tau": rule["min_window_tau"],
+    }
+    for summary_path in (results / "runs").glob("*/summary.json"):
+        summary = json.loads(summary_path.read_text())
+        series = dataset.read_series(summary_path.with_name("timeseries.csv"))
+        values = {"power": series["power"].to_numpy(), "velocity": series["velocity"].to_numpy()}
+        tau = series["tau"].to_numpy()
+        # Replaying the rule on what the run wrote reproduces the run's own decisions.
+        fired = [
+            k
+            for k in range(check_every, len(series) + 1, check_every)
+            if steady.converged({n: v[:k] for n, v in values.items()}, tau[:k], **kwargs)[0]
+        ]
+        if summary["termination"] == "converged":
+            assert fired and fired[0] == len(series)
+            assert summary["drive_steps"] < summary["max_drive_steps"]
+            assert summary["power_se"] / summary["power_mean"] < rule["tolerance"]
+        else:
+            assert summary["termination"] in ("duration", "end_of_bed")
+            assert not fired

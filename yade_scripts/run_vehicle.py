@@ -190,6 +190,8 @@ def main() -> None:
     interval = max(1, int(round(drive["sample_interval"] / O.dt)))
     x_stop = bed["length"] - reach - 2 * grain_size
     no_slip = vehicle.no_slip_speed(omega)
+    stop_rule = drive["early_stop"]
+    check_every = max(1, int(round(stop_rule["check_every_tau"] / drive["sample_interval_tau"])))
     rows: list[list[float]] = []
     t_start, iter_start, wall_start = O.time, O.iter, time.time()
     progress = Progress("driving", t_drive)
@@ -225,6 +227,20 @@ def main() -> None:
             reason = "end_of_bed"
             log(f"driving: vehicle reached the end of the bed at t = {t:.4f} s")
             break
+        if stop_rule["enabled"] and len(rows) % check_every == 0:
+            done = np.asarray(rows)
+            stop, _ = steady.converged(
+                _rule_series(done),
+                done[:, COLUMN["tau"]],
+                method=drive["steady_method"],
+                start_tau=drive["steady_start_tau"],
+                tolerance=stop_rule["tolerance"],
+                min_window_tau=stop_rule["min_window_tau"],
+            )
+            if stop:
+                reason = "converged"
+                log(f"driving: mean power and velocity known to {stop_rule['tolerance']:.0%}, t = {t:.4f} s")
+                break
     progress(force=True)
 
     series = np.asarray(rows)
@@ -236,6 +252,8 @@ def main() -> None:
             "termination": reason,
             "drive_time": float(O.time - t_start),
             "drive_steps": int(O.iter - iter_start),
+            "max_drive_steps": int(round(t_drive / O.dt)),
+            "early_stop_tolerance": stop_rule["tolerance"] if stop_rule["enabled"] else None,
             "drive_wall_time_s": time.time() - wall_start,
             "sphere_steps_total": int(sphere_count() * (O.iter - iter_before_vehicle)),
             "total_steps": int(O.iter),
@@ -284,30 +302,38 @@ def grouser_check(vehicle: dict, summary: dict) -> dict:
     return {"grouser_spacing": spacing, "grouser_spacing_bound": bound, "grouser_spacing_ok": bool(ok)}
 
 
+COLUMN = {name: i for i, (name, _) in enumerate(SERIES_COLUMNS)}
+
+
+def _rule_series(series: np.ndarray) -> dict[str, np.ndarray]:
+    """The series the steady-state rule judges: power and velocity."""
+    return {name: series[:, COLUMN[name]] for name in ("power", "velocity")}
+
+
 def summarize(series: np.ndarray, params: dict, drive: dict) -> dict:
     """Steady-window means and batch-means standard errors of the driving phase."""
-    column = {name: i for i, (name, _) in enumerate(SERIES_COLUMNS)}
-    start = steady.window_start(series[:, column["tau"]], drive["steady_start_tau"])
+    method = drive["steady_method"]
+    start, steady_ok, reason = steady.steady_window(
+        _rule_series(series), series[:, COLUMN["tau"]], method=method, start_tau=drive["steady_start_tau"]
+    )
     window = series[start:]
+    described = {
+        "fixed": f"fixed dimensionless window tau >= {drive['steady_start_tau']}",
+        "mser5": f"MSER-5 truncation of power and velocity, tau >= {drive['steady_start_tau']}",
+    }
     out: dict = {
-        "window_start_time": float(window[0, column["time"]]) if len(window) else math.nan,
-        "window_end_time": float(window[-1, column["time"]]) if len(window) else math.nan,
+        "window_start_time": float(window[0, COLUMN["time"]]) if len(window) else math.nan,
+        "window_end_time": float(window[-1, COLUMN["time"]]) if len(window) else math.nan,
+        "window_start_tau": float(window[0, COLUMN["tau"]]) if len(window) else math.nan,
         "window_samples": len(window),
-        "window_method": f"fixed dimensionless window tau >= {drive['steady_start_tau']}",
+        "window_method": described[method],
     }
     for name in ("power", "velocity", "sinkage", "slip", "torque", "normal_force"):
-        mean, se = steady.mean_and_se(window[:, column[name]])
+        mean, se = steady.mean_and_se(window[:, COLUMN[name]])
         out[f"{name}_mean"], out[f"{name}_se"] = mean, se
     enough = len(window) >= drive["min_window_samples"]
-    drift_ok = enough and all(
-        steady.drift_is_small(window[:, column[name]]) for name in ("power", "velocity")
-    )
-    out["steady"] = bool(enough and drift_ok)
-    out["steady_reason"] = (
-        "ok"
-        if out["steady"]
-        else ("window too short" if not enough else "power or velocity still drifting in the window")
-    )
+    out["steady"] = bool(enough and steady_ok)
+    out["steady_reason"] = "ok" if out["steady"] else (reason if enough else "window too short")
     out["sinkage_grains"] = out["sinkage_mean"] / params["grain_size"]
     return out
 

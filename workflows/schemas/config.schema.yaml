@@ -179,7 +179,20 @@ properties:
       lower_damping: {type: number, minimum: 0, maximum: 2, default: 1.0, description: "damping ratio of the viscous damper on the wheel while it is lowered"}
       lower_still_velocity: {$ref: "#/$defs/positive", default: 0.01, description: "lowering ends when |vz| / sqrt(g l) stays below this"}
       lower_weight_tolerance: {$ref: "#/$defs/positive", default: 0.05, description: "... and the carried weight is within this fraction of m g"}
-      drive_tau: {$ref: "#/$defs/positive", default: 8.0, description: "driving phase length, t sqrt(g/l)"}
+      drive_tau: {$ref: "#/$defs/positive", default: 8.0, description: "longest driving phase, t sqrt(g/l) (runs may stop earlier, see early_stop)"}
+      steady_method:
+        enum: [fixed, mser5]
+        default: fixed
+        description: "averaging window: 'fixed' = tau >= steady_start_tau (the published practice, the same window for every set); 'mser5' = MSER-5 truncation of power and velocity, never before steady_start_tau"
+      early_stop:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          enabled: {type: boolean, default: true}
+          tolerance: {$ref: "#/$defs/positive", default: 0.02, description: "stop once the relative standard errors of mean power and velocity are below this"}
+          check_every_tau: {$ref: "#/$defs/positive", default: 0.5, description: "how often the run checks, t sqrt(g/l)"}
+          min_window_tau: {$ref: "#/$defs/positive", default: 2.0, description: "shortest averaging window before a stop, t sqrt(g/l)"}
       steady_start_tau: {type: number, minimum: 0, default: 3.0, description: "start of the averaging window, t sqrt(g/l) after drive start"}
       min_window_samples: {type: integer, minimum: 20, default: 40}
   report:
