@@ -14,6 +14,7 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
+from analysis.gsl import GEOMETRY_UNITS
 from analysis.provenance import utc_now
 
 CONVENTIONS = "CF-1.10"
@@ -56,15 +57,6 @@ SUMMARY_VARIABLES: dict[str, tuple[str, str]] = {
 }
 
 
-GEOMETRY_UNITS = {
-    "diameter": "m",
-    "width": "m",
-    "pitch": "m",
-    "r_inner": "m",
-    "r_outer": "m",
-    "length": "m",
-    "mass": "kg",
-}
 GEOMETRY_LONG_NAMES = {
     "wheel": {"diameter": "wheel rim diameter", "width": "wheel width", "mass": "wheel load mass"},
     "screw": {

@@ -107,17 +107,7 @@ def _fmt(value: object) -> str:
     return str(value)
 
 
-UNITS = {
-    "diameter": "m",
-    "width": "m",
-    "pitch": "m",
-    "r_inner": "m",
-    "r_outer": "m",
-    "length": "m",
-    "mass": "kg",
-    "gravity": "m/s2",
-    "rpm": "1/min",
-}
+UNITS = {**gsl.GEOMETRY_UNITS, "gravity": "m/s2", "rpm": "1/min"}
 
 
 def format_table(rows: Sequence[dict]) -> str:

@@ -197,6 +197,17 @@ class VehicleKind:
     predict: Callable[..., tuple[float, float]]
 
 
+# SI units of every design key of either kind.
+GEOMETRY_UNITS = {
+    "diameter": "m",
+    "width": "m",
+    "pitch": "m",
+    "r_inner": "m",
+    "r_outer": "m",
+    "length": "m",
+    "mass": "kg",
+}
+
 KINDS: dict[str, VehicleKind] = {
     "wheel": VehicleKind(
         ("r", "s", "q"), ("diameter", "width", "mass"), "diameter", "width", scale_wheel, predict_wheel

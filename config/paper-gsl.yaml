@@ -1,6 +1,6 @@
 # Full published-style GSL campaign (a cluster job, not a laptop one): BP-1 lunar
 # simulant with the published DEM clump sizes (3 mm bispheres, 3.75 mm tetraspheres)
-# and material values, a grousered reference wheel in Earth gravity predicting a
+# and material values, a helically grousered (bihelix) reference wheel in Earth gravity predicting a
 # larger wheel and both wheels in lunar gravity, five speeds, three bed replicates.
 # Roughly 10^5-10^6 particles per bed: run it with `make campaign-slurm` (see README)
 # or on a workstation with many cores.
@@ -31,7 +31,7 @@ vehicle:
   width: 0.1
   mass: 10.0
   segments: 96
-  outline: {type: straight_grousers, count: 18, height: 0.008, thickness: 0.003}
+  outline: {type: bihelix, windings: 4, height: 0.008, thickness: 0.003, sweep: 0.8, band: 0.2}
   sets:
     - {name: "1", r: 1, s: 1, q: 1}
     - {name: "2", r: 1.5, s: 3, q: 1}

@@ -13,20 +13,49 @@ from workflows.yade_launch import ROOT, run_yade
 pytestmark = [pytest.mark.yade, pytest.mark.skipif(not yade_available(), reason="YADE not installed")]
 
 
-def run_check(tmp_path, check: str, **extra) -> dict:
+OUTLINES = {
+    "smooth": {"type": "smooth"},
+    "straight": {"type": "straight_grousers", "count": 12, "height": 0.005, "thickness": 0.002},
+    "bihelix": {
+        "type": "bihelix",
+        "windings": 4,
+        "height": 0.005,
+        "thickness": 0.002,
+        "sweep": 0.6,
+        "band": 0.2,
+    },
+}
+SCREW = {
+    "kind": "screw",
+    "pitch": 0.04,
+    "r_inner": 0.015,
+    "r_outer": 0.03,
+    "length": 0.16,
+    "flight_thickness": 0.003,
+    "separation": 0.08,
+    "mass": 3.0,
+    "omega": 2.0,
+    "segments": 24,
+}
+
+
+def run_check(tmp_path, check: str, outline: str = "smooth", **extra) -> dict:
+    """Run one check of tests/yade_checks/vehicle_checks.py on a 0.1 m wheel (or the screw pair)."""
     config = campaign.validate(TINY_CONFIG)
+    wheel = {
+        "kind": "wheel",
+        "diameter": 0.1,
+        "width": 0.04,
+        "mass": 3.0,
+        "omega": 2.0,
+        "segments": 36,
+        "outline": OUTLINES.get(outline),
+    }
     params = {
         "check": check,
         "gravity": 9.81,
         "material": config["material"],
-        "vehicle": {
-            "diameter": 0.1,
-            "width": 0.04,
-            "mass": 3.0,
-            "omega": 2.0,
-            "segments": 36,
-            "outline": {"type": "smooth"},
-        },
+        "vehicle": SCREW if outline == "screw" else wheel,
         "outputs": {"result": str(tmp_path / "result.json")},
         **extra,
     }
@@ -41,6 +70,16 @@ def run_check(tmp_path, check: str, **extra) -> dict:
     return json.loads((tmp_path / "result.json").read_text())
 
 
+def bed_check(tmp_path, tiny_campaign, check: str, **extra) -> tuple[dict, dict]:
+    """Run ``check`` on the tiny campaign's bed with its reference run's parameters."""
+    _, _, results = tiny_campaign
+    spec = campaign.expand(campaign.validate(TINY_CONFIG)).runs["set1_speed1_seed1"]
+    bed = results / "beds" / spec["bed_id"]
+    keys = ("material", "timestep_safety", "rolling_radius", "gravity", "drive")
+    inputs = {"bed": str(bed / "bed.yade.gz"), "meta": str(bed / "bed.json")}
+    return run_check(tmp_path, check, **{k: spec[k] for k in keys}, inputs=inputs, **extra), spec
+
+
 @pytest.mark.parametrize(
     ("outline", "damping"), [("smooth", 0.0), ("straight", 0.2), ("bihelix", 0.2), ("screw", 0.2)]
 )
@@ -48,7 +87,7 @@ def test_free_fall_of_each_vehicle_is_g_and_spin_is_held(tmp_path, outline, damp
     # Global damping must not touch the vehicle: it is marked not damped.
     result = run_check(tmp_path, "free_fall", outline=outline, damping=damping)
     assert result["acceleration"] == pytest.approx(9.81, rel=1e-3)
-    assert result["spins"] == pytest.approx([2.0] * len(result["spins"]), rel=1e-12)
+    assert result["spins"] == pytest.approx([2.0] * (2 if outline == "screw" else 1), rel=1e-12)
     assert result["mass"] == pytest.approx(3.0, rel=1e-12)  # the config's mass, not the mesh's
 
 
@@ -72,18 +111,8 @@ def test_smooth_wheel_rolls_on_a_rigid_floor(tmp_path):
 
 @pytest.mark.parametrize("outline", ["straight", "bihelix"])
 def test_recorded_torque_is_the_sum_over_contacts_on_a_bed(tmp_path, tiny_campaign, outline):
-    _, _, results = tiny_campaign
-    config = campaign.expand(campaign.validate(TINY_CONFIG))
-    spec = config.runs["set1_speed1_seed1"]
-    bed = results / "beds" / spec["bed_id"]
-    result = run_check(
-        tmp_path,
-        "bed_torque",
-        outline=outline,
-        **{k: spec[k] for k in ("material", "timestep_safety", "rolling_radius", "gravity")},
-        inputs={"bed": str(bed / "bed.yade.gz"), "meta": str(bed / "bed.json")},
-        samples=20,
-        sample_every=20,
+    result, spec = bed_check(
+        tmp_path, tiny_campaign, "bed_torque", outline=outline, samples=20, sample_every=20
     )
     assert result["mean_torque_norm"] > 0
     assert result["max_relative_mismatch"] < 1e-3
@@ -93,39 +122,21 @@ def test_recorded_torque_is_the_sum_over_contacts_on_a_bed(tmp_path, tiny_campai
 
 
 def test_settled_bed_meets_its_tolerances_and_stays_put(tmp_path, tiny_campaign):
+    result, spec = bed_check(tmp_path, tiny_campaign, "bed_stability", duration=0.05)
     _, _, results = tiny_campaign
-    config = campaign.expand(campaign.validate(TINY_CONFIG))
-    spec = config.runs["set1_speed1_seed1"]
-    bed = results / "beds" / spec["bed_id"]
-    meta = json.loads((bed / "bed.json").read_text())
+    meta = json.loads((results / "beds" / spec["bed_id"] / "bed.json").read_text())
+    depth = spec["bed"]["depth"]
     assert meta["kinetic_over_potential"] < meta["kinetic_tolerance"]
-    assert meta["max_top_z"] <= config.config["bed"]["depth"]
+    assert meta["max_top_z"] <= depth
     assert 0.3 < meta["porosity"] < 0.8
-    result = run_check(
-        tmp_path,
-        "bed_stability",
-        duration=0.05,
-        **{k: spec[k] for k in ("material", "timestep_safety", "rolling_radius", "gravity")},
-        inputs={"bed": str(bed / "bed.yade.gz"), "meta": str(bed / "bed.json")},
-    )
     assert abs(result["contacts_after"] - result["contacts_before"]) <= 0.02 * result["contacts_before"]
     assert result["kinetic_after"] <= max(2 * result["kinetic_before"], 1e-9)
-    assert result["max_top_z"] <= config.config["bed"]["depth"] + 1e-4
+    assert result["max_top_z"] <= depth + 1e-4
 
 
 def test_driving_power_balances_the_energy_books(tmp_path, tiny_campaign):
-    _, _, results = tiny_campaign
-    config = campaign.expand(campaign.validate(TINY_CONFIG))
-    spec = config.runs["set1_speed1_seed1"]
-    bed = results / "beds" / spec["bed_id"]
-    result = run_check(
-        tmp_path,
-        "power_balance",
-        outline="straight",
-        **{k: spec[k] for k in ("material", "timestep_safety", "rolling_radius", "gravity", "drive")},
-        inputs={"bed": str(bed / "bed.yade.gz"), "meta": str(bed / "bed.json")},
-        settle_time=0.25,
-        steps=6000,
+    result, _ = bed_check(
+        tmp_path, tiny_campaign, "power_balance", outline="straight", settle_time=0.25, steps=6000
     )
     assert result["motor_work"] > 0
     assert result["booked"] == pytest.approx(result["motor_work"], rel=0.05)
