@@ -20,7 +20,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import xarray as xr  # noqa: E402
 
-from analysis.errors import error_frame, reference_set  # noqa: E402
+from analysis.errors import error_frame, reference_set, seed_mean  # noqa: E402
 
 MARKERS = "osD^v<>p*h"
 
@@ -136,16 +136,13 @@ def error_vs_rpm(errors: xr.Dataset):
 def power_velocity_vs_rpm(summary: xr.Dataset):
     """Measured power and velocity of every set against its own angular speed."""
     fig, axes = plt.subplots(1, 2, figsize=(10, 4.2))
-    n = summary.sizes["seed"]
     for ax, quantity, unit in zip(axes, ("power", "velocity"), ("W", "m/s"), strict=True):
+        mean, se = seed_mean(summary, quantity)
         for k, name in enumerate(summary["set"].values):
-            sub = summary.sel(set=name)
-            mean = sub[f"{quantity}_mean"].mean("seed").values
-            se = np.sqrt((sub[f"{quantity}_se"] ** 2).sum("seed")).values / n
             ax.errorbar(
-                sub["rpm"].values,
-                mean,
-                yerr=se,
+                summary["rpm"].sel(set=name).values,
+                mean.sel(set=name).values,
+                yerr=se.sel(set=name).values,
                 fmt=MARKERS[k % len(MARKERS)] + "-",
                 capsize=3,
                 label=f"set {name}",
