@@ -165,3 +165,25 @@ def test_runs_apply_the_early_stop_rule_at_each_check(tiny_campaign):
         else:
             assert summary["termination"] in ("duration", "end_of_bed")
             assert not fired
+
+
+def test_a_run_repeated_with_the_same_inputs_gives_the_same_summary(tiny_campaign, tmp_path):
+    from workflows.yade_launch import run_yade
+
+    _, _, results = tiny_campaign
+    run_dir = results / "runs" / "setheavy_speed1_seed1"
+    params = json.loads((run_dir / "params.json").read_text())
+    params["outputs"] = {
+        "series": str(tmp_path / "timeseries.csv"),
+        "summary": str(tmp_path / "summary.json"),
+    }
+    path = tmp_path / "params.json"
+    path.write_text(json.dumps(params))
+    run_yade("run_vehicle.py", path, threads=1, log_path=tmp_path / "repeat.log")
+    first = json.loads((run_dir / "summary.json").read_text())
+    again = json.loads((tmp_path / "summary.json").read_text())
+    varying = {"wall_time_s", "cpu_time_s", "drive_wall_time_s", "host"}
+    assert {k: v for k, v in again.items() if k not in varying} == {
+        k: v for k, v in first.items() if k not in varying
+    }
+    assert (tmp_path / "timeseries.csv").read_text() == (run_dir / "timeseries.csv").read_text()
