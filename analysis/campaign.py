@@ -207,7 +207,7 @@ def set_scalars(config: dict, index: int) -> dict[str, float]:
     kind = vehicle_kind(config)
     item = config["vehicle"]["sets"][index]
     length_name, mass_name, gravity_name = kind.scalar_names
-    other = {"r", "s", "q", "a", "b", "c"} - set(kind.scalar_names)
+    other = set(gsl.ALL_SCALAR_NAMES) - set(kind.scalar_names)
     stray = sorted(other & set(item))
     if stray:
         raise ConfigError(

@@ -50,6 +50,7 @@ SUMMARY_VARIABLES: dict[str, tuple[str, str]] = {
     "wall_time_s": ("s", "wall-clock time of the YADE run"),
     "bed_porosity": ("1", "porosity of the settled bed"),
     "grouser_spacing": ("rad", "angular spacing of the straight grousers"),
+    "grouser_spacing_ok": ("1", "1 when the straight grousers meet the spec's spacing criterion, else 0"),
     "grouser_spacing_bound": (
         "rad",
         "largest grouser spacing meeting the spec criterion at the measured slip and sinkage",

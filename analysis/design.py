@@ -20,8 +20,8 @@ import yaml
 
 from analysis import gsl
 
-WHEEL_SCALARS = ("r", "s", "q")
-SCREW_SCALARS = ("a", "b", "c")
+WHEEL_SCALARS = gsl.KINDS["wheel"].scalar_names
+SCREW_SCALARS = gsl.KINDS["screw"].scalar_names
 
 
 @dataclass(frozen=True)

@@ -200,5 +200,5 @@ def error_table(summary: xr.Dataset, *, sinkage_criterion_grains: float) -> xr.D
 def error_frame(errors: xr.Dataset):
     """The error table as a flat pandas DataFrame, one row per (set, speed)."""
     frame = errors.to_dataframe().reset_index()
-    scalars = [k for k in ("r", "s", "q", "a", "b", "c") if k in errors.coords]
+    scalars = [k for k in gsl.ALL_SCALAR_NAMES if k in errors.coords]
     return frame[["set", "speed", "reference_rpm", "rpm", *scalars, *[k for k in errors.data_vars]]]

@@ -222,6 +222,8 @@ KINDS: dict[str, VehicleKind] = {
     ),
 }
 
+ALL_SCALAR_NAMES = tuple(name for kind in KINDS.values() for name in kind.scalar_names)
+
 
 # ----------------------------------------------------- dimensionless groups
 # Written once with the law's generic names: ``length`` is the wheel diameter

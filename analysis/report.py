@@ -284,8 +284,8 @@ def write_report(
             f"{unsettled} runs started driving before the vehicle carried its weight within 10 % "
             "(lowering_weight_ratio in summary.nc): lengthen simulation.lower_tau_max."
         )
-    if "grouser_spacing" in summary:
-        sparse = int((summary["grouser_spacing"] >= summary["grouser_spacing_bound"]).sum())
+    if "grouser_spacing_ok" in summary:
+        sparse = int((summary["grouser_spacing_ok"] == 0).sum())
         if sparse:
             notes.append(
                 f"{sparse} runs have straight grousers spaced wider than the spec's criterion at their "

@@ -106,12 +106,13 @@ def steady_window(
     start = window_start(tau, start_tau)
     reasons = []
     if method == "mser5":
+        offsets = []
         for name, series in values.items():
             offset, interior = mser_start(np.asarray(series)[start:])
+            offsets.append(offset)
             if not interior:
                 reasons.append(f"{name} not settled in the first half of the window (MSER-5)")
-        starts = [mser_start(np.asarray(series)[start:])[0] for series in values.values()]
-        start += max(starts, default=0)
+        start += max(offsets, default=0)
     elif method != "fixed":
         raise ValueError(f"simulation.steady_method: unknown method {method!r}")
     for name, series in values.items():

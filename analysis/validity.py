@@ -32,6 +32,6 @@ def grouser_spacing_ok(
     return 2 * math.pi / count < bound
 
 
-def sinkage_ok(*, sinkage_grains: float, criterion_grains: float = 10.0) -> bool:
+def sinkage_ok(*, sinkage_grains: float, criterion_grains: float) -> bool:
     """Steady sinkage deep enough (in mean grain diameters) for the continuum assumption."""
     return sinkage_grains >= criterion_grains

@@ -39,6 +39,6 @@ def test_more_slip_allows_wider_spacing(i1, di, h, z):
 
 
 def test_sinkage_criterion():
-    assert validity.sinkage_ok(sinkage_grains=12.0)
-    assert not validity.sinkage_ok(sinkage_grains=0.8)
+    assert validity.sinkage_ok(sinkage_grains=12.0, criterion_grains=10.0)
+    assert not validity.sinkage_ok(sinkage_grains=0.8, criterion_grains=10.0)
     assert validity.sinkage_ok(sinkage_grains=3.0, criterion_grains=3.0)

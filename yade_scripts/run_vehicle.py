@@ -293,7 +293,13 @@ def grouser_check(vehicle: dict, summary: dict) -> dict:
         rim_radius=vehicle["diameter"] / 2,
     )
     spacing = 2 * math.pi / outline["count"]
-    ok = spacing < bound
+    ok = validity.grouser_spacing_ok(
+        count=outline["count"],
+        slip=summary["slip_mean"],
+        grouser_height=outline["height"],
+        sinkage=summary["sinkage_mean"],
+        rim_radius=vehicle["diameter"] / 2,
+    )
     if not ok:
         log(
             f"WARNING: grouser spacing {spacing:.3f} rad exceeds the bound {bound:.3f} rad at the measured "
