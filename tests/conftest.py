@@ -83,16 +83,21 @@ def snakemake(workdir: Path, config: Path, *extra: str) -> subprocess.CompletedP
     )
 
 
+def _run_campaign(tmp_path_factory, config_dict: dict) -> tuple[Path, Path, Path]:
+    if not yade_available():
+        pytest.skip("YADE not installed")
+    name = config_dict["campaign"]
+    workdir = tmp_path_factory.mktemp(name)
+    config = write_config(workdir / f"{name}.yaml", config_dict)
+    result = snakemake(workdir, config)
+    assert result.returncode == 0, result.stderr[-4000:]
+    return workdir, config, workdir / "results" / name
+
+
 @pytest.fixture(scope="session")
 def tiny_campaign(tmp_path_factory):
     """The tiny campaign run once through Snakemake with real YADE: (workdir, config, results)."""
-    if not yade_available():
-        pytest.skip("YADE not installed")
-    workdir = tmp_path_factory.mktemp("campaign")
-    config = write_config(workdir / "tiny.yaml", TINY_CONFIG)
-    result = snakemake(workdir, config)
-    assert result.returncode == 0, result.stderr[-4000:]
-    return workdir, config, workdir / "results" / "tiny"
+    return _run_campaign(tmp_path_factory, TINY_CONFIG)
 
 
 # A tiny screw-pontoon campaign: one bed, two sets, one speed.
@@ -114,6 +119,12 @@ TINY_SCREW_CONFIG = {
         "sets": [{"name": "1", "a": 1, "b": 1}, {"name": "heavy", "a": 1, "b": 1.1}],
     },
 }
+
+
+@pytest.fixture(scope="session")
+def tiny_screw_campaign(tmp_path_factory):
+    """The tiny screw campaign run once through Snakemake with real YADE: (workdir, config, results)."""
+    return _run_campaign(tmp_path_factory, TINY_SCREW_CONFIG)
 
 
 @pytest.fixture

@@ -6,6 +6,7 @@ import json
 import re
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -113,13 +114,8 @@ def test_second_invocation_has_nothing_to_do_and_status_says_done(tiny_campaign)
     assert "done: 2" in status.stdout and "to run: 0" in status.stdout
 
 
-def test_tiny_screw_campaign_runs_end_to_end(tmp_path):
-    from tests.conftest import TINY_SCREW_CONFIG, write_config
-
-    config = write_config(tmp_path / "screw.yaml", TINY_SCREW_CONFIG)
-    result = snakemake(tmp_path, config)
-    assert result.returncode == 0, result.stderr[-4000:]
-    results = tmp_path / "results" / "tiny-screw"
+def test_tiny_screw_campaign_runs_end_to_end(tiny_screw_campaign):
+    _, _, results = tiny_screw_campaign
     with xr.open_dataset(results / "summary.nc") as ds, xr.open_dataset(results / "errors.nc") as err:
         assert ds.attrs["vehicle_kind"] == "screw"
         assert np.all(ds["power_mean"].values > 0)
@@ -133,21 +129,22 @@ def test_tiny_screw_campaign_runs_end_to_end(tmp_path):
     assert (results / "report" / "index.html").exists()
 
 
-def test_runs_apply_the_early_stop_rule_at_each_check(tiny_campaign):
+def _early_stop_replayed(results: Path, config: dict) -> list[str]:
+    """Check each run's stop decision against the rule replayed on its series; return the early stops."""
     from analysis import dataset, steady
-    from tests.conftest import TINY_CONFIG
 
-    _, _, results = tiny_campaign
-    rule = TINY_CONFIG["simulation"]["early_stop"]
+    simulation = config["simulation"]
+    rule = simulation["early_stop"]
     sample_tau = 0.005  # the schema default sampling interval
     check_every = round(rule["check_every_tau"] / sample_tau)
     kwargs = {
         "method": "fixed",
-        "start_tau": 1.0,
+        "start_tau": simulation["steady_start_tau"],
         "tolerance": rule["tolerance"],
         "min_window_tau": rule["min_window_tau"],
     }
-    for summary_path in (results / "runs").glob("*/summary.json"):
+    stopped = []
+    for summary_path in sorted((results / "runs").glob("*/summary.json")):
         summary = json.loads(summary_path.read_text())
         series = dataset.read_series(summary_path.with_name("timeseries.csv"))
         values = {"power": series["power"].to_numpy(), "velocity": series["velocity"].to_numpy()}
@@ -161,10 +158,26 @@ def test_runs_apply_the_early_stop_rule_at_each_check(tiny_campaign):
         if summary["termination"] == "converged":
             assert fired and fired[0] == len(series)
             assert summary["drive_steps"] < summary["max_drive_steps"]
-            assert summary["power_se"] / summary["power_mean"] < rule["tolerance"]
+            for name in ("power", "velocity"):
+                assert summary[f"{name}_se"] / abs(summary[f"{name}_mean"]) < rule["tolerance"]
+            stopped.append(summary_path.parent.name)
         else:
             assert summary["termination"] in ("duration", "end_of_bed")
             assert not fired
+    return stopped
+
+
+def test_wheel_runs_apply_the_early_stop_rule_at_each_check(tiny_campaign):
+    from tests.conftest import TINY_CONFIG
+
+    _early_stop_replayed(tiny_campaign[2], TINY_CONFIG)
+
+
+def test_a_tiny_screw_run_stops_early_by_the_rule(tiny_screw_campaign):
+    from tests.conftest import TINY_SCREW_CONFIG
+
+    stopped = _early_stop_replayed(tiny_screw_campaign[2], TINY_SCREW_CONFIG)
+    assert stopped, "no tiny screw run reached the early-stop tolerance before its maximum duration"
 
 
 def test_a_run_repeated_with_the_same_inputs_gives_the_same_summary(tiny_campaign, tmp_path):
