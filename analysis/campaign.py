@@ -340,6 +340,7 @@ def expand(config: dict) -> Campaign:
         "bed": config["bed"],
         "timestep_safety": sim["timestep_safety"],
         "rolling_radius": smallest_member_radius(material["clumps"]),
+        "safe_point_steps": sim["checkpoint"]["safe_point_steps"],
     }
     for seed in seeds_of(config):
         for s in sets:
@@ -381,6 +382,7 @@ def expand(config: dict) -> Campaign:
                         "early_stop": sim["early_stop"],
                         "min_window_samples": sim["min_window_samples"],
                         "sample_interval_tau": sim["sample_interval_tau"],
+                        "safe_point_steps": sim["checkpoint"]["safe_point_steps"],
                         "sample_interval": gsl.time_from_dimensionless(
                             tau=sim["sample_interval_tau"], gravity=g, length=length
                         ),

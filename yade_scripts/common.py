@@ -78,16 +78,20 @@ def save_scene_atomic(path: str) -> None:
     os.replace(tmp, path)
 
 
-def provenance(params: dict, started: float) -> dict:
-    """Provenance fields every output of a YADE script carries."""
+def provenance(params: dict, started: float, earlier: dict | None = None) -> dict:
+    """Provenance fields every output of a YADE script carries.
+
+    ``earlier``: wall and CPU seconds spent by earlier attempts of a resumed job.
+    """
+    earlier = earlier or {}
     return {
         "yade_version": str(yade.config.version),
         "python": platform.python_version(),
         "numpy": np.__version__,
         "host": socket.gethostname(),
         "threads": int(os.environ.get("OMP_NUM_THREADS", "1")),
-        "wall_time_s": time.time() - started,
-        "cpu_time_s": time.process_time(),
+        "wall_time_s": earlier.get("wall", 0.0) + time.time() - started,
+        "cpu_time_s": earlier.get("cpu", 0.0) + time.process_time(),
         "seed": params.get("seed"),
         "config_hash": params.get("config_hash"),
         "git_revision": params.get("git_revision"),

@@ -23,6 +23,7 @@ import sys
 import time
 
 import numpy as np
+from checkpoint import Checkpointer
 from common import (
     Progress,
     advance,
@@ -39,7 +40,7 @@ from common import (
     write_json_atomic,
 )
 from vehicles import VEHICLES as VEHICLE_CLASSES
-from vehicles import build_vehicle
+from vehicles import attach_vehicle, build_vehicle
 from yade import O, Sphere
 
 from analysis import gsl, steady, validity
@@ -98,18 +99,25 @@ def step(vehicle, steps: int) -> None:
     vehicle.correct_rolling_limits()
 
 
-def lower(vehicle, params: dict, gravity: float) -> dict:
+def fresh_lowering() -> dict:
+    """Loop state of a lowering phase starting now."""
+    return {"start": O.time, "ratio": math.nan, "settled": False}
+
+
+def lower(vehicle, params: dict, gravity: float, state: dict | None = None, safe_point=lambda: None) -> dict:
     """Let the non-spinning vehicle sink until its contact force carries its weight.
 
     A viscous damper on the vehicle's vertical velocity alone (a permanent force
     ``-c v_z``, updated every few steps) kills the landing bounce without
     touching the grains or slowing the sinkage under load as local damping
-    would; it is removed before the drive starts.
+    would; it is removed before the drive starts. The vehicle is held
+    (``vehicle.hold()``) beforehand. ``state`` holds the loop's variables
+    (resumable; default :func:`fresh_lowering`); ``safe_point()`` runs between blocks.
     """
+    state = fresh_lowering() if state is None else state
     drive = params["drive"]
     length = vehicle.length
     mass = params["vehicle"]["mass"]
-    vehicle.hold()
     # Critical damping of a vehicle resting on a contact that sinks l/10 under its weight.
     coefficient = drive["lower_damping"] * 2 * mass * math.sqrt(10 * gravity / length)
     t_min = gsl.time_from_dimensionless(tau=drive["lower_tau_min"], gravity=gravity, length=length)
@@ -117,13 +125,12 @@ def lower(vehicle, params: dict, gravity: float) -> dict:
     weight = mass * gravity
     update = 5
     block = max(1, int(t_min / 10 / (update * O.dt)))
-    start = O.time
+    start = state["start"]
     progress = Progress("lowering", t_max)
-    ratio = math.nan
-    settled = False
     while O.time - start < t_max:
         normal, vertical = [], []
         for _ in range(block):
+            # Set before every update: a permanent force does not survive a scene reload.
             damper = -coefficient * vehicle.velocity()[2]
             vehicle.set_vertical_force(damper)
             step(vehicle, update)
@@ -132,11 +139,15 @@ def lower(vehicle, params: dict, gravity: float) -> dict:
         ratio = float(np.mean(normal)) / weight
         progress(extra=f"carried weight {100 * ratio:.0f} %, max |vz| {max(map(abs, vertical)):.2g} m/s")
         still = float(np.max(np.abs(vertical))) < drive["lower_still_velocity"] * math.sqrt(gravity * length)
-        settled = still and abs(ratio - 1) < drive["lower_weight_tolerance"]
-        if O.time - start >= t_min and settled:
+        state["ratio"], state["settled"] = (
+            ratio,
+            bool(still and abs(ratio - 1) < drive["lower_weight_tolerance"]),
+        )
+        if O.time - start >= t_min and state["settled"]:
             break
+        safe_point()
     vehicle.set_vertical_force(0.0)
-    return {"duration": O.time - start, "weight_ratio": ratio, "reached": settled}
+    return {"duration": O.time - start, "weight_ratio": state["ratio"], "reached": state["settled"]}
 
 
 def load_bed_scene(params: dict) -> tuple[dict[str, int], float, dict]:
@@ -145,8 +156,7 @@ def load_bed_scene(params: dict) -> tuple[dict[str, int], float, dict]:
     Returns the material ids, the critical time step and the bed's metadata.
     """
     O.load(params["inputs"]["bed"])
-    with open(params["inputs"]["meta"]) as handle:
-        bed_meta = json.load(handle)
+    bed_meta = read_bed_meta(params)
     ids = material_ids()
     ids["wheel"] = wheel_material(params["material"])
     physics = contact_functor(params["material"], ids, params["rolling_radius"])
@@ -156,17 +166,20 @@ def load_bed_scene(params: dict) -> tuple[dict[str, int], float, dict]:
     return ids, critical, bed_meta
 
 
-def main() -> None:
-    started = time.time()
-    params = load_params(sys.argv)
-    spec, drive, bed = params["vehicle"], params["drive"], params["bed"]
-    gravity = params["gravity"]
-    ids, critical, bed_meta = load_bed_scene(params)
-    grain_size = params["grain_size"]
-    contact = contact_description(params["material"], params["rolling_radius"])
-    log("contact model: " + ", ".join(f"{k} = {v}" for k, v in contact.items()))
+def read_bed_meta(params: dict) -> dict:
+    """The settled bed's metadata (porosity, surface height, provenance)."""
+    with open(params["inputs"]["meta"]) as handle:
+        return json.load(handle)
 
-    vehicle_class = VEHICLE_CLASSES[spec.get("kind", "wheel")]
+
+def start_run(params: dict, vehicle_class):
+    """A fresh run: the bed loaded, its surface profiled, the vehicle placed above it and held.
+
+    Returns the vehicle and the run's resumable state.
+    """
+    spec, bed = params["vehicle"], params["bed"]
+    ids, critical, _ = load_bed_scene(params)
+    grain_size = params["grain_size"]
     reach = vehicle_class.reach_of(spec)
     xs, surface = surface_profile(vehicle_class.footprint_half_width(spec), grain_size, bed["length"])
     x0 = reach + 2 * grain_size
@@ -175,25 +188,80 @@ def main() -> None:
     vehicle = build_vehicle(
         spec, ids["wheel"], np.array([x0, 0.0, z0]), params["material"]["grain_wheel"]["rolling_friction"]
     )
-    iter_before_vehicle = O.iter
+    vehicle.hold()
+    state = {
+        "phase": "lowering",
+        "vehicle": vehicle.ids(),
+        "critical_timestep": critical,
+        "surface": {"x": xs.tolist(), "z": surface.tolist()},
+        "iter_before_vehicle": O.iter,
+        "lowering": fresh_lowering(),
+        "resumes": [],
+        "spent": {"wall": 0.0, "cpu": 0.0, "drive_wall": 0.0},
+    }
+    return vehicle, state
+
+
+def main() -> None:
+    started = time.time()
+    params = load_params(sys.argv)
+    spec, drive, bed = params["vehicle"], params["drive"], params["bed"]
+    gravity = params["gravity"]
+    grain_size = params["grain_size"]
+    vehicle_class = VEHICLE_CLASSES[spec.get("kind", "wheel")]
+    checkpoint = Checkpointer(params, drive["safe_point_steps"])
+    state = checkpoint.resume()
+    if state is None:
+        vehicle, state = start_run(params, vehicle_class)
+    else:
+        vehicle = attach_vehicle(
+            spec, state["vehicle"], params["material"]["grain_wheel"]["rolling_friction"]
+        )
+        state["resumes"].append({"iteration": O.iter, "time": O.time, "phase": state["phase"]})
+    earlier = dict(state["spent"])
+    drive_wall_start = time.time()
+
+    def safe_point() -> None:
+        state["spent"] = {
+            "wall": earlier["wall"] + time.time() - started,
+            "cpu": earlier["cpu"] + time.process_time(),
+            "drive_wall": earlier["drive_wall"]
+            + (time.time() - drive_wall_start if state["phase"] == "driving" else 0.0),
+        }
+        if checkpoint.safe_point(state):
+            vehicle.rebind()
+
+    bed_meta = read_bed_meta(params)
+    critical = state["critical_timestep"]
+    contact = contact_description(params["material"], params["rolling_radius"])
+    log("contact model: " + ", ".join(f"{k} = {v}" for k, v in contact.items()))
     log(
         f"run: {sphere_count()} spheres, {vehicle.kind} of {vehicle.facet_count} facets, dt = {O.dt:.3e} s "
         f"({params['timestep_safety']} of critical {critical:.3e} s), g = {gravity} m/s2, "
         f"omega = {spec['omega']:.4f} rad/s, mass = {spec['mass']} kg"
     )
-    landing = lower(vehicle, params, gravity)
-    log(f"lowering done: {landing['duration']:.3f} s, weight carried {100 * landing['weight_ratio']:.1f} %")
-
     omega = spec["omega"]
-    vehicle.drive(omega)
+    if state["phase"] == "lowering":
+        landing = lower(vehicle, params, gravity, state["lowering"], safe_point)
+        log(
+            f"lowering done: {landing['duration']:.3f} s, "
+            f"weight carried {100 * landing['weight_ratio']:.1f} %"
+        )
+        vehicle.drive(omega)
+        drive_wall_start = time.time()
+        state.update(
+            phase="driving", landing=landing, driving={"t_start": O.time, "iter_start": O.iter, "rows": []}
+        )
+    landing = state["landing"]
+    xs, surface = np.asarray(state["surface"]["x"]), np.asarray(state["surface"]["z"], dtype=float)
     t_drive = gsl.time_from_dimensionless(tau=drive["drive_tau"], gravity=gravity, length=vehicle.length)
     interval = max(1, int(round(drive["sample_interval"] / O.dt)))
-    x_stop = bed["length"] - reach - 2 * grain_size
+    x_stop = bed["length"] - vehicle_class.reach_of(spec) - 2 * grain_size
     no_slip = vehicle.no_slip_speed(omega)
     stop_rule = drive["early_stop"]
     check_every = max(1, int(round(stop_rule["check_every_tau"] / drive["sample_interval_tau"])))
-    rows: list[list[float]] = []
-    t_start, iter_start, wall_start = O.time, O.iter, time.time()
+    rows: list[list[float]] = state["driving"]["rows"]
+    t_start, iter_start = state["driving"]["t_start"], state["driving"]["iter_start"]
     progress = Progress("driving", t_drive)
     reason = "duration"
     while O.time - t_start < t_drive:
@@ -204,23 +272,26 @@ def main() -> None:
         sink = float(np.interp(x, xs, surface)) - (z - vehicle.bottom_offset)
         rows.append(
             [
-                t,
-                gsl.dimensionless_time(time=t, gravity=gravity, length=vehicle.length),
-                x,
-                z,
-                v,
-                vz,
-                sink,
-                drive_torque,
-                drive_torque * omega,
-                1.0 - v / no_slip,
-                force[2],
-                force[0],
+                float(value)
+                for value in (
+                    t,
+                    gsl.dimensionless_time(time=t, gravity=gravity, length=vehicle.length),
+                    x,
+                    z,
+                    v,
+                    vz,
+                    sink,
+                    drive_torque,
+                    drive_torque * omega,
+                    1.0 - v / no_slip,
+                    force[2],
+                    force[0],
+                )
             ]
         )
         if not all(math.isfinite(value) for value in rows[-1]):
             raise SystemExit(f"run: non-finite sample at t = {t:.4f} s: {rows[-1]}")
-        if z < 0 or z > bed["depth"] + 10 * reach:
+        if z < 0 or z > bed["depth"] + 10 * vehicle.reach:
             raise SystemExit(f"run: vehicle left the bed (z = {z:.4f} m at t = {t:.4f} s)")
         progress(extra=f"x = {x:.3f} m, P = {drive_torque * omega:.3g} W")
         if x >= x_stop:
@@ -241,6 +312,7 @@ def main() -> None:
                 reason = "converged"
                 log(f"driving: mean power and velocity known to {stop_rule['tolerance']:.0%}, t = {t:.4f} s")
                 break
+        safe_point()
     progress(force=True)
 
     series = np.asarray(rows)
@@ -254,8 +326,8 @@ def main() -> None:
             "drive_steps": int(O.iter - iter_start),
             "max_drive_steps": int(round(t_drive / O.dt)),
             "early_stop_tolerance": stop_rule["tolerance"] if stop_rule["enabled"] else None,
-            "drive_wall_time_s": time.time() - wall_start,
-            "sphere_steps_total": int(sphere_count() * (O.iter - iter_before_vehicle)),
+            "drive_wall_time_s": earlier["drive_wall"] + time.time() - drive_wall_start,
+            "sphere_steps_total": int(sphere_count() * (O.iter - state["iter_before_vehicle"])),
             "total_steps": int(O.iter),
             "timestep": O.dt,
             "critical_timestep": critical,
@@ -268,12 +340,14 @@ def main() -> None:
             "grain_size": grain_size,
             "bed_porosity": bed_meta["porosity"],
             "bed_surface_z": bed_meta["surface_z"],
+            "resumes": state["resumes"],
             **contact,
-            **provenance(params, started),
+            **provenance(params, started, earlier),
         }
     )
     summary.update(grouser_check(spec, summary))
     write_json_atomic(params["outputs"]["summary"], summary)
+    checkpoint.finish()
     log(
         f"run done: P = {summary['power_mean']:.4g} +- {summary['power_se']:.2g} W, "
         f"V = {summary['velocity_mean']:.4g} +- {summary['velocity_se']:.2g} m/s, "

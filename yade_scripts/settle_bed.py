@@ -13,6 +13,7 @@ import sys
 import time
 
 import numpy as np
+from checkpoint import Checkpointer
 from common import (
     Progress,
     add_materials,
@@ -100,23 +101,23 @@ def grain_tops() -> tuple[np.ndarray, np.ndarray]:
     return ids, np.array([top[i] for i in ids])
 
 
-# Spheres times steps simulated so far (a counter, for the benchmark's cost figures).
-SPHERE_STEPS = [0]
+def run_until_settled(tolerance: float, max_time: float, label: str, state: dict, safe_point) -> dict:
+    """Run in chunks until the unbalanced force ratio is below ``tolerance``.
 
-
-def run_until_settled(tolerance: float, max_time: float, label: str) -> dict:
-    """Run in chunks until the unbalanced force ratio is below ``tolerance``."""
+    ``state[label]`` holds the loop's start (resumable); ``safe_point()`` runs between chunks.
+    """
     progress = Progress(label, max_time)
-    start = O.time
+    start = state[label]["start"]
     chunk = max(200, int(0.005 / O.dt))
     unbalanced = math.nan
     while O.time - start < max_time:
         advance(chunk)
-        SPHERE_STEPS[0] += chunk * sphere_count()
+        state["sphere_steps"] += chunk * sphere_count()
         unbalanced = utils.unbalancedForce()
         progress(extra=f"unbalanced force {unbalanced:.3g}")
         if math.isfinite(unbalanced) and unbalanced < tolerance and O.time - start > 20 * chunk * O.dt:
             break
+        safe_point()
     else:
         raise SystemExit(
             f"{label}: not settled after {max_time} s simulated "
@@ -131,27 +132,33 @@ def kinetic_ratio(potential_scale: float) -> float:
     return float(utils.kineticEnergy()) / potential_scale
 
 
-def relax_undamped(bed: dict, potential_scale: float) -> dict:
+def relax_undamped(bed: dict, state: dict, safe_point) -> dict:
     """Run without local damping until the bed is at rest under the wheel run's own law.
 
-    At least ``bed.relax_time``; then in chunks of it until the kinetic energy is
-    below ``bed.kinetic_tolerance`` of ``M g h``, failing after ``bed.max_settle_time``.
+    In chunks of ``bed.relax_time`` until the kinetic energy is below
+    ``bed.kinetic_tolerance`` of ``M g h`` at the end of two chunks running (one
+    low reading can be a node of an oscillation), failing after
+    ``bed.max_settle_time``.
     """
     progress = Progress("relaxing", bed["max_settle_time"])
     steps = max(1, int(bed["relax_time"] / O.dt))
-    start = O.time
+    start, potential_scale = state["relaxing"]["start"], state["potential_scale"]
     while True:
         advance(steps)
-        SPHERE_STEPS[0] += steps * sphere_count()
+        state["sphere_steps"] += steps * sphere_count()
         ratio = kinetic_ratio(potential_scale)
         progress(extra=f"kinetic energy {ratio:.2g} of M g h")
-        if ratio < bed["kinetic_tolerance"]:
+        state["relaxing"]["quiet"] = (
+            state["relaxing"].get("quiet", 0) + 1 if ratio < bed["kinetic_tolerance"] else 0
+        )
+        if state["relaxing"]["quiet"] >= 2:
             break
         if O.time - start >= bed["max_settle_time"]:
             raise SystemExit(
                 f"relaxing: kinetic energy {ratio:.3g} of M g h after {O.time - start:.3f} s without damping "
                 f"is above bed.kinetic_tolerance {bed['kinetic_tolerance']}"
             )
+        safe_point()
     return {
         "unbalanced_force": float(utils.unbalancedForce()),
         "time": O.time - start,
@@ -159,64 +166,130 @@ def relax_undamped(bed: dict, potential_scale: float) -> dict:
     }
 
 
-def main() -> None:
-    started = time.time()
-    params = load_params(sys.argv)
+def start_bed(params: dict) -> dict:
+    """A fresh bed: materials, box, loose clumps, engines, time step; returns the resumable state."""
     material, bed = params["material"], params["bed"]
     ids = add_materials(material)
     add_box(bed, ids["grain"])
     counts = generate(params, ids["grain"])
     grain_radius = min(material["clumps"]["bisphere_size"], material["clumps"]["tetrasphere_size"]) / 4.5
     physics = contact_functor(material, ids, grain_radius)
-    gravity = params["gravity"]
-    O.engines = build_engines(gravity=gravity, damping=bed["settle_damping"], physics=physics, extra=[])
+    O.engines = build_engines(
+        gravity=params["gravity"], damping=bed["settle_damping"], physics=physics, extra=[]
+    )
     O.dt = params["timestep_safety"] * critical_timestep()
-    log(f"bed: {counts['clumps']} clumps, {sphere_count()} spheres, dt = {O.dt:.3e} s, g = {gravity} m/s2")
-    fall = run_until_settled(bed["settle_tolerance"], bed["max_settle_time"], "settling")
+    return {
+        "phase": "settling",
+        "settling": {"start": O.time},
+        "counts": counts,
+        "sphere_steps": 0,
+        "resumes": [],
+        "spent": {"wall": 0.0, "cpu": 0.0},
+    }
 
+
+def trim_above(depth: float) -> int:
+    """Erase the clumps reaching above the nominal surface; returns how many."""
     ids_top, tops = grain_tops()
-    above = ids_top[tops > bed["depth"]]
+    above = ids_top[tops > depth]
     for cid in above:
         O.bodies.erase(int(cid), True)
-    log(f"bed: removed {above.size} clumps above the nominal surface z = {bed['depth']} m")
-    # Removing the excess unloads the top layer: settle it again, then relax
-    # under the wheel run's own settings (no local damping), so the run starts
-    # from a bed at rest under the law it will be driven with.
-    refill = run_until_settled(bed["settle_tolerance"], bed["max_settle_time"], "resettling")
-    O.engines[-1].damping = 0.0
-    ids_top, tops = grain_tops()
-    clumps = [O.bodies[int(i)] for i in ids_top]
-    potential_scale = sum(b.state.mass for b in clumps) * gravity * float(tops.max())
-    relax = relax_undamped(bed, potential_scale)
+    return int(above.size)
+
+
+def clump_mass() -> float:
+    """Total mass of the bed's clumps."""
+    ids_top, _ = grain_tops()
+    return sum(O.bodies[int(i)].state.mass for i in ids_top)
+
+
+def main() -> None:
+    started = time.time()
+    params = load_params(sys.argv)
+    material, bed = params["material"], params["bed"]
+    gravity = params["gravity"]
+    checkpoint = Checkpointer(params, params["safe_point_steps"])
+    state = checkpoint.resume()
+    if state is None:
+        state = start_bed(params)
+    else:
+        state["resumes"].append({"iteration": O.iter, "time": O.time, "phase": state["phase"]})
+    earlier = dict(state["spent"])
+
+    def safe_point() -> None:
+        state["spent"] = {
+            "wall": earlier["wall"] + time.time() - started,
+            "cpu": earlier["cpu"] + time.process_time(),
+        }
+        checkpoint.safe_point(state)
+
+    counts = state["counts"]
+    log(f"bed: {counts['clumps']} clumps, {sphere_count()} spheres, dt = {O.dt:.3e} s, g = {gravity} m/s2")
+    if state["phase"] == "settling":
+        state["fall"] = run_until_settled(
+            bed["settle_tolerance"], bed["max_settle_time"], "settling", state, safe_point
+        )
+        state["removed"] = trim_above(bed["depth"])
+        log(f"bed: removed {state['removed']} clumps above the nominal surface z = {bed['depth']} m")
+        state.update(phase="resettling", resettling={"start": O.time})
+    if state["phase"] == "resettling":
+        # Removing the excess unloads the top layer: settle it again, then relax
+        # under the wheel run's own settings (no local damping), so the run starts
+        # from a bed at rest under the law it will be driven with.
+        state["refill"] = run_until_settled(
+            bed["settle_tolerance"], bed["max_settle_time"], "resettling", state, safe_point
+        )
+        O.engines[-1].damping = 0.0
+        _, tops = grain_tops()
+        state.update(
+            phase="relaxing",
+            relaxing={"start": O.time},
+            potential_scale=clump_mass() * gravity * float(tops.max()),
+        )
+    while True:
+        relax = relax_undamped(bed, state, safe_point)
+        # Resettling can lift a grain by microns: trim it and relax again, so that
+        # no grain of the delivered bed stands above the nominal depth.
+        late = trim_above(bed["depth"])
+        if not late:
+            break
+        state["removed"] += late
+        state["late_trims"] = state.get("late_trims", 0) + 1
+        if state["late_trims"] > 3:
+            raise SystemExit(f"bed: grains still rise above bed.depth {bed['depth']} m after 3 extra trims")
+        log(f"bed: removed {late} more clumps risen above the nominal surface; relaxing again")
+        state["relaxing"] = {"start": O.time}
 
     ids_top, tops = grain_tops()
-    solid_volume = sum(b.state.mass for b in clumps) / material["grain"]["density"]
+    solid_volume = clump_mass() / material["grain"]["density"]
     surface = float(np.mean(np.sort(tops)[-max(1, tops.size // 10) :]))
     porosity = 1.0 - solid_volume / (bed["length"] * bed["width"] * surface)
     kinetic = float(utils.kineticEnergy())
     meta = {
-        "clumps": len(clumps),
+        "clumps": int(ids_top.size),
         "spheres": sphere_count(),
-        "removed_above_surface": int(above.size),
+        "removed_above_surface": state["removed"],
         "generated": counts,
         "max_top_z": float(tops.max()),
         "surface_z": surface,
         "porosity": porosity,
         "kinetic_energy": kinetic,
-        "kinetic_over_potential": kinetic / potential_scale,
+        "kinetic_over_potential": kinetic / state["potential_scale"],
         "kinetic_tolerance": bed["kinetic_tolerance"],
         "unbalanced_force": relax["unbalanced_force"],
-        "settle_time": fall["time"] + refill["time"] + relax["time"],
+        "settle_time": state["fall"]["time"] + state["refill"]["time"] + relax["time"],
         "timestep": O.dt,
         "timestep_ratio": params["timestep_safety"],
         "iterations": O.iter,
-        "sphere_steps": SPHERE_STEPS[0],
+        "sphere_steps": state["sphere_steps"],
         "gravity": gravity,
-        **provenance(params, started),
+        "resumes": state["resumes"],
+        **provenance(params, started, earlier),
     }
     O.tags["gsl_bed"] = "1"
     save_scene_atomic(params["outputs"]["bed"])
     write_json_atomic(params["outputs"]["meta"], meta)
+    checkpoint.finish()
     log(f"bed: settled, porosity {porosity:.3f}, surface z {surface:.4f} m, {meta['wall_time_s']:.0f} s wall")
 
 

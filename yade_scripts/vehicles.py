@@ -39,10 +39,26 @@ def _force_and_torque(body) -> tuple[np.ndarray, np.ndarray]:
 
 
 class _Vehicle:
-    """What every vehicle shares: the per-pair rolling resistance of its contacts."""
+    """What every vehicle shares: its bodies by id, and the per-pair rolling resistance of its contacts.
 
-    members: list[int]
-    rolling_friction: float | None = None
+    A vehicle is built on the scene (``build``) or attached to bodies a loaded
+    checkpoint already holds (the constructor, from :meth:`ids`).
+    """
+
+    def __init__(self, spec: dict, body_ids: list[int], members: list[int], rolling_friction=None) -> None:
+        self.spec = spec
+        self.body_ids, self.members = list(body_ids), list(members)
+        self.rolling_friction = rolling_friction
+        self.facet_count = len(self.members)
+        self.rebind()
+
+    def ids(self) -> dict:
+        """What re-attaches this vehicle to a reloaded scene: its clumps' and facets' ids."""
+        return {"bodies": self.body_ids, "members": self.members}
+
+    def rebind(self) -> None:
+        """Take the bodies afresh from ``O.bodies``: after a scene is reloaded the old handles are dead."""
+        self.bodies = [O.bodies[i] for i in self.body_ids]
 
     def correct_rolling_limits(self) -> None:
         """Give the vehicle's contacts the grain-wheel rolling coefficient.
@@ -67,11 +83,19 @@ class Wheel(_Vehicle):
 
     kind = "wheel"
 
-    def __init__(self, vehicle: dict, material_id: int, centre: np.ndarray) -> None:
-        self.spec = vehicle
-        self.length = vehicle["diameter"]  # the law's characteristic length
-        self.rim_radius = vehicle["diameter"] / 2
-        self.reach = outer_radius(diameter=vehicle["diameter"], outline=vehicle["outline"])
+    def __init__(self, spec: dict, body_ids: list[int], members: list[int], rolling_friction=None) -> None:
+        super().__init__(spec, body_ids, members, rolling_friction)
+        self.length = spec["diameter"]  # the law's characteristic length
+        self.rim_radius = spec["diameter"] / 2
+        self.reach = outer_radius(diameter=spec["diameter"], outline=spec["outline"])
+
+    @property
+    def body(self):
+        return self.bodies[0]
+
+    @classmethod
+    def build(cls, vehicle: dict, material_id: int, centre: np.ndarray, rolling_friction=None) -> Wheel:
+        """A new wheel on the scene, its centre at ``centre``."""
         mass, width = vehicle["mass"], vehicle["width"]
         triangles = wheel_mesh(
             diameter=vehicle["diameter"],
@@ -79,13 +103,12 @@ class Wheel(_Vehicle):
             outline=vehicle["outline"],
             segments=vehicle["segments"],
         )
-        r = self.rim_radius
+        r = vehicle["diameter"] / 2
         inertia = Vector3(
             mass * (3 * r**2 + width**2) / 12, 0.5 * mass * r**2, mass * (3 * r**2 + width**2) / 12
         )
-        self.body, self.members = _clump(triangles, material_id, centre, mass, inertia)
-        self.bodies = [self.body]
-        self.facet_count = len(self.members)
+        body, members = _clump(triangles, material_id, centre, mass, inertia)
+        return cls(vehicle, [body.id], members, rolling_friction)
 
     @staticmethod
     def footprint_half_width(vehicle: dict) -> float:
@@ -152,11 +175,17 @@ class ScrewPair(_Vehicle):
     """
 
     kind = "screw"
+    HANDEDNESS = (1, -1)  # right-handed screw at +y, its mirror image at -y
 
-    def __init__(self, vehicle: dict, material_id: int, centre: np.ndarray) -> None:
-        self.spec = vehicle
-        self.length = vehicle["pitch"]  # the law's characteristic length
-        self.reach = vehicle["r_outer"]
+    def __init__(self, spec: dict, body_ids: list[int], members: list[int], rolling_friction=None) -> None:
+        super().__init__(spec, body_ids, members, rolling_friction)
+        self.length = spec["pitch"]  # the law's characteristic length
+        self.reach = spec["r_outer"]
+        self.handedness = list(self.HANDEDNESS)
+
+    @classmethod
+    def build(cls, vehicle: dict, material_id: int, centre: np.ndarray, rolling_friction=None) -> ScrewPair:
+        """A new pair of screws on the scene, the vehicle's centre at ``centre``."""
         half_mass = vehicle["mass"] / 2
         r, length = vehicle["r_outer"], vehicle["length"]
         inertia = Vector3(
@@ -164,8 +193,8 @@ class ScrewPair(_Vehicle):
             half_mass * (3 * r**2 + length**2) / 12,
             half_mass * (3 * r**2 + length**2) / 12,
         )
-        self.bodies, self.handedness, self.members = [], [], []
-        for side in (1, -1):
+        body_ids, all_members = [], []
+        for side in cls.HANDEDNESS:
             triangles = screw_mesh(
                 pitch=vehicle["pitch"],
                 r_inner=vehicle["r_inner"],
@@ -177,10 +206,9 @@ class ScrewPair(_Vehicle):
             )
             offset = np.array([0.0, side * vehicle["separation"] / 2, 0.0])
             body, members = _clump(triangles, material_id, centre + offset, half_mass, inertia)
-            self.bodies.append(body)
-            self.handedness.append(side)
-            self.members += members
-        self.facet_count = len(self.members)
+            body_ids.append(body.id)
+            all_members += members
+        return cls(vehicle, body_ids, all_members, rolling_friction)
 
     @staticmethod
     def footprint_half_width(vehicle: dict) -> float:
@@ -255,6 +283,9 @@ def build_vehicle(vehicle: dict, material_id: int, centre: np.ndarray, rolling_f
     ``rolling_friction``: the grain-wheel rolling coefficient its contacts get (see
     :meth:`_Vehicle.correct_rolling_limits`); None leaves the Ip2's value.
     """
-    built = VEHICLES[vehicle.get("kind", "wheel")](vehicle, material_id, centre)
-    built.rolling_friction = rolling_friction
-    return built
+    return VEHICLES[vehicle.get("kind", "wheel")].build(vehicle, material_id, centre, rolling_friction)
+
+
+def attach_vehicle(vehicle: dict, ids: dict, rolling_friction: float | None = None):
+    """The vehicle of a reloaded scene, from what :meth:`_Vehicle.ids` recorded."""
+    return VEHICLES[vehicle.get("kind", "wheel")](vehicle, ids["bodies"], ids["members"], rolling_friction)

@@ -202,6 +202,7 @@ def power_balance(params: dict) -> dict:
     vehicle = build_vehicle(
         spec, ids["wheel"], np.array([spec["diameter"], 0.0, meta["surface_z"] + 0.55 * spec["diameter"]])
     )
+    vehicle.hold()
     lower(vehicle, params, params["gravity"])
     vehicle.drive(spec["omega"])
     step(vehicle, int(params["settle_time"] / O.dt))

@@ -194,6 +194,15 @@ properties:
           check_every_tau: {$ref: "#/$defs/positive", default: 0.5, description: "how often the run checks, t sqrt(g/l)"}
           min_window_tau: {$ref: "#/$defs/positive", default: 2.0, description: "shortest averaging window before a stop, t sqrt(g/l)"}
       steady_start_tau: {type: number, minimum: 0, default: 3.0, description: "start of the averaging window, t sqrt(g/l) after drive start"}
+      checkpoint:
+        type: object
+        additionalProperties: false
+        default: {}
+        description: "checkpoints of each YADE job, so a killed campaign resumes where it stopped"
+        properties:
+          minutes: {type: number, minimum: 0, default: 5, description: "wall minutes between checkpoints (0: at every safe point); changing it re-runs nothing"}
+          keep: {type: boolean, default: false, description: "keep a job's checkpoint after its outputs are written; changing it re-runs nothing"}
+          safe_point_steps: {type: integer, minimum: 100, default: 4000, description: "DEM steps between safe points, where the scene passes through YADE's serialisation and a checkpoint may be written (part of the physics: changing it re-runs the jobs)"}
       min_window_samples: {type: integer, minimum: 20, default: 40}
   report:
     type: object

@@ -10,7 +10,8 @@ from workflows.scripts._setup import start  # noqa: E402
 
 start(snakemake)  # noqa: F821
 
-from analysis.provenance import git_revision  # noqa: E402
+from analysis.campaign import validate  # noqa: E402
+from analysis.provenance import git_revision, utc_now  # noqa: E402
 from workflows.yade_launch import run_yade  # noqa: E402
 
 job = snakemake  # noqa: F821
@@ -20,7 +21,15 @@ params["inputs"] = {key: str(Path(path).resolve()) for key, path in job.input.it
 # Provenance only: kept out of Snakemake's params so a new commit re-runs nothing.
 params["git_revision"] = git_revision()
 out_dir = Path(job.output[0]).parent
+# Read from the config, not the rule's params: how often to checkpoint changes no result.
+settings = validate(job.config)["simulation"]["checkpoint"]
+params["checkpoint"] = {
+    "path": str((out_dir / "checkpoint.yade.gz").resolve()),
+    "minutes": settings["minutes"],
+    "keep": settings["keep"],
+}
 params_path = out_dir / "params.json"
 params_path.write_text(json.dumps(params, indent=2, sort_keys=True) + "\n")
-Path(job.log[0]).write_text("")
+with open(job.log[0], "a") as log:  # earlier attempts' logs stay: a resumed job says where it resumed
+    log.write(f"=== attempt started {utc_now()} ===\n")
 run_yade(job.params.script, params_path, threads=job.threads, log_path=job.log[0])

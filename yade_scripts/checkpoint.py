@@ -1,0 +1,119 @@
+"""Checkpoints of a YADE job: resumable after a kill, and the same trajectory whether or not it was.
+
+A reloaded YADE scene does not continue bit for bit like the one that was
+saved: ``O.save`` keeps only the real interactions (the collider's potential
+ones are rebuilt after the load, in another order) and no bounds, so contact
+forces are summed in another order and a chaotic granular flow soon departs
+in the last digits. Therefore every job passes its scene through YADE's own
+serialisation (``O.saveTmp``/``O.loadTmp``) at *safe points*, every fixed
+number of DEM steps, whether or not it writes a checkpoint there. The
+trajectory then depends on the safe-point interval only (a physics
+parameter of the run), never on when checkpoints were written or whether
+the job was killed and resumed.
+
+At a safe point the job's own state (its phase, loop variables and samples
+so far) goes into ``O.tags`` as JSON, so the scene file holds everything,
+and once ``minutes`` of wall time have passed since the last checkpoint the
+scene is written to the checkpoint file atomically. A checkpoint is used only
+when its key (a hash of the job's parameters and inputs) matches the job's.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import time
+
+import yade
+from common import log, save_scene_atomic
+from yade import O
+
+KEY_TAG, STATE_TAG = "gsl_checkpoint_key", "gsl_state"
+# Parameters that do not change what the job computes.
+NOT_IN_KEY = ("outputs", "git_revision", "checkpoint")
+
+
+def job_key(params: dict) -> str:
+    """Hash of everything that determines the job's trajectory: parameters, input metadata, YADE."""
+    parts = {k: v for k, v in params.items() if k not in NOT_IN_KEY}
+    parts["yade_version"] = str(yade.config.version)
+    meta = params.get("inputs", {}).get("meta")
+    if meta:
+        with open(meta, "rb") as handle:
+            parts["input_meta_sha256"] = hashlib.sha256(handle.read()).hexdigest()
+    return hashlib.sha256(json.dumps(parts, sort_keys=True).encode()).hexdigest()
+
+
+class Checkpointer:
+    """Safe points and checkpoints of one job (see the module docstring).
+
+    ``settings``: ``path`` of the checkpoint file, ``minutes`` of wall time
+    between checkpoints (0 writes one at every safe point), ``keep`` it after
+    the job's outputs are written; ``safe_point_steps``: DEM steps between safe
+    points.
+    """
+
+    def __init__(self, params: dict, safe_point_steps: int) -> None:
+        settings = params.get("checkpoint") or {}
+        self.path = settings.get("path")
+        self.period = 60.0 * float(settings.get("minutes", 5.0))
+        self.keep = bool(settings.get("keep", False))
+        self.every = int(safe_point_steps)
+        self.key = job_key(params)
+        self.last_iter = O.iter
+        self.last_write = time.time()
+        self.written = 0
+
+    def resume(self) -> dict | None:
+        """Load the matching checkpoint into ``O`` and return the job state it holds, or None.
+
+        A checkpoint of other parameters (or unreadable) is reported and removed;
+        the caller then builds its scene from scratch.
+        """
+        if not self.path or not os.path.exists(self.path):
+            return None
+        try:
+            O.load(self.path)
+            key, state = O.tags[KEY_TAG], O.tags[STATE_TAG]
+        except Exception as error:  # a YADE load error is a plain RuntimeError/KeyError
+            log(f"checkpoint {self.path} unreadable ({error}): starting over")
+            self.discard()
+            return None
+        if key != self.key:
+            log(f"checkpoint {self.path} belongs to other parameters or inputs: starting over")
+            self.discard()
+            return None
+        self.last_iter = O.iter
+        loaded = json.loads(state)
+        log(f"resumed from checkpoint {self.path} at iteration {O.iter}, t = {O.time:.6g} s")
+        return loaded
+
+    def safe_point(self, state: dict) -> bool:
+        """At a safe point (``safe_point_steps`` steps since the last one), round-trip the scene.
+
+        Returns True when the scene was reloaded: the caller's body handles
+        are then stale (``vehicle.rebind()``).
+        """
+        if O.iter - self.last_iter < self.every:
+            return False
+        self.last_iter = O.iter
+        O.tags[KEY_TAG] = self.key
+        O.tags[STATE_TAG] = json.dumps(state)
+        O.saveTmp("safe_point")
+        O.loadTmp("safe_point")
+        if self.path and time.time() - self.last_write >= self.period:
+            save_scene_atomic(self.path)
+            self.last_write = time.time()
+            self.written += 1
+        return True
+
+    def discard(self) -> None:
+        """Remove the checkpoint file (no error if there is none)."""
+        if self.path and os.path.exists(self.path):
+            os.remove(self.path)
+
+    def finish(self) -> None:
+        """The job's outputs are written: remove the checkpoint unless it is to be kept."""
+        if not self.keep:
+            self.discard()
