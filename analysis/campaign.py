@@ -174,6 +174,7 @@ class Campaign:
                 **run["scalars"],
                 "speed": run["speed"],
                 "seed": run["seed"],
+                "bed_seed": run["bed_seed"],
                 "bed_id": run["bed_id"],
                 "reference_rpm": run["reference_rpm"],
                 "rpm": run["rpm"],
@@ -195,6 +196,20 @@ def seeds_of(config: dict) -> list[int]:
     """The replicate seeds: ``1..n`` for a count, else the list as given."""
     seeds = config["seeds"]
     return list(range(1, seeds + 1)) if isinstance(seeds, int) else list(seeds)
+
+
+def bed_seed(config: dict, replicate: int) -> int:
+    """The random seed of a replicate's bed packing, derived from the config.
+
+    A hash of the material, the bed box and the replicate number, so two
+    campaigns of the same material and box share their packings and any change
+    of either gives new ones. Gravity is left out on purpose: the sets compared
+    at different gravities settle the same generated packing (common random
+    numbers), so their difference is not blurred by packing-to-packing noise.
+    """
+    parts = {"material": config["material"], "bed": config["bed"], "replicate": replicate}
+    digest = hashlib.sha256(json.dumps(parts, sort_keys=True).encode()).hexdigest()
+    return int(digest[:8], 16)
 
 
 def vehicle_kind(config: dict) -> gsl.VehicleKind:
@@ -343,9 +358,12 @@ def expand(config: dict) -> Campaign:
         "safe_point_steps": sim["checkpoint"]["safe_point_steps"],
     }
     for seed in seeds_of(config):
+        rng_seed = bed_seed(config, seed)
         for s in sets:
             bed_id = f"g{s['gravity']:.6g}_seed{seed}"
-            campaign.beds.setdefault(bed_id, {**bed_common, "seed": seed, "gravity": s["gravity"]})
+            campaign.beds.setdefault(
+                bed_id, {**bed_common, "seed": rng_seed, "replicate": seed, "gravity": s["gravity"]}
+            )
             for k, (ref_rpm, rpm, omega) in enumerate(zip(config["rpm"], s["rpm"], s["omega"], strict=True)):
                 run_id = f"set{s['name']}_speed{k + 1}_seed{seed}"
                 length, g = s[kind.length_key], s["gravity"]
@@ -354,6 +372,7 @@ def expand(config: dict) -> Campaign:
                     "scalars": s["scalars"],
                     "speed": k + 1,
                     "seed": seed,
+                    "bed_seed": rng_seed,
                     "bed_id": bed_id,
                     "reference_rpm": ref_rpm,
                     "rpm": rpm,

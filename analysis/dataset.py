@@ -160,7 +160,15 @@ def build_summary(table: pd.DataFrame, summaries: Mapping[str, dict], provenance
             np.array(speeds),
             {"long_name": "speed index (reference rpm order)", "units": "1"},
         ),
-        "seed": ("seed", np.array(seeds), {"long_name": "bed seed (replicate)", "units": "1"}),
+        "seed": ("seed", np.array(seeds), {"long_name": "replicate number", "units": "1"}),
+        "bed_seed": (
+            "seed",
+            np.array([int(table.loc[table["seed"] == s, "bed_seed"].iloc[0]) for s in seeds]),
+            {
+                "long_name": "random seed of the replicate's bed packing (derived from the config)",
+                "units": "1",
+            },
+        ),
         "reference_rpm": (
             "speed",
             per_speed["reference_rpm"].to_numpy(),
@@ -216,7 +224,7 @@ def build_timeseries(
             {"long_name": "vehicle set", "units": "1"},
         ),
         "speed": ("run", table["speed"].to_numpy(), {"long_name": "speed index", "units": "1"}),
-        "seed": ("run", table["seed"].to_numpy(), {"long_name": "bed seed", "units": "1"}),
+        "seed": ("run", table["seed"].to_numpy(), {"long_name": "replicate number", "units": "1"}),
         "window_start_time": (
             "run",
             np.array([summaries[r]["window_start_time"] for r in run_ids]),

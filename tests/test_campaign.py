@@ -1,5 +1,6 @@
 """Config validation and expansion (analysis.campaign)."""
 
+import copy
 import math
 import subprocess
 import sys
@@ -132,6 +133,29 @@ def test_beds_are_shared_per_gravity_and_seed(tiny_config):
         b for b in c.beds if b.startswith("g9.81")
     }
     assert sorted({r["seed"] for r in c.runs.values()}) == [3, 4]
+
+
+def test_bed_seeds_are_derived_from_material_box_and_replicate_only(tiny_config):
+    tiny_config["seeds"] = 2
+    tiny_config["vehicle"]["sets"].append({"name": "moon", "r": 1, "s": 1, "q": 1 / 6})
+    c = expand(campaign.validate(tiny_config))
+    by_replicate: dict[int, set[int]] = {}
+    for bed in c.beds.values():
+        by_replicate.setdefault(bed["replicate"], set()).add(bed["seed"])
+    # One packing seed per replicate, shared by both gravities; replicates differ.
+    assert all(len(seeds) == 1 for seeds in by_replicate.values())
+    assert by_replicate[1] != by_replicate[2]
+    assert all(run["bed_seed"] == c.beds[run["bed_id"]]["seed"] for run in c.runs.values())
+    again = expand(campaign.validate(copy.deepcopy(tiny_config)))
+    assert {b: v["seed"] for b, v in again.beds.items()} == {b: v["seed"] for b, v in c.beds.items()}
+    tiny_config["bed"]["length"] = 0.25
+    moved = expand(campaign.validate(tiny_config))
+    assert {v["seed"] for v in moved.beds.values()}.isdisjoint({v["seed"] for v in c.beds.values()})
+    tiny_config["bed"]["length"] = 0.24
+    tiny_config["rpm"] = [20]  # run parameters do not touch the packing
+    assert {v["seed"] for v in expand(campaign.validate(tiny_config)).beds.values()} == {
+        v["seed"] for v in c.beds.values()
+    }
 
 
 def test_seed_count_means_one_to_n(tiny_config):

@@ -92,7 +92,8 @@ def provenance(params: dict, started: float, earlier: dict | None = None) -> dic
         "threads": int(os.environ.get("OMP_NUM_THREADS", "1")),
         "wall_time_s": earlier.get("wall", 0.0) + time.time() - started,
         "cpu_time_s": earlier.get("cpu", 0.0) + time.process_time(),
-        "seed": params.get("seed"),
+        "seed": params.get("seed"),  # a run's replicate number, a bed's packing seed
+        "bed_seed": params.get("bed_seed", params.get("seed")),
         "config_hash": params.get("config_hash"),
         "git_revision": params.get("git_revision"),
     }
