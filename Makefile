@@ -34,7 +34,10 @@ $(VENV)/.installed: requirements.txt
 
 campaign: setup
 	@$(VENV)/bin/python -m workflows.unlock --configfile $(CONFIG)
+	@$(VENV)/bin/python -m workflows.retry_failed --configfile $(CONFIG)
 	$(SNAKEMAKE) $(SNAKEMAKE_FLAGS)
+	@$(VENV)/bin/python -m workflows.status --configfile $(CONFIG) --final >/dev/null || \
+	  $(VENV)/bin/python -m workflows.status --configfile $(CONFIG) --final
 	@echo "Campaign of $(CONFIG) is complete: see results/$$($(VENV)/bin/python -m analysis.campaign name $(CONFIG))/"
 
 dry-run: setup

@@ -14,6 +14,7 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
+from analysis import failures
 from analysis.gsl import GEOMETRY_UNITS
 from analysis.provenance import utc_now
 
@@ -89,7 +90,9 @@ def read_series(path: str | Path) -> pd.DataFrame:
 
 
 def _global_attrs(provenance: Mapping, summaries: Mapping[str, dict], title: str) -> dict:
-    first = next(iter(summaries.values()))
+    completed = [v for v in summaries.values() if not failures.is_failed(v)]
+    first = completed[0] if completed else {}
+    failed = {r: v for r, v in summaries.items() if failures.is_failed(v)}
     return {
         "Conventions": CONVENTIONS,
         "title": title,
@@ -102,8 +105,9 @@ def _global_attrs(provenance: Mapping, summaries: Mapping[str, dict], title: str
         "material": provenance["material"],
         "material_source": provenance["material_source"],
         "window_method": str(first.get("window_method", "")),
-        "seeds": " ".join(str(s) for s in sorted({v.get("seed") for v in summaries.values()})),
-        "hosts": " ".join(sorted({str(v.get("host")) for v in summaries.values()})),
+        "seeds": " ".join(str(s) for s in sorted({v.get("seed") for v in completed})),
+        "failed_runs": "; ".join(f"{r}: {v.get('reason', '?')}" for r, v in failed.items()) or "none",
+        "hosts": " ".join(sorted({str(v.get("host")) for v in completed})),
         "date_created": utc_now(),
     }
 
@@ -130,8 +134,31 @@ def build_summary(table: pd.DataFrame, summaries: Mapping[str, dict], provenance
             values[pos] = summaries[run_id].get(key, np.nan)
         data_vars[key] = (("set", "speed", "seed"), values, {"units": units, "long_name": long_name})
     steady = np.zeros(shape, dtype=np.int8)
+    completed = np.zeros(shape, dtype=np.int8)
     for run_id, pos in index.items():
         steady[pos] = 1 if summaries[run_id].get("steady") else 0
+        completed[pos] = 0 if failures.is_failed(summaries[run_id]) else 1
+    run_id = np.full(shape, "", dtype=object)
+    reason = np.full(shape, "", dtype=object)
+    for rid, pos in index.items():
+        run_id[pos] = rid
+        reason[pos] = summaries[rid].get("reason", "") if failures.is_failed(summaries[rid]) else ""
+    data_vars["run_id"] = (("set", "speed", "seed"), run_id, {"units": "1", "long_name": "run id"})
+    data_vars["failure_reason"] = (
+        ("set", "speed", "seed"),
+        reason,
+        {"units": "1", "long_name": "why the run failed (empty when it completed); its log has the details"},
+    )
+    data_vars["completed"] = (
+        ("set", "speed", "seed"),
+        completed,
+        {
+            "units": "1",
+            "long_name": "whether the run completed (a failed run's values are NaN: see failure_reason)",
+            "flag_values": np.array([0, 1], dtype=np.int8),
+            "flag_meanings": "failed completed",
+        },
+    )
     data_vars["steady"] = (
         ("set", "speed", "seed"),
         steady,
@@ -201,16 +228,20 @@ def build_timeseries(
     summaries: Mapping[str, dict],
     provenance: Mapping,
 ) -> xr.Dataset:
-    """All runs' time series on ``(run, sample)``, NaN-padded to the longest run."""
+    """All runs' time series on ``(run, sample)``, NaN-padded to the longest run.
+
+    ``series`` holds the completed runs only: a failed run's row is all NaN.
+    """
     run_ids = list(table["run_id"])
-    length = max(len(series[r]) for r in run_ids)
-    first = series[run_ids[0]]
+    length = max((len(frame) for frame in series.values()), default=0)
+    first = next(iter(series.values()), None)
     data_vars = {}
-    for name in first.columns:
+    for name in [] if first is None else first.columns:
         values = np.full((len(run_ids), length), np.nan)
         for i, run_id in enumerate(run_ids):
-            column = series[run_id][name].to_numpy()
-            values[i, : column.size] = column
+            if run_id in series:
+                column = series[run_id][name].to_numpy()
+                values[i, : column.size] = column
         data_vars[name] = (
             ("run", "sample"),
             values,
@@ -227,7 +258,7 @@ def build_timeseries(
         "seed": ("run", table["seed"].to_numpy(), {"long_name": "replicate number", "units": "1"}),
         "window_start_time": (
             "run",
-            np.array([summaries[r]["window_start_time"] for r in run_ids]),
+            np.array([summaries[r].get("window_start_time", np.nan) for r in run_ids]),
             {"units": "s", "long_name": "start of the averaging window"},
         ),
     }

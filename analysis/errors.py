@@ -21,8 +21,8 @@ from analysis.provenance import utc_now
 
 def seed_mean(summary: xr.Dataset, name: str) -> tuple[xr.DataArray, xr.DataArray]:
     """Mean over seeds and its standard error (within-run errors combined, independent seeds)."""
-    mean = summary[f"{name}_mean"].mean("seed")
-    n = summary.sizes["seed"]
+    mean = summary[f"{name}_mean"].mean("seed")  # over the completed seeds (NaN skipped)
+    n = summary[f"{name}_mean"].notnull().sum("seed")
     se = np.sqrt((summary[f"{name}_se"] ** 2).sum("seed", min_count=1)) / n
     return mean, se
 

@@ -242,6 +242,27 @@ def _row_class(row: dict) -> str:
     return "" if row["sinkage_ok"] else "warn"
 
 
+def failed_runs(summary: xr.Dataset) -> dict[str, str]:
+    """Run id -> reason of every failed run in ``summary``."""
+    if "completed" not in summary:
+        return {}
+    failed = summary["completed"].values == 0
+    return {
+        str(run): str(reason)
+        for run, reason in zip(
+            summary["run_id"].values[failed], summary["failure_reason"].values[failed], strict=True
+        )
+    }
+
+
+def _failed_html(failed: dict[str, str]) -> str:
+    if not failed:
+        return ""
+    rows = [{"run": r, "reason": why, "log": f"logs/runs/{r}.log"} for r, why in failed.items()]
+    table = _table(rows, [("run", "run"), ("reason", "reason"), ("log", "log (under the results folder)")])
+    return f"<h2>Failed runs</h2>{table.replace('<td>', '<td class=l>')}"
+
+
 def write_report(
     summary: xr.Dataset,
     timeseries: xr.Dataset,
@@ -291,6 +312,12 @@ def write_report(
                 f"{sparse} runs have straight grousers spaced wider than the spec's criterion at their "
                 "measured slip and sinkage: the rim meets soil before the next grouser."
             )
+    failed = failed_runs(summary)
+    if failed:
+        notes.append(
+            f"{len(failed)} runs failed (listed below): their comparisons are missing or rest on "
+            "the other seeds. The next campaign command retries them."
+        )
     attrs = summary.attrs
     provenance = [
         ("campaign", attrs.get("campaign")),
@@ -315,6 +342,7 @@ def write_report(
 <h1>Granular scaling-law campaign <code>{html.escape(str(attrs.get("campaign")))}</code></h1>
 <table>{prov_html}</table>
 <h2>Validity flags</h2><ul>{notes_html}</ul>
+{_failed_html(failed)}
 <h2>Prediction errors</h2>
 <p>Error = (measured − predicted) / predicted, in percent, ± its standard uncertainty (batch-means standard
 errors of both steady-state means); "seed sd" is the spread of the scaled set's run means over bed
@@ -334,6 +362,8 @@ data in <code>summary.nc</code>, <code>errors.nc</code>, <code>errors.csv</code>
 """
     run_sections = []
     for run_id in timeseries["run"].values:
+        if str(run_id) in failed:
+            continue
         uri = _save(run_series(timeseries, str(run_id)), figures / "runs", str(run_id), ("png",))
         run_sections.append(
             f"<h2 id='{html.escape(str(run_id))}'>{html.escape(str(run_id))}</h2>"

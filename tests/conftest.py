@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import copy
+import os
 import shutil
 import subprocess
 import sys
@@ -62,8 +63,10 @@ def write_config(path: Path, config: dict) -> Path:
 SNAKEMAKE = str(Path(sys.executable).with_name("snakemake"))
 
 
-def snakemake(workdir: Path, config: Path, *extra: str) -> subprocess.CompletedProcess:
-    """Run the project's workflow in ``workdir`` on ``config`` with two cores."""
+def snakemake(
+    workdir: Path, config: Path, *extra: str, env: dict | None = None
+) -> subprocess.CompletedProcess:
+    """Run the project's workflow in ``workdir`` on ``config`` with two cores (``env``: extra variables)."""
     return subprocess.run(
         [
             SNAKEMAKE,
@@ -80,6 +83,7 @@ def snakemake(workdir: Path, config: Path, *extra: str) -> subprocess.CompletedP
         capture_output=True,
         text=True,
         check=False,
+        env={**os.environ, **(env or {})},
     )
 
 

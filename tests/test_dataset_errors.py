@@ -129,3 +129,62 @@ def test_seed_spread_is_reported_beside_the_within_run_error(tiny_config):
         1.4 * 1.05 * 0.01 / math.sqrt(2), rel=1e-9
     )
     assert float(table_ds["velocity_seed_sd"].sel(set="heavy", speed=1)) == pytest.approx(0.0, abs=1e-15)
+
+
+def test_a_failed_run_is_named_and_left_out_not_averaged(tiny_config, tmp_path):
+    import subprocess
+
+    import xarray as xr
+
+    from analysis import failures, report
+
+    table, summaries = synthetic(tiny_config)
+    log = tmp_path / "run.log"
+    log.write_text("[12:00:00] driving: t = 0.1\nrun: non-finite sample at t = 0.1200 s: [nan]\n")
+    error = subprocess.CalledProcessError(1, ["python3", "run_vehicle.py"])
+    failed_id = "setheavy_speed1_seed2"
+    summaries[failed_id] = failures.failure_record(failed_id, error, log)
+    assert summaries[failed_id]["reason"] == "run: non-finite sample at t = 0.1200 s: [nan]"
+
+    ds = dataset.build_summary(table, summaries, PROVENANCE)
+    where = {"set": "heavy", "speed": 1, "seed": 2}
+    assert int(ds["completed"].sel(**where)) == 0 and int(ds["completed"].sum()) == len(table) - 1
+    assert np.isnan(float(ds["power_mean"].sel(**where)))
+    assert "non-finite" in str(ds["failure_reason"].sel(**where).values)
+    assert failed_id in ds.attrs["failed_runs"]
+    # The seed mean of that comparison rests on the completed seed alone, with its own error.
+    power, power_se = errors.seed_mean(ds, "power")
+    other = ds.sel(set="heavy", speed=1, seed=1)
+    assert float(power.sel(set="heavy", speed=1)) == pytest.approx(float(other["power_mean"]))
+    assert float(power_se.sel(set="heavy", speed=1)) == pytest.approx(float(other["power_se"]))
+
+    series = {}
+    for run_id in table["run_id"]:
+        if run_id != failed_id:
+            frame = pd.DataFrame({name: np.arange(5.0) for name in dataset.SERIES_LONG_NAMES})
+            frame.attrs["units"] = {name: "1" for name in dataset.SERIES_LONG_NAMES}
+            series[run_id] = frame
+    ts = dataset.build_timeseries(table, series, summaries, PROVENANCE)
+    assert np.all(np.isnan(ts["power"].sel(run=failed_id).values))
+
+    path = tmp_path / "summary.nc"
+    dataset.write_netcdf(ds, path)
+    with xr.open_dataset(path) as back:
+        assert report.failed_runs(back) == {failed_id: summaries[failed_id]["reason"]}
+    table_ds = errors.error_table(ds, sinkage_criterion_grains=10)
+    index, _ = report.write_report(ds, ts, table_ds, tmp_path / "report", formats=("png",))
+    html = index.read_text()
+    assert "Failed runs" in html and failed_id in html and "non-finite sample" in html
+
+
+def test_failure_reasons_say_why(tmp_path):
+    import signal
+    import subprocess
+
+    from analysis import failures
+
+    killed = subprocess.CalledProcessError(-signal.SIGKILL, ["python3"])
+    assert failures.reason_of(killed, []) == "killed by signal SIGKILL"
+    assert "timeout" in failures.reason_of(subprocess.TimeoutExpired(["python3"], 120), [])
+    traceback = ["Traceback (most recent call last):", '  File "x.py", line 1', "KeyError: 'omega'"]
+    assert failures.reason_of(subprocess.CalledProcessError(1, ["p"]), traceback) == "KeyError: 'omega'"

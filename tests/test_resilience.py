@@ -105,3 +105,56 @@ def test_a_campaign_killed_mid_run_resumes_from_its_checkpoint_and_matches(tmp_p
         assert set(killed.data_vars) == set(uninterrupted.data_vars)
         for name in set(killed.data_vars) - PROCESS_VARIABLES:
             np.testing.assert_array_equal(killed[name].values, uninterrupted[name].values, err_msg=name)
+
+
+def module(name: str, *args: str) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        [sys.executable, "-m", name, *args], cwd=ROOT, capture_output=True, text=True, check=False
+    )
+
+
+def test_failing_runs_are_isolated_named_in_the_report_and_retried_alone(tmp_path):
+    config_dict = copy.deepcopy(TINY_CONFIG)
+    config_dict["rpm"] = [30, 45]
+    config = write_config(tmp_path / "tiny.yaml", config_dict)
+    results = tmp_path / "results" / "tiny"
+    faults = {
+        "setheavy_speed1_seed1": {"override": {"vehicle.mass": -1.0}},  # rejected at start
+        "setheavy_speed2_seed1": {"nan_after_drive_steps": 200},  # blows up while driving
+    }
+    first = snakemake(tmp_path, config, "--keep-going", env={"GSL_TEST_FAULTS": json.dumps(faults)})
+    assert first.returncode == 0, first.stderr[-4000:]
+    with xr.open_dataset(results / "summary.nc") as ds:
+        completed = {
+            str(r): int(c) for r, c in zip(ds["run_id"].values.ravel(), ds["completed"].values.ravel())
+        }
+        reasons = {
+            str(r): str(w) for r, w in zip(ds["run_id"].values.ravel(), ds["failure_reason"].values.ravel())
+        }
+        assert np.all(np.isfinite(ds["power_mean"].sel(set="1").values))
+    assert completed == {
+        "set1_speed1_seed1": 1,
+        "set1_speed2_seed1": 1,
+        "setheavy_speed1_seed1": 0,
+        "setheavy_speed2_seed1": 0,
+    }
+    assert "impossible parameter vehicle.mass = -1.0" in reasons["setheavy_speed1_seed1"]
+    assert "non-finite sample" in reasons["setheavy_speed2_seed1"]
+    report = (results / "report" / "index.html").read_text()
+    for run_id in faults:
+        assert run_id in report and reasons[run_id] in report
+    assert "non-finite sample" in (results / "logs" / "runs" / "setheavy_speed2_seed1.log").read_text()
+    status = module("workflows.status", "--configfile", str(config), "--workdir", str(tmp_path), "--final")
+    assert status.returncode == 1 and "failed: 2" in status.stdout and "impossible parameter" in status.stdout
+
+    kept = {r: (results / "runs" / r / "summary.json").stat().st_mtime_ns for r in completed if completed[r]}
+    retry = module("workflows.retry_failed", "--configfile", str(config), "--workdir", str(tmp_path))
+    assert retry.returncode == 0 and "Retrying 2 run(s)" in retry.stdout
+    second = snakemake(tmp_path, config, "--keep-going")  # the faults are gone: both retries succeed
+    assert second.returncode == 0, second.stderr[-4000:]
+    for run_id, mtime in kept.items():
+        assert (results / "runs" / run_id / "summary.json").stat().st_mtime_ns == mtime, f"{run_id} re-ran"
+    with xr.open_dataset(results / "summary.nc") as ds:
+        assert int(ds["completed"].sum()) == 4 and ds.attrs["failed_runs"] == "none"
+    status = module("workflows.status", "--configfile", str(config), "--workdir", str(tmp_path), "--final")
+    assert status.returncode == 0 and "done: 4" in status.stdout

@@ -42,7 +42,7 @@ def test_status_reads_snakemakes_bookkeeping(tmp_path, capsys):
     logs = tmp_path / "results" / "tiny" / "logs" / "runs"
     logs.mkdir(parents=True)
     (logs / "setheavy_speed1_seed1.log").write_text("Traceback ...")
-    states = status.run_states(str(config), tmp_path)
+    states, _ = status.run_states(str(config), tmp_path)
     assert states == {
         "set1_speed1_seed1": "done",
         "set1_speed2_seed1": "incomplete",

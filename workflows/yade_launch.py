@@ -47,12 +47,18 @@ def yade_command(script: str, params_path: str | os.PathLike) -> list[str]:
 
 
 def run_yade(
-    script: str, params_path: str | os.PathLike, *, threads: int, log_path: str | os.PathLike
+    script: str,
+    params_path: str | os.PathLike,
+    *,
+    threads: int,
+    log_path: str | os.PathLike,
+    timeout: float | None = None,
 ) -> None:
     """Run a YADE script to completion, its stdout and stderr appended to ``log_path``.
 
     Raises ``subprocess.CalledProcessError`` on a non-zero exit, with the log's tail
-    in the message so a failing job shows why without opening the log.
+    in the message so a failing job shows why without opening the log, and
+    ``subprocess.TimeoutExpired`` (the process killed) after ``timeout`` seconds.
     """
     with open(log_path, "a") as log:
         log.write(f"$ {' '.join(yade_command(script, params_path))}\n")
@@ -64,6 +70,7 @@ def run_yade(
             stderr=subprocess.STDOUT,
             stdin=subprocess.DEVNULL,
             check=False,
+            timeout=timeout,
         )
     if completed.returncode != 0:
         tail = Path(log_path).read_text().splitlines()[-15:]

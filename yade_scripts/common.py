@@ -42,18 +42,12 @@ from yade import (
     utils,
 )
 
+from analysis.atomic import write_json_atomic  # noqa: F401 - the YADE scripts' writer too
+
 # Rolling stiffness as a fraction of E R^3 (N m/rad): stiff enough to carry the
 # rolling moment within a few degrees of relative rotation, soft enough that the
 # rotational time scale sqrt(I / k_r) stays above the translational time step.
 ROLLING_STIFFNESS_FACTOR = 0.25
-
-
-def load_params(argv: list[str]) -> dict:
-    """The run's parameter file (JSON) named on the command line."""
-    if len(argv) != 2:
-        sys.exit(f"usage: {argv[0]} PARAMS.json")
-    with open(argv[1]) as handle:
-        return json.load(handle)
 
 
 def log(message: str) -> None:
@@ -61,13 +55,46 @@ def log(message: str) -> None:
     print(f"[{time.strftime('%H:%M:%S')}] {message}", flush=True)
 
 
-def write_json_atomic(path: str, data: dict) -> None:
-    """Write JSON to ``path`` via a temporary file and rename, so no reader sees half a file."""
-    tmp = f"{path}.tmp{os.getpid()}"
-    with open(tmp, "w") as handle:
-        json.dump(data, handle, indent=2, sort_keys=True, allow_nan=True)
-        handle.write("\n")
-    os.replace(tmp, path)
+# Fault injection for the tests of failure isolation: JSON mapping a job id to
+# {"override": {"dotted.key": value}} (parameters the script must reject) or
+# {"nan_after_drive_steps": n} (a NaN put into the vehicle's motion).
+TEST_FAULTS_ENV = "GSL_TEST_FAULTS"
+
+
+def load_params(argv: list[str]) -> dict:
+    """The run's parameter file (JSON) named on the command line, with any injected test fault."""
+    if len(argv) != 2:
+        sys.exit(f"usage: {argv[0]} PARAMS.json")
+    with open(argv[1]) as handle:
+        params = json.load(handle)
+    fault = json.loads(os.environ.get(TEST_FAULTS_ENV) or "{}").get(params.get("job_id"))
+    if fault:
+        log(f"test fault injected ({TEST_FAULTS_ENV}): {fault}")
+        for dotted, value in fault.get("override", {}).items():
+            *parents, leaf = dotted.split(".")
+            target = params
+            for key in parents:
+                target = target[key]
+            target[leaf] = value
+        params["test_fault"] = fault
+    return params
+
+
+def require_positive(params: dict, keys: list[str], prefix: str) -> None:
+    """Exit naming the first of ``keys`` (dotted paths into ``params``) that is not a positive number."""
+    for dotted in keys:
+        value = params
+        for key in dotted.split("."):
+            value = value.get(key) if isinstance(value, dict) else None
+        if (
+            isinstance(value, bool)
+            or not isinstance(value, int | float)
+            or not math.isfinite(value)
+            or value <= 0
+        ):
+            raise SystemExit(
+                f"{prefix}: impossible parameter {dotted} = {value!r} (must be a positive number)"
+            )
 
 
 def save_scene_atomic(path: str) -> None:

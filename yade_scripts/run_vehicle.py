@@ -35,6 +35,7 @@ from common import (
     log,
     material_ids,
     provenance,
+    require_positive,
     sphere_count,
     wheel_material,
     write_json_atomic,
@@ -42,6 +43,7 @@ from common import (
 from vehicles import VEHICLES as VEHICLE_CLASSES
 from vehicles import attach_vehicle, build_vehicle
 from yade import O, Sphere
+from yade.minieigenHP import Vector3
 
 from analysis import gsl, steady, validity
 
@@ -202,13 +204,34 @@ def start_run(params: dict, vehicle_class):
     return vehicle, state
 
 
+# Parameters a run cannot start with unless positive; the vehicle's own geometry is added per kind.
+POSITIVE_PARAMS = [
+    "gravity",
+    "grain_size",
+    "timestep_safety",
+    "vehicle.mass",
+    "vehicle.omega",
+    "bed.length",
+    "bed.width",
+    "bed.depth",
+    "drive.drive_tau",
+    "drive.sample_interval",
+]
+GEOMETRY_PARAMS = {
+    "wheel": ["vehicle.diameter", "vehicle.width"],
+    "screw": ["vehicle.pitch", "vehicle.r_inner", "vehicle.r_outer", "vehicle.length"],
+}
+
+
 def main() -> None:
     started = time.time()
     params = load_params(sys.argv)
+    kind = params["vehicle"].get("kind", "wheel")
+    require_positive(params, POSITIVE_PARAMS + GEOMETRY_PARAMS[kind], "run")
     spec, drive, bed = params["vehicle"], params["drive"], params["bed"]
     gravity = params["gravity"]
     grain_size = params["grain_size"]
-    vehicle_class = VEHICLE_CLASSES[spec.get("kind", "wheel")]
+    vehicle_class = VEHICLE_CLASSES[kind]
     checkpoint = Checkpointer(params, drive["safe_point_steps"])
     state = checkpoint.resume()
     if state is None:
@@ -264,8 +287,11 @@ def main() -> None:
     t_start, iter_start = state["driving"]["t_start"], state["driving"]["iter_start"]
     progress = Progress("driving", t_drive)
     reason = "duration"
+    nan_after = params.get("test_fault", {}).get("nan_after_drive_steps")
     while O.time - t_start < t_drive:
         step(vehicle, interval)
+        if nan_after is not None and O.iter - iter_start >= nan_after:
+            vehicle.bodies[0].state.vel = Vector3(math.nan, 0.0, math.nan)
         force, drive_torque = vehicle.force_and_drive_torque()
         (x, _, z), (v, _, vz) = vehicle.position(), vehicle.velocity()
         t = O.time - t_start

@@ -1,6 +1,7 @@
 """Snakemake script of the YADE rules: write the job's parameter file, then run the YADE script."""
 
 import json
+import subprocess
 import sys
 from pathlib import Path
 
@@ -10,6 +11,8 @@ from workflows.scripts._setup import start  # noqa: E402
 
 start(snakemake)  # noqa: F821
 
+from analysis import failures  # noqa: E402
+from analysis.atomic import write_json_atomic, write_text_atomic  # noqa: E402
 from analysis.campaign import validate  # noqa: E402
 from analysis.provenance import git_revision, utc_now  # noqa: E402
 from workflows.yade_launch import run_yade  # noqa: E402
@@ -22,7 +25,9 @@ params["inputs"] = {key: str(Path(path).resolve()) for key, path in job.input.it
 params["git_revision"] = git_revision()
 out_dir = Path(job.output[0]).parent
 # Read from the config, not the rule's params: how often to checkpoint changes no result.
-settings = validate(job.config)["simulation"]["checkpoint"]
+simulation = validate(job.config)["simulation"]
+settings = simulation["checkpoint"]
+params["job_id"] = out_dir.name
 params["checkpoint"] = {
     "path": str((out_dir / "checkpoint.yade.gz").resolve()),
     "minutes": settings["minutes"],
@@ -32,4 +37,14 @@ params_path = out_dir / "params.json"
 params_path.write_text(json.dumps(params, indent=2, sort_keys=True) + "\n")
 with open(job.log[0], "a") as log:  # earlier attempts' logs stay: a resumed job says where it resumed
     log.write(f"=== attempt started {utc_now()} ===\n")
-run_yade(job.params.script, params_path, threads=job.threads, log_path=job.log[0])
+timeout = 60 * simulation["max_wall_minutes"] or None
+try:
+    run_yade(job.params.script, params_path, threads=job.threads, log_path=job.log[0], timeout=timeout)
+except (subprocess.CalledProcessError, subprocess.TimeoutExpired) as error:
+    if "summary" not in job.output.keys():
+        raise  # a bed: its runs cannot start without it, Snakemake stops them
+    # A run: leave a failure record so that the campaign and its report go on without it.
+    record = failures.failure_record(params["job_id"], error, job.log[0])
+    print(f"run {params['job_id']} failed: {record['reason']}", file=sys.stderr)
+    write_text_atomic(job.output.series, "")
+    write_json_atomic(job.output.summary, record)

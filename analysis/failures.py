@@ -1,0 +1,82 @@
+"""Failed runs: the record a failed run leaves, how it is recognised, and how it is retried.
+
+A vehicle run that crashes (YADE error, NaN, escape, rejected parameter,
+timeout, killed) does not stop the campaign: its job writes a *failure
+record* in place of its summary (``status: failed``, the reason and the log's
+tail) and an empty series, so the campaign's datasets and report are built
+from the other runs and name this one. The next campaign command removes the
+records (:func:`clear`) so that exactly those runs are retried; a retried run
+continues from its checkpoint when it has one.
+"""
+
+from __future__ import annotations
+
+import json
+import signal
+import subprocess
+from pathlib import Path
+
+FAILED = "failed"
+COMPLETED = "completed"
+# Prefixes of the one-line reasons the YADE scripts exit with (SystemExit messages).
+REASON_PREFIXES = ("run:", "bed:", "settling:", "resettling:", "relaxing:")
+
+
+def is_failed(summary: dict) -> bool:
+    """Whether a run's summary is a failure record."""
+    return summary.get("status") == FAILED
+
+
+def reason_of(error: BaseException, log_tail: list[str]) -> str:
+    """One line saying why a YADE job failed, from its exit and the end of its log."""
+    if isinstance(error, subprocess.TimeoutExpired):
+        return f"timeout: still running after {error.timeout / 60:.3g} min (simulation.max_wall_minutes)"
+    if isinstance(error, subprocess.CalledProcessError) and error.returncode < 0:
+        return f"killed by signal {signal.Signals(-error.returncode).name}"
+    for line in reversed(log_tail):
+        text = line.strip()
+        if text.startswith(REASON_PREFIXES):
+            return text
+        if text and not text.startswith(("[", "$", "File ", "Traceback")):
+            return text  # the last line of a Python traceback: the exception
+    return f"exit status {getattr(error, 'returncode', '?')}"
+
+
+def failure_record(run_id: str, error: BaseException, log_path: str | Path) -> dict:
+    """The summary a failed run leaves: status, reason, log path and the log's last lines."""
+    tail = Path(log_path).read_text(errors="replace").splitlines()[-20:] if Path(log_path).exists() else []
+    return {
+        "status": FAILED,
+        "run_id": run_id,
+        "reason": reason_of(error, tail),
+        "log": str(log_path),
+        "log_tail": tail,
+    }
+
+
+def failed_summaries(results: Path, run_ids: list[str]) -> dict[str, dict]:
+    """The failure records among the runs' summaries under ``results``, by run id."""
+    found = {}
+    for run_id in run_ids:
+        path = results / "runs" / run_id / "summary.json"
+        if path.exists():
+            summary = json.loads(path.read_text())
+            if is_failed(summary):
+                found[run_id] = summary
+    return found
+
+
+def clear(results: Path, run_ids: list[str]) -> dict[str, dict]:
+    """Remove the failure records (summary and empty series) so that those runs are retried.
+
+    The collected ``summary.nc`` goes too: Snakemake does not re-create a missing
+    intermediate file while the files built from it are up to date, so the
+    collect step, which needs every run, must be missing for the runs to be redone.
+    """
+    failed = failed_summaries(results, run_ids)
+    for run_id in failed:
+        for name in ("summary.json", "timeseries.csv"):
+            (results / "runs" / run_id / name).unlink(missing_ok=True)
+    if failed:
+        (results / "summary.nc").unlink(missing_ok=True)
+    return failed

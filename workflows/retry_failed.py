@@ -1,0 +1,42 @@
+"""Before a campaign starts: clear the failure records of runs that failed, so they are retried.
+
+A failed run leaves a failure record in place of its summary (see
+``analysis.failures``), which lets the rest of the campaign and its report go
+on; the next campaign command, through this step, retries exactly those runs.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+if str(ROOT) not in sys.path:
+    sys.path.insert(0, str(ROOT))
+
+from analysis import failures  # noqa: E402
+from analysis.campaign import ConfigError, load  # noqa: E402
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Remove failure records and say which runs will be retried; exit 2 on a bad config."""
+    parser = argparse.ArgumentParser(prog="retry_failed")
+    parser.add_argument("--configfile", required=True)
+    parser.add_argument("--workdir", default=str(ROOT), help="Snakemake working directory (default: project)")
+    args = parser.parse_args(argv)
+    try:
+        campaign = load(args.configfile)
+    except ConfigError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    cleared = failures.clear(Path(args.workdir) / campaign.results, list(campaign.runs))
+    if cleared:
+        print(f"Retrying {len(cleared)} run(s) that failed last time:")
+        for run_id, record in cleared.items():
+            print(f"  {run_id}: {record.get('reason', '?')}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
