@@ -131,6 +131,9 @@ def test_settled_bed_meets_its_tolerances_and_stays_put(tmp_path, tiny_campaign)
     assert 0.3 < meta["porosity"] < 0.8
     assert abs(result["contacts_after"] - result["contacts_before"]) <= 0.02 * result["contacts_before"]
     assert result["kinetic_after"] <= max(2 * result["kinetic_before"], 1e-9)
+    # Still at rest by the bed's own criterion under the run's engines.
+    potential_scale = meta["kinetic_energy"] / meta["kinetic_over_potential"]
+    assert result["kinetic_after"] / potential_scale < meta["kinetic_tolerance"]
     assert result["max_top_z"] <= depth + 1e-4
 
 
@@ -149,52 +152,3 @@ def test_sinkage_reference_is_the_beds_own_surface_under_the_track(tmp_path):
         tmp_path, "surface", radius=0.004, half_width=0.02, cell=0.02, length=0.2, columns=columns
     )
     assert result["surface"] == pytest.approx([top for _, top in columns], abs=1e-12)
-
-
-def test_a_yade_run_opens_no_listening_socket(tmp_path):
-    """The launcher runs YADE as a module: no TCP console, no XML-RPC server.
-
-    The same watch on Debian's `yade -n -x` launcher finds it listening on 0.0.0.0:9000 and :21000.
-    """
-    import subprocess
-    import time
-
-    import psutil
-
-    from workflows.yade_launch import yade_command, yade_environment
-
-    params = {
-        "check": "free_fall",
-        "gravity": 9.81,
-        "damping": 0.0,
-        "material": campaign.validate(TINY_CONFIG)["material"],
-        "vehicle": SCREW,
-        "outputs": {"result": str(tmp_path / "result.json")},
-    }
-    path = tmp_path / "params.json"
-    path.write_text(json.dumps(params))
-    script = str(ROOT / "tests" / "yade_checks" / "vehicle_checks.py")
-    process = subprocess.Popen(
-        yade_command(script, path),
-        env=yade_environment(1),
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.DEVNULL,
-    )
-    listening, polls = [], 0
-    try:
-        while process.poll() is None:
-            try:
-                watched = psutil.Process(process.pid)
-                for proc in (watched, *watched.children(recursive=True)):
-                    listening += [
-                        c for c in proc.net_connections(kind="inet") if c.status == psutil.CONN_LISTEN
-                    ]
-            except psutil.NoSuchProcess:
-                break
-            polls += 1
-            time.sleep(0.05)
-    finally:
-        process.wait(timeout=120)
-    assert process.returncode == 0
-    assert polls > 5, "the run ended before it could be watched"
-    assert listening == []

@@ -126,10 +126,12 @@ def test_failing_runs_are_isolated_named_in_the_report_and_retried_alone(tmp_pat
     assert first.returncode == 0, first.stderr[-4000:]
     with xr.open_dataset(results / "summary.nc") as ds:
         completed = {
-            str(r): int(c) for r, c in zip(ds["run_id"].values.ravel(), ds["completed"].values.ravel())
+            str(r): int(c)
+            for r, c in zip(ds["run_id"].values.ravel(), ds["completed"].values.ravel(), strict=True)
         }
         reasons = {
-            str(r): str(w) for r, w in zip(ds["run_id"].values.ravel(), ds["failure_reason"].values.ravel())
+            str(r): str(w)
+            for r, w in zip(ds["run_id"].values.ravel(), ds["failure_reason"].values.ravel(), strict=True)
         }
         assert np.all(np.isfinite(ds["power_mean"].sel(set="1").values))
     assert completed == {
@@ -158,3 +160,58 @@ def test_failing_runs_are_isolated_named_in_the_report_and_retried_alone(tmp_pat
         assert int(ds["completed"].sum()) == 4 and ds.attrs["failed_runs"] == "none"
     status = module("workflows.status", "--configfile", str(config), "--workdir", str(tmp_path), "--final")
     assert status.returncode == 0 and "done: 4" in status.stdout
+
+
+def test_eight_runs_started_at_once_all_succeed_and_none_listens_on_a_port(tmp_path, tiny_campaign):
+    """The launcher runs YADE as a module: no TCP console, no XML-RPC server, even eight at a time.
+
+    The same watch on Debian's `yade -n -x` launcher finds it listening on 0.0.0.0:9000 and :21000.
+    """
+    from workflows.yade_launch import yade_command, yade_environment
+
+    source = json.loads((tiny_campaign[2] / "runs" / "set1_speed1_seed1" / "params.json").read_text())
+    source["drive"].update(drive_tau=1.0, steady_start_tau=0.2)
+    source["drive"]["early_stop"]["enabled"] = False
+    processes = []
+    for k in range(8):
+        run_dir = tmp_path / f"run{k}"
+        run_dir.mkdir()
+        params = {
+            **source,
+            "outputs": {"series": str(run_dir / "timeseries.csv"), "summary": str(run_dir / "summary.json")},
+            "checkpoint": {"path": str(run_dir / "checkpoint.yade.gz"), "minutes": 0},
+        }
+        (run_dir / "params.json").write_text(json.dumps(params))
+        with open(run_dir / "log", "w") as log:
+            processes.append(
+                subprocess.Popen(
+                    yade_command("run_vehicle.py", run_dir / "params.json"),
+                    env=yade_environment(1),
+                    stdout=log,
+                    stderr=subprocess.STDOUT,
+                )
+            )
+    listening, polls = [], 0
+    try:
+        while any(p.poll() is None for p in processes):
+            for process in processes:
+                try:
+                    watched = psutil.Process(process.pid)
+                    for proc in (watched, *watched.children(recursive=True)):
+                        found = proc.net_connections(kind="inet")
+                        listening += [c for c in found if c.status == psutil.CONN_LISTEN]
+                except psutil.NoSuchProcess:
+                    continue
+            polls += 1
+            time.sleep(0.1)
+    finally:
+        for process in processes:
+            process.wait(timeout=600)
+    assert [p.returncode for p in processes] == [0] * 8, (tmp_path / "run0" / "log").read_text()[-2000:]
+    assert polls > 20, "the runs ended before they could be watched"
+    assert listening == []
+    # Eight concurrent copies of one run agree to the last digit (one thread each).
+    varying = {"wall_time_s", "cpu_time_s", "drive_wall_time_s"}
+    summaries = [json.loads((tmp_path / f"run{k}" / "summary.json").read_text()) for k in range(8)]
+    first = {k: v for k, v in summaries[0].items() if k not in varying}
+    assert all({k: v for k, v in s.items() if k not in varying} == first for s in summaries[1:])

@@ -172,8 +172,8 @@ def start_bed(params: dict) -> dict:
     ids = add_materials(material)
     add_box(bed, ids["grain"])
     counts = generate(params, ids["grain"])
-    grain_radius = min(material["clumps"]["bisphere_size"], material["clumps"]["tetrasphere_size"]) / 4.5
-    physics = contact_functor(material, ids, grain_radius)
+    # The runs' own rolling-stiffness radius: contacts made while settling and while driving agree.
+    physics = contact_functor(material, ids, params["rolling_radius"])
     O.engines = build_engines(
         gravity=params["gravity"], damping=bed["settle_damping"], physics=physics, extra=[]
     )

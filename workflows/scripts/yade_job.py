@@ -41,7 +41,7 @@ timeout = 60 * simulation["max_wall_minutes"] or None
 try:
     run_yade(job.params.script, params_path, threads=job.threads, log_path=job.log[0], timeout=timeout)
 except (subprocess.CalledProcessError, subprocess.TimeoutExpired) as error:
-    if "summary" not in job.output.keys():
+    if not hasattr(job.output, "summary"):  # Snakemake output lists test membership by value
         raise  # a bed: its runs cannot start without it, Snakemake stops them
     # A run: leave a failure record so that the campaign and its report go on without it.
     record = failures.failure_record(params["job_id"], error, job.log[0])
