@@ -108,6 +108,7 @@ def _global_attrs(provenance: Mapping, summaries: Mapping[str, dict], title: str
         "seeds": " ".join(str(s) for s in sorted({v.get("seed") for v in completed})),
         "failed_runs": "; ".join(f"{r}: {v.get('reason', '?')}" for r, v in failed.items()) or "none",
         "hosts": " ".join(sorted({str(v.get("host")) for v in completed})),
+        "threads": " ".join(str(t) for t in sorted({v.get("threads") for v in completed})),
         "date_created": utc_now(),
     }
 

@@ -200,3 +200,42 @@ def test_a_run_repeated_with_the_same_inputs_gives_the_same_summary(tiny_campaig
         k: v for k, v in first.items() if k not in varying
     }
     assert (tmp_path / "timeseries.csv").read_text() == (run_dir / "timeseries.csv").read_text()
+
+
+def _planned_simulations(workdir: Path, config_dict: dict) -> list[str]:
+    """YADE jobs (beds, runs) a dry run plans for ``config_dict`` in ``workdir``, with their ids."""
+    from tests.conftest import write_config
+
+    config = write_config(workdir / "changed.yaml", config_dict)
+    result = snakemake(workdir, config, "--dry-run")
+    assert result.returncode == 0, result.stderr[-3000:]
+    planned = []
+    for block in re.split(r"\n(?=rule |localrule )", result.stdout + result.stderr):
+        match = re.match(r"(?:local)?rule (vehicle_run|settle_bed):", block)
+        if match:
+            job = re.search(r"(?:run_id|bed_id)=([\w.]+)", block)
+            planned.append(f"{match.group(1)}:{job.group(1)}")
+    return sorted(planned)
+
+
+def test_a_changed_parameter_re_runs_exactly_the_runs_it_affects(tiny_campaign):
+    import copy
+
+    from tests.conftest import TINY_CONFIG
+
+    workdir = tiny_campaign[0]
+    report_only = copy.deepcopy(TINY_CONFIG)
+    report_only["report"] = {"sinkage_criterion_grains": 5, "figure_formats": ["png"]}
+    report_only["simulation"]["checkpoint"] = {"minutes": 1, "keep": True}
+    report_only["simulation"]["max_wall_minutes"] = 30
+    assert _planned_simulations(workdir, report_only) == []
+
+    heavier = copy.deepcopy(TINY_CONFIG)
+    heavier["vehicle"]["sets"][1]["s"] = 1.5
+    assert _planned_simulations(workdir, heavier) == ["vehicle_run:setheavy_speed1_seed1"]
+    moon = copy.deepcopy(TINY_CONFIG)
+    moon["vehicle"]["sets"].append({"name": "moon", "r": 1, "s": 1, "q": 0.5})
+    assert _planned_simulations(workdir, moon) == [
+        "settle_bed:g4.905_seed1",
+        "vehicle_run:setmoon_speed1_seed1",
+    ]
