@@ -5,8 +5,9 @@ timeout, killed) does not stop the campaign: its job writes a *failure
 record* in place of its summary (``status: failed``, the reason and the log's
 tail) and an empty series, so the campaign's datasets and report are built
 from the other runs and name this one. The next campaign command removes the
-records (:func:`clear`) so that exactly those runs are retried; a retried run
-continues from its checkpoint when it has one.
+records aside (:func:`clear`, to ``failed-N.json`` in the run's directory) so
+that exactly those runs are retried; a retried run continues from its
+checkpoint when it has one.
 """
 
 from __future__ import annotations
@@ -67,7 +68,7 @@ def failed_summaries(results: Path, run_ids: list[str]) -> dict[str, dict]:
 
 
 def clear(results: Path, run_ids: list[str]) -> dict[str, dict]:
-    """Remove the failure records (summary and empty series) so that those runs are retried.
+    """Move the failure records aside (``failed-N.json``) so that those runs are retried.
 
     The collected ``summary.nc`` goes too: Snakemake does not re-create a missing
     intermediate file while the files built from it are up to date, so the
@@ -75,8 +76,11 @@ def clear(results: Path, run_ids: list[str]) -> dict[str, dict]:
     """
     failed = failed_summaries(results, run_ids)
     for run_id in failed:
-        for name in ("summary.json", "timeseries.csv"):
-            (results / "runs" / run_id / name).unlink(missing_ok=True)
+        run_dir = results / "runs" / run_id
+        attempt = len(list(run_dir.glob("failed-*.json"))) + 1
+        # Kept beside the run (Snakemake deletes a job's log when it re-runs it).
+        (run_dir / "summary.json").replace(run_dir / f"failed-{attempt}.json")
+        (run_dir / "timeseries.csv").unlink(missing_ok=True)
     if failed:
         (results / "summary.nc").unlink(missing_ok=True)
     return failed

@@ -156,6 +156,8 @@ def test_failing_runs_are_isolated_named_in_the_report_and_retried_alone(tmp_pat
     assert second.returncode == 0, second.stderr[-4000:]
     for run_id, mtime in kept.items():
         assert (results / "runs" / run_id / "summary.json").stat().st_mtime_ns == mtime, f"{run_id} re-ran"
+    moved = json.loads((results / "runs" / "setheavy_speed1_seed1" / "failed-1.json").read_text())
+    assert "impossible parameter" in moved["reason"]
     with xr.open_dataset(results / "summary.nc") as ds:
         assert int(ds["completed"].sum()) == 4 and ds.attrs["failed_runs"] == "none"
     status = module("workflows.status", "--configfile", str(config), "--workdir", str(tmp_path), "--final")
@@ -215,3 +217,35 @@ def test_eight_runs_started_at_once_all_succeed_and_none_listens_on_a_port(tmp_p
     summaries = [json.loads((tmp_path / f"run{k}" / "summary.json").read_text()) for k in range(8)]
     first = {k: v for k, v in summaries[0].items() if k not in varying}
     assert all({k: v for k, v in s.items() if k not in varying} == first for s in summaries[1:])
+
+
+def test_jobs_stopped_at_their_wall_limit_resume_until_the_campaign_completes(tmp_path, tiny_campaign):
+    """What a cluster's time limit does to a job: each retry continues from the last checkpoint."""
+    config_dict = copy.deepcopy(TINY_CONFIG)
+    config_dict["simulation"]["checkpoint"] = {"minutes": 0}
+    config_dict["simulation"]["max_wall_minutes"] = 0.2  # 12 s: every YADE job here needs more
+    config = write_config(tmp_path / "tiny.yaml", config_dict)
+    results = tmp_path / "results" / "tiny"
+    for attempts in range(1, 9):  # noqa: B007 - counted
+        module("workflows.retry_failed", "--configfile", str(config), "--workdir", str(tmp_path))
+        snakemake(tmp_path, config, "--keep-going", "--rerun-incomplete")
+        status = module(
+            "workflows.status", "--configfile", str(config), "--workdir", str(tmp_path), "--final"
+        )
+        if status.returncode == 0:
+            break
+    assert status.returncode == 0, status.stdout
+    assert attempts >= 3, "the wall limit should have stopped the bed and the runs at least once"
+    bed = json.loads((results / "beds" / "g9.81_seed1" / "bed.json").read_text())
+    assert bed["resumes"], "the bed should have been resumed"
+    for run_id in ("set1_speed1_seed1", "setheavy_speed1_seed1"):
+        summary = json.loads((results / "runs" / run_id / "summary.json").read_text())
+        assert summary["resumes"], f"{run_id} should have been resumed"
+        earlier = [json.loads(p.read_text()) for p in (results / "runs" / run_id).glob("failed-*.json")]
+        assert earlier and all(record["reason"].startswith("timeout") for record in earlier)
+    with (
+        xr.open_dataset(results / "summary.nc") as resumed,
+        xr.open_dataset(tiny_campaign[2] / "summary.nc") as uninterrupted,
+    ):
+        for name in set(resumed.data_vars) - PROCESS_VARIABLES:
+            np.testing.assert_array_equal(resumed[name].values, uninterrupted[name].values, err_msg=name)

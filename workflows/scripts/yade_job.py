@@ -35,7 +35,7 @@ params["checkpoint"] = {
 }
 params_path = out_dir / "params.json"
 params_path.write_text(json.dumps(params, indent=2, sort_keys=True) + "\n")
-with open(job.log[0], "a") as log:  # earlier attempts' logs stay: a resumed job says where it resumed
+with open(job.log[0], "a") as log:  # a resumed job's log says where it resumed
     log.write(f"=== attempt started {utc_now()} ===\n")
 timeout = 60 * simulation["max_wall_minutes"] or None
 try:
