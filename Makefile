@@ -10,7 +10,7 @@ SNAKEMAKE := $(VENV)/bin/snakemake
 SNAKEMAKE_FLAGS := --configfile $(CONFIG) --cores $(CORES) --rerun-incomplete --keep-going --printshellcmds
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: campaign status test lint bench setup yade venv dry-run clean-results
+.PHONY: campaign campaign-slurm status test lint bench setup yade venv dry-run clean-results
 
 setup: yade venv
 
@@ -36,6 +36,15 @@ campaign: setup
 	@$(VENV)/bin/python -m workflows.unlock --configfile $(CONFIG)
 	@$(VENV)/bin/python -m workflows.retry_failed --configfile $(CONFIG)
 	$(SNAKEMAKE) $(SNAKEMAKE_FLAGS)
+	@$(VENV)/bin/python -m workflows.status --configfile $(CONFIG) --final >/dev/null || \
+	  $(VENV)/bin/python -m workflows.status --configfile $(CONFIG) --final
+	@echo "Campaign of $(CONFIG) is complete: see results/$$($(VENV)/bin/python -m analysis.campaign name $(CONFIG))/"
+
+# The same campaign on a SLURM cluster (profiles/slurm: set partition and account there).
+campaign-slurm: setup
+	@$(VENV)/bin/python -m workflows.unlock --configfile $(CONFIG)
+	@$(VENV)/bin/python -m workflows.retry_failed --configfile $(CONFIG)
+	$(SNAKEMAKE) --profile profiles/slurm --configfile $(CONFIG)
 	@$(VENV)/bin/python -m workflows.status --configfile $(CONFIG) --final >/dev/null || \
 	  $(VENV)/bin/python -m workflows.status --configfile $(CONFIG) --final
 	@echo "Campaign of $(CONFIG) is complete: see results/$$($(VENV)/bin/python -m analysis.campaign name $(CONFIG))/"

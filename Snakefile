@@ -12,6 +12,15 @@ include: "workflows/rules/collect.smk"
 include: "workflows/rules/report.smk"
 
 
+# On a cluster (profiles/slurm) only the YADE jobs are submitted; the rest is light.
+localrules:
+    all,
+    run_table,
+    collect,
+    errors,
+    report,
+
+
 rule all:
     default_target: True
     input:

@@ -23,8 +23,8 @@ from pathlib import Path
 import jsonschema
 import yaml
 
-from analysis import gsl
-from yade_scripts.geometry import mean_grain_size, smallest_member_radius
+from analysis import cost, gsl
+from yade_scripts.geometry import generated_sphere_count, mean_grain_size, smallest_member_radius
 
 ROOT = Path(__file__).resolve().parents[1]
 SCHEMA_PATH = ROOT / "workflows" / "schemas" / "config.schema.yaml"
@@ -148,16 +148,46 @@ class Campaign:
 
     @cached_property
     def _run_ranks(self) -> dict[str, int]:
-        length_key = vehicle_kind(self.config).length_key
-        return _rank(self.runs, lambda r: math.sqrt(r["vehicle"][length_key] / r["gravity"]))
+        return _rank(self.runs, cost.run_sphere_steps)
 
     @cached_property
     def _bed_ranks(self) -> dict[str, int]:
         return _rank(self.beds, lambda b: 1.0 / math.sqrt(b["gravity"]))
 
     def run_cost_rank(self, run_id: str) -> int:
-        """Scheduling priority of a run: its rank by simulated time, which scales as sqrt(l/g)."""
+        """Scheduling priority of a run: its rank by work (longest first keeps every core busy to the end)."""
         return self._run_ranks[run_id]
+
+    def run_runtime_minutes(self, run_id: str, attempt: int) -> int:
+        """Wall-time request of a run on a cluster (see :mod:`analysis.cost`)."""
+        cluster, sim = self.config["cluster"], self.config["simulation"]
+        return cost.runtime_minutes(
+            cost.run_sphere_steps(self.runs[run_id]),
+            threads=sim["threads"],
+            attempt=attempt,
+            rate=cluster["sphere_steps_per_second"],
+            margin=cluster["runtime_margin"],
+        )
+
+    def run_memory_mb(self, run_id: str, attempt: int) -> int:
+        """Memory request of a run."""
+        return cost.memory_mb(cost.run_spheres(self.runs[run_id]), attempt=attempt)
+
+    def bed_runtime_minutes(self, bed_id: str, attempt: int) -> int:
+        """Wall-time request of a bed's settling on a cluster."""
+        cluster, sim = self.config["cluster"], self.config["simulation"]
+        return cost.runtime_minutes(
+            cost.bed_sphere_steps(self.beds[bed_id]),
+            threads=sim["threads"],
+            attempt=attempt,
+            rate=cluster["sphere_steps_per_second"],
+            margin=cluster["runtime_margin"],
+        )
+
+    def bed_memory_mb(self, bed_id: str, attempt: int) -> int:
+        """Memory request of a bed's settling."""
+        bed = self.beds[bed_id]
+        return cost.memory_mb(generated_sphere_count(bed["bed"], bed["material"]["clumps"]), attempt=attempt)
 
     def bed_cost_rank(self, bed_id: str) -> int:
         """Scheduling priority of a bed: settling time scales as sqrt(depth/g)."""

@@ -72,7 +72,8 @@ def main(argv: list[str] | None = None) -> int:
     if unfinished:
         print("unfinished runs:")
         for run_id, state in unfinished:
-            reason = f": {failed[run_id].get('reason')}" if run_id in failed else ""
+            record = failed.get(run_id, {})
+            reason = f": {record['reason']} (log: {record.get('log')})" if record else ""
             print(f"  {run_id}  ({state}{reason})")
         if args.final:
             print("The campaign is not complete: run the same command again to retry the runs above.")

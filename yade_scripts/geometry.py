@@ -248,3 +248,20 @@ def smallest_member_radius(clumps: dict) -> float:
     return min(
         r for kind in ("bisphere", "tetrasphere") for _, r in clump_members(kind, clumps[f"{kind}_size"])
     )
+
+
+def generated_clump_counts(bed: dict, clumps: dict) -> dict[str, int]:
+    """Clumps a bed is generated with: enough solid to overfill the nominal depth at the expected porosity."""
+    kinds = {"bisphere": clumps["bisphere_size"], "tetrasphere": clumps["tetrasphere_size"]}
+    fractions = {"bisphere": clumps["bisphere_fraction"], "tetrasphere": clumps["tetrasphere_fraction"]}
+    mean_volume = sum(fractions[k] * clump_volume(k, kinds[k]) for k in kinds)
+    solid = bed["length"] * bed["width"] * bed["depth"] * bed["overfill"] * (1 - bed["expected_porosity"])
+    total = int(math.ceil(solid / mean_volume))
+    n_bi = int(round(total * fractions["bisphere"]))
+    return {"clumps": total, "bispheres": n_bi, "tetraspheres": total - n_bi}
+
+
+def generated_sphere_count(bed: dict, clumps: dict) -> int:
+    """Spheres (clump members) of a freshly generated bed."""
+    counts = generated_clump_counts(bed, clumps)
+    return 2 * counts["bispheres"] + len(TETRA_DIRECTIONS) * counts["tetraspheres"]

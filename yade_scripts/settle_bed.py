@@ -28,7 +28,7 @@ from common import (
     sphere_count,
     write_json_atomic,
 )
-from geometry import clump_members, clump_volume
+from geometry import clump_members, generated_clump_counts
 from yade import O, Sphere, utils
 from yade.minieigenHP import Quaternion, Vector3
 
@@ -45,11 +45,8 @@ def generate(params: dict, material_id: int) -> dict:
     bed, clumps = params["bed"], params["material"]["clumps"]
     rng = np.random.default_rng(params["seed"])
     kinds = {"bisphere": clumps["bisphere_size"], "tetrasphere": clumps["tetrasphere_size"]}
-    fractions = {"bisphere": clumps["bisphere_fraction"], "tetrasphere": clumps["tetrasphere_fraction"]}
-    mean_volume = sum(fractions[k] * clump_volume(k, kinds[k]) for k in kinds)
-    solid = bed["length"] * bed["width"] * bed["depth"] * bed["overfill"] * (1 - bed["expected_porosity"])
-    total = int(math.ceil(solid / mean_volume))
-    n_bi = int(round(total * fractions["bisphere"]))
+    counts = generated_clump_counts(bed, clumps)
+    total, n_bi = counts["clumps"], counts["bispheres"]
     order = np.array(["bisphere"] * n_bi + ["tetrasphere"] * (total - n_bi))
     rng.shuffle(order)
     cell = max(kinds.values()) * 1.02
@@ -72,7 +69,7 @@ def generate(params: dict, material_id: int) -> dict:
             for offset, radius in clump_members(kind, kinds[kind])
         ]
         O.bodies.appendClumped(members)
-    return {"clumps": total, "bispheres": n_bi, "tetraspheres": total - n_bi}
+    return counts
 
 
 def add_box(bed: dict, material_id: int) -> None:

@@ -15,6 +15,9 @@ rule settle_bed:
     threads: yade_threads
     priority: bed_priority
     resources:
-        mem_mb=1000,
+        # Cluster requests from the cost model (analysis/cost.py), larger at each retry.
+        runtime=bed_runtime,
+        mem_mb=bed_memory,
+        cpus_per_task=yade_threads,
     script:
         "../scripts/yade_job.py"

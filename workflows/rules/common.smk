@@ -48,6 +48,22 @@ def bed_priority(wildcards):
     return CAMPAIGN.bed_cost_rank(wildcards.bed_id)
 
 
+def run_runtime(wildcards, attempt):
+    return CAMPAIGN.run_runtime_minutes(wildcards.run_id, attempt)
+
+
+def run_memory(wildcards, attempt):
+    return CAMPAIGN.run_memory_mb(wildcards.run_id, attempt)
+
+
+def bed_runtime(wildcards, attempt):
+    return CAMPAIGN.bed_runtime_minutes(wildcards.bed_id, attempt)
+
+
+def bed_memory(wildcards, attempt):
+    return CAMPAIGN.bed_memory_mb(wildcards.bed_id, attempt)
+
+
 def yade_threads(wildcards):
     return CAMPAIGN.config["simulation"]["threads"]
 

@@ -17,6 +17,9 @@ rule vehicle_run:
     threads: yade_threads
     priority: run_priority
     resources:
-        mem_mb=1000,
+        # Cluster requests from the cost model (analysis/cost.py), larger at each retry.
+        runtime=run_runtime,
+        mem_mb=run_memory,
+        cpus_per_task=yade_threads,
     script:
         "../scripts/yade_job.py"

@@ -205,6 +205,14 @@ properties:
           keep: {type: boolean, default: false, description: "keep a job's checkpoint after its outputs are written; changing it re-runs nothing"}
           safe_point_steps: {type: integer, minimum: 100, default: 4000, description: "DEM steps between safe points, where the scene passes through YADE's serialisation and a checkpoint may be written (part of the physics: changing it re-runs the jobs)"}
       min_window_samples: {type: integer, minimum: 20, default: 40}
+  cluster:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: "how SLURM requests are sized (profiles/slurm); changing these re-runs nothing"
+    properties:
+      sphere_steps_per_second: {$ref: "#/$defs/positive", default: 1.4e+6, description: "DEM throughput of one thread of the cluster's nodes (make bench prints this machine's)"}
+      runtime_margin: {type: number, minimum: 1, default: 1.5, description: "runtime request / estimated upper bound of a job's wall time"}
   report:
     type: object
     additionalProperties: false

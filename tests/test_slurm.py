@@ -1,0 +1,54 @@
+"""The SLURM path on a real single-node SLURM cluster started for the test (tests/slurm_cluster.py)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from tests.conftest import ROOT, TINY_CONFIG, snakemake, write_config, yade_available
+from tests.slurm_cluster import ClusterUnavailable, SingleNodeSlurm
+
+pytestmark = pytest.mark.skipif(not yade_available(), reason="YADE not installed")
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    try:
+        with SingleNodeSlurm() as started:
+            yield started
+    except ClusterUnavailable as why:
+        print(f"SKIPPED: no SLURM cluster here: {why}")
+        pytest.skip(f"no SLURM cluster here: {why}")
+
+
+def test_a_campaign_through_the_slurm_executor_runs_every_yade_job_as_a_slurm_job(
+    tmp_path, cluster, tiny_campaign
+):
+    config = write_config(tmp_path / "tiny.yaml", TINY_CONFIG)
+    result = snakemake(
+        tmp_path,
+        config,
+        "--profile",
+        str(ROOT / "profiles" / "slurm"),
+        "--slurm-no-account",
+        "--slurm-status-command",
+        "squeue",
+        "--slurm-init-seconds-before-status-checks",
+        "2",
+        "--slurm-keep-successful-logs",
+    )
+    assert result.returncode == 0, result.stderr[-4000:]
+    jobs = cluster.jobs()
+    completed = [job["comment"] for job in jobs if job["state"] == "COMPLETED"]
+    for run_id in ("set1_speed1_seed1", "setheavy_speed1_seed1"):
+        assert any(c.startswith("rule_vehicle_run") and run_id in c for c in completed), (run_id, jobs)
+    assert any(c.startswith("rule_settle_bed") for c in completed), jobs
+    assert not any(c.startswith(("rule_collect", "rule_report", "rule_errors")) for c in completed)
+    assert len(list((tmp_path / ".snakemake" / "slurm_logs").rglob("*.log"))) == 3
+    with (
+        xr.open_dataset(tmp_path / "results" / "tiny" / "summary.nc") as on_slurm,
+        xr.open_dataset(tiny_campaign[2] / "summary.nc") as local,
+    ):
+        for name in set(local.data_vars) - {"wall_time_s"}:
+            np.testing.assert_array_equal(on_slurm[name].values, local[name].values, err_msg=name)
