@@ -109,6 +109,11 @@ def config_hash(config: dict) -> str:
     return hashlib.sha256(json.dumps(config, sort_keys=True).encode()).hexdigest()
 
 
+# The grammar of run and bed ids (see `expand`), for Snakemake's wildcard constraints.
+RUN_ID_PATTERN = r"set[A-Za-z0-9-]+_speed[0-9]+_seed[0-9]+"
+BED_ID_PATTERN = r"g[0-9.e+-]+_seed[0-9]+"
+
+
 # Per-kind shape data a run needs beyond the law's geometry keys.
 SHAPE_KEYS = {"wheel": ("outline",), "screw": ("flight_thickness", "separation")}
 

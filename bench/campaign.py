@@ -1,6 +1,7 @@
 """``make bench``: the default campaign from scratch, timed, plus a bare-YADE throughput reference.
 
-Prints wall time, YADE and bed job counts, total sphere-steps, sphere-steps per
+Prints the seconds a dry run of a 10,000-run campaign takes (planning scale),
+wall time, YADE and bed job counts, total sphere-steps, sphere-steps per
 second per YADE thread, campaign efficiency = (sum of YADE job CPU seconds) /
 (wall time x cores), and the DEM throughput of the campaign's driving phases
 against a bare YADE run of the same bed and wheel (``bench/bare_run.py``).
@@ -10,7 +11,9 @@ The campaign runs in ``bench/out/`` so it never touches ``results/``.
 from __future__ import annotations
 
 import argparse
+import copy
 import json
+import re
 import shutil
 import subprocess
 import sys
@@ -19,10 +22,12 @@ import time
 from pathlib import Path
 
 import pandas as pd
+import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+from analysis import cost, gsl  # noqa: E402
 from analysis.campaign import load  # noqa: E402
 from workflows.yade_launch import run_yade  # noqa: E402
 
@@ -32,13 +37,69 @@ def _benchmarks(directory: Path) -> pd.DataFrame:
     return pd.concat(frames, ignore_index=True) if frames else pd.DataFrame()
 
 
+PLANNING_RUNS = 10_000
+
+
+def planning_config(base: dict) -> dict:
+    """A 10,000-run campaign from ``base``: 20 sets (two gravities) x 50 speeds x 10 seeds, a larger box."""
+    config = copy.deepcopy(base)
+    config["campaign"] = "planning-10k"
+    config["rpm"] = [10 + 0.5 * i for i in range(50)]
+    config["seeds"] = 10
+    config["bed"].update(length=0.6, width=0.2)
+    kind = config["vehicle"].get("kind", "wheel")
+    length, mass, gravity = gsl.KINDS[kind].scalar_names
+    config["vehicle"]["sets"] = [
+        {"name": f"s{i}", length: 1, mass: 1 + 0.02 * i, gravity: 1 if i % 2 == 0 else 0.5} for i in range(20)
+    ]
+    return config
+
+
+def planning_dry_run(configfile: str) -> tuple[int, float]:
+    """Seconds a Snakemake dry run of the 10,000-run campaign takes here, and the runs it planned."""
+    base = yaml.safe_load(Path(configfile).read_text())
+    with tempfile.TemporaryDirectory() as tmp:
+        config = Path(tmp) / "planning.yaml"
+        config.write_text(yaml.safe_dump(planning_config(base)))
+        started = time.time()
+        result = subprocess.run(
+            [str(Path(sys.executable).with_name("snakemake")), "-s", str(ROOT / "Snakefile")]
+            + [
+                "--directory",
+                tmp,
+                "--configfile",
+                str(config),
+                "--cores",
+                "2",
+                "--dry-run",
+                "--quiet",
+                "rules",
+            ],
+            capture_output=True,
+            text=True,
+            check=True,
+        )
+        seconds = time.time() - started
+    planned = re.search(r"^vehicle_run\s+(\d+)", result.stdout + result.stderr, re.MULTILINE)
+    return (int(planned.group(1)) if planned else 0), seconds
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the benchmark and print its figures."""
     parser = argparse.ArgumentParser(prog="make bench")
     parser.add_argument("--configfile", default=str(ROOT / "config" / "config.yaml"))
     parser.add_argument("--cores", type=int, default=2)
     parser.add_argument("--bare-steps", type=int, default=3000)
+    parser.add_argument("--planning-only", action="store_true", help="only the 10,000-run dry run")
     args = parser.parse_args(argv)
+    planned, planning_seconds = planning_dry_run(args.configfile)
+    planning = (
+        f"planning                      dry run of a {planned}-run campaign: {planning_seconds:.1f} s "
+        "(target < 30 s)"
+    )
+    if args.planning_only:
+        print(planning)
+        return 0
     campaign = load(args.configfile)
     workdir = ROOT / "bench" / "out"
     shutil.rmtree(workdir, ignore_errors=True)
@@ -88,6 +149,9 @@ def main(argv: list[str] | None = None) -> int:
         max(s["power_se"] / abs(s["power_mean"]), s["velocity_se"] / abs(s["velocity_mean"]))
         for s in summaries.values()
     )
+    ratios = [s["sphere_steps_total"] / cost.run_sphere_steps(campaign.runs[r]) for r, s in summaries.items()]
+    requests = [campaign.run_runtime_minutes(r, 1) for r in summaries]
+    walls = [s["wall_time_s"] / 60 for s in summaries.values()]
     reference = next(r for r in campaign.runs.values() if r["set"] == campaign.sets[0]["name"])
     bare = dict(reference)
     bare["inputs"] = {
@@ -117,6 +181,10 @@ def main(argv: list[str] | None = None) -> int:
         f"{100 * (1 - drive_sphere_steps / max_sphere_steps):.0f} % fewer driving sphere-steps than every "
         "run to its maximum",
         f"largest relative SE left      {100 * largest_se:.1f} % (power or velocity mean of one run)",
+        f"cost model                    measured / estimated upper bound of a run's sphere-steps: "
+        f"{min(ratios):.2f} to {max(ratios):.2f}; runtime requests {min(requests)} to {max(requests)} min "
+        f"against {min(walls):.1f} to {max(walls):.1f} min measured",
+        planning,
     ]
     print("\n".join(lines))
     return 0

@@ -265,3 +265,27 @@ def test_screw_config_needs_its_geometry(tiny_screw_config):
     del tiny_screw_config["vehicle"]["pitch"]
     with pytest.raises(campaign.ConfigError, match="config key vehicle: 'pitch' is a required property"):
         campaign.validate(tiny_screw_config)
+
+
+def test_run_and_bed_ids_follow_the_grammar_the_workflow_constrains_them_to(tiny_config):
+    import re
+
+    tiny_config["seeds"] = 2
+    tiny_config["vehicle"]["sets"].append({"name": "Moon-2", "r": 1, "s": 1, "q": 1 / 6})
+    c = expand(campaign.validate(tiny_config))
+    assert all(re.fullmatch(campaign.RUN_ID_PATTERN, run_id) for run_id in c.runs)
+    assert all(re.fullmatch(campaign.BED_ID_PATTERN, bed_id) for bed_id in c.beds)
+
+
+def test_cluster_requests_grow_with_work_and_attempt(tiny_config):
+    c = expand(campaign.validate(tiny_config))
+    run_id = "set1_speed1_seed1"
+    first, second = c.run_runtime_minutes(run_id, 1), c.run_runtime_minutes(run_id, 2)
+    assert first >= 1 and second == pytest.approx(2 * first, abs=1)
+    assert c.run_memory_mb(run_id, 2) == pytest.approx(2 * c.run_memory_mb(run_id, 1), abs=1)
+    longer = copy.deepcopy(tiny_config)
+    longer["simulation"]["drive_tau"] = 30.0
+    assert expand(campaign.validate(longer)).run_runtime_minutes(run_id, 1) > first
+    slower = copy.deepcopy(tiny_config)
+    slower["cluster"] = {"sphere_steps_per_second": 1.0e5}
+    assert expand(campaign.validate(slower)).run_runtime_minutes(run_id, 1) > first

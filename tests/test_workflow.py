@@ -239,3 +239,23 @@ def test_a_changed_parameter_re_runs_exactly_the_runs_it_affects(tiny_campaign):
         "settle_bed:g4.905_seed1",
         "vehicle_run:setmoon_speed1_seed1",
     ]
+
+
+def test_the_cost_model_bounds_the_real_runs(tiny_campaign):
+    from analysis import campaign, cost
+    from tests.conftest import TINY_CONFIG
+
+    c = campaign.expand(campaign.validate(TINY_CONFIG))
+    results = tiny_campaign[2]
+    for run_id, spec in c.runs.items():
+        summary = json.loads((results / "runs" / run_id / "summary.json").read_text())
+        assert cost.timestep(spec["material"], spec["timestep_safety"]) == pytest.approx(
+            summary["timestep"], rel=1e-9
+        )
+        assert cost.run_spheres(spec) == pytest.approx(summary["spheres"], rel=0.25)
+        assert 0.2 < summary["sphere_steps_total"] / cost.run_sphere_steps(spec) <= 1.0
+        assert c.run_runtime_minutes(run_id, 1) * 60 > summary["wall_time_s"]
+    for bed_id, spec in c.beds.items():
+        meta = json.loads((results / "beds" / bed_id / "bed.json").read_text())
+        assert meta["sphere_steps"] <= cost.bed_sphere_steps(spec)
+        assert c.bed_runtime_minutes(bed_id, 1) * 60 > meta["wall_time_s"]

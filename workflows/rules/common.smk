@@ -18,9 +18,11 @@ RUN_IDS = list(CAMPAIGN.runs)
 BED_IDS = list(CAMPAIGN.beds)
 
 
+# The id grammar of analysis.campaign (set names are [A-Za-z0-9-]+), not the list of ids:
+# an alternation of 10,000 ids made every wildcard substitution slow (dry runs took minutes).
 wildcard_constraints:
-    run_id="|".join(RUN_IDS),
-    bed_id="|".join(BED_IDS),
+    run_id=campaign_module.RUN_ID_PATTERN,
+    bed_id=campaign_module.BED_ID_PATTERN,
 
 
 def bed_spec(wildcards):
