@@ -122,6 +122,9 @@ TINY_SCREW_CONFIG = {
         "segments": 16,
         "sets": [{"name": "1", "a": 1, "b": 1}, {"name": "heavy", "a": 1, "b": 1.1}],
     },
+    # The law's length of a screw is its pitch: one tau is 0.05 s here, so the vehicle
+    # needs more of them than a wheel to come to rest on the bed before driving.
+    "simulation": {**copy.deepcopy(TINY_CONFIG["simulation"]), "lower_tau_max": 8.0},
 }
 
 

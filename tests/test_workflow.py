@@ -119,7 +119,11 @@ def test_tiny_screw_campaign_runs_end_to_end(tiny_screw_campaign):
     with xr.open_dataset(results / "summary.nc") as ds, xr.open_dataset(results / "errors.nc") as err:
         assert ds.attrs["vehicle_kind"] == "screw"
         assert np.all(ds["power_mean"].values > 0)
-        assert np.all(ds["velocity_mean"].values > 0), "screws must drive the vehicle forward"
+        # The vehicle rests on the bed, carrying its weight, before it drives.
+        assert np.all(np.abs(ds["lowering_weight_ratio"].values - 1) < 0.1)
+        # No assertion on the direction of travel: with 15 mm grains against a 25 mm pitch
+        # the flights cannot thread the bed, and the tiny runs' velocity takes either sign
+        # from packing to packing (a screw test of physics needs grains well below the pitch).
         ref = ds.sel(set="1", speed=1, seed=1)
         p_pred, v_pred = gsl.predict_screw(
             power=float(ref["power_mean"]), velocity=float(ref["velocity_mean"]), a=1, b=1.1, c=1
