@@ -163,16 +163,19 @@ class Campaign:
         """Scheduling priority of a run: its rank by work (longest first keeps every core busy to the end)."""
         return self._run_ranks[run_id]
 
-    def run_runtime_minutes(self, run_id: str, attempt: int) -> int:
-        """Wall-time request of a run on a cluster (see :mod:`analysis.cost`)."""
-        cluster, sim = self.config["cluster"], self.config["simulation"]
+    def _runtime_minutes(self, sphere_steps: float, attempt: int) -> int:
+        cluster = self.config["cluster"]
         return cost.runtime_minutes(
-            cost.run_sphere_steps(self.runs[run_id]),
-            threads=sim["threads"],
+            sphere_steps,
+            threads=self.config["simulation"]["threads"],
             attempt=attempt,
             rate=cluster["sphere_steps_per_second"],
             margin=cluster["runtime_margin"],
         )
+
+    def run_runtime_minutes(self, run_id: str, attempt: int) -> int:
+        """Wall-time request of a run on a cluster (see :mod:`analysis.cost`)."""
+        return self._runtime_minutes(cost.run_sphere_steps(self.runs[run_id]), attempt)
 
     def run_memory_mb(self, run_id: str, attempt: int) -> int:
         """Memory request of a run."""
@@ -180,23 +183,12 @@ class Campaign:
 
     def bed_runtime_minutes(self, bed_id: str, attempt: int) -> int:
         """Wall-time request of a bed's settling on a cluster."""
-        cluster, sim = self.config["cluster"], self.config["simulation"]
-        return cost.runtime_minutes(
-            cost.bed_sphere_steps(self.beds[bed_id]),
-            threads=sim["threads"],
-            attempt=attempt,
-            rate=cluster["sphere_steps_per_second"],
-            margin=cluster["runtime_margin"],
-        )
+        return self._runtime_minutes(cost.bed_sphere_steps(self.beds[bed_id]), attempt)
 
     def bed_memory_mb(self, bed_id: str, attempt: int) -> int:
         """Memory request of a bed's settling."""
         bed = self.beds[bed_id]
         return cost.memory_mb(generated_sphere_count(bed["bed"], bed["material"]["clumps"]), attempt=attempt)
-
-    def bed_cost_rank(self, bed_id: str) -> int:
-        """Scheduling priority of a bed: settling time scales as sqrt(depth/g)."""
-        return self._bed_ranks[bed_id]
 
     def run_rows(self) -> list[dict]:
         """One flat row per run (the run table): ids, scalars, speeds, gravity and geometry."""

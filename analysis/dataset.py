@@ -113,6 +113,17 @@ def _global_attrs(provenance: Mapping, summaries: Mapping[str, dict], title: str
     }
 
 
+def _flag(values: np.ndarray, long_name: str, meanings: str) -> tuple:
+    """A 0/1 CF flag variable on ``(set, speed, seed)``."""
+    attrs = {
+        "units": "1",
+        "long_name": long_name,
+        "flag_values": np.array([0, 1], dtype=np.int8),
+        "flag_meanings": meanings,
+    }
+    return ("set", "speed", "seed"), values, attrs
+
+
 def build_summary(table: pd.DataFrame, summaries: Mapping[str, dict], provenance: Mapping) -> xr.Dataset:
     """Steady-state results on dimensions ``(set, speed, seed)``.
 
@@ -150,26 +161,12 @@ def build_summary(table: pd.DataFrame, summaries: Mapping[str, dict], provenance
         reason,
         {"units": "1", "long_name": "why the run failed (empty when it completed); its log has the details"},
     )
-    data_vars["completed"] = (
-        ("set", "speed", "seed"),
+    data_vars["completed"] = _flag(
         completed,
-        {
-            "units": "1",
-            "long_name": "whether the run completed (a failed run's values are NaN: see failure_reason)",
-            "flag_values": np.array([0, 1], dtype=np.int8),
-            "flag_meanings": "failed completed",
-        },
+        "whether the run completed (a failed run's values are NaN: see failure_reason)",
+        "failed completed",
     )
-    data_vars["steady"] = (
-        ("set", "speed", "seed"),
-        steady,
-        {
-            "units": "1",
-            "long_name": "whether the averaging window was steady",
-            "flag_values": np.array([0, 1], dtype=np.int8),
-            "flag_meanings": "not_steady steady",
-        },
-    )
+    data_vars["steady"] = _flag(steady, "whether the averaging window was steady", "not_steady steady")
     per_set = table.drop_duplicates("set").set_index("set").loc[sets]
     per_speed = table.drop_duplicates("speed").set_index("speed").loc[speeds]
     rpm = np.full(shape[:2], np.nan)

@@ -87,6 +87,13 @@ def snakemake(
     )
 
 
+def module(name: str, *args: str) -> subprocess.CompletedProcess:
+    """Run ``python -m name args`` of the project (its command-line tools) and capture its output."""
+    return subprocess.run(
+        [sys.executable, "-m", name, *args], cwd=ROOT, capture_output=True, text=True, check=False
+    )
+
+
 def _run_campaign(tmp_path_factory, config_dict: dict) -> tuple[Path, Path, Path]:
     if not yade_available():
         pytest.skip("YADE not installed")

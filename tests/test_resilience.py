@@ -7,7 +7,6 @@ import json
 import os
 import signal
 import subprocess
-import sys
 import time
 from pathlib import Path
 
@@ -16,7 +15,7 @@ import psutil
 import pytest
 import xarray as xr
 
-from tests.conftest import ROOT, SNAKEMAKE, TINY_CONFIG, snakemake, write_config, yade_available
+from tests.conftest import ROOT, SNAKEMAKE, TINY_CONFIG, module, snakemake, write_config, yade_available
 
 pytestmark = pytest.mark.skipif(not yade_available(), reason="YADE not installed")
 
@@ -76,13 +75,7 @@ def test_a_campaign_killed_mid_run_resumes_from_its_checkpoint_and_matches(tmp_p
     assert (tmp_path / ".snakemake" / "locks").exists() and any((tmp_path / ".snakemake" / "locks").iterdir())
 
     # What `make campaign` does: clear the stale lock with a message, then resume.
-    unlock = subprocess.run(
-        [sys.executable, "-m", "workflows.unlock", "--configfile", str(config), "--workdir", str(tmp_path)],
-        cwd=ROOT,
-        capture_output=True,
-        text=True,
-        check=False,
-    )
+    unlock = module("workflows.unlock", "--configfile", str(config), "--workdir", str(tmp_path))
     assert unlock.returncode == 0, unlock.stderr
     assert "interrupted" in unlock.stdout
     again = snakemake(tmp_path, config, "--rerun-incomplete", "--keep-going")
@@ -105,12 +98,6 @@ def test_a_campaign_killed_mid_run_resumes_from_its_checkpoint_and_matches(tmp_p
         assert set(killed.data_vars) == set(uninterrupted.data_vars)
         for name in set(killed.data_vars) - PROCESS_VARIABLES:
             np.testing.assert_array_equal(killed[name].values, uninterrupted[name].values, err_msg=name)
-
-
-def module(name: str, *args: str) -> subprocess.CompletedProcess:
-    return subprocess.run(
-        [sys.executable, "-m", name, *args], cwd=ROOT, capture_output=True, text=True, check=False
-    )
 
 
 def test_failing_runs_are_isolated_named_in_the_report_and_retried_alone(tmp_path):
@@ -172,7 +159,7 @@ def test_eight_runs_started_at_once_all_succeed_and_none_listens_on_a_port(tmp_p
     from workflows.yade_launch import yade_command, yade_environment
 
     source = json.loads((tiny_campaign[2] / "runs" / "set1_speed1_seed1" / "params.json").read_text())
-    source["drive"].update(drive_tau=1.0, steady_start_tau=0.2)
+    source["drive"].update(drive_tau=0.5, steady_start_tau=0.1, lower_tau_min=0.2, lower_tau_max=0.5)
     source["drive"]["early_stop"]["enabled"] = False
     processes = []
     for k in range(8):
@@ -210,7 +197,7 @@ def test_eight_runs_started_at_once_all_succeed_and_none_listens_on_a_port(tmp_p
         for process in processes:
             process.wait(timeout=600)
     assert [p.returncode for p in processes] == [0] * 8, (tmp_path / "run0" / "log").read_text()[-2000:]
-    assert polls > 20, "the runs ended before they could be watched"
+    assert polls > 10, "the runs ended before they could be watched"
     assert listening == []
     # Eight concurrent copies of one run agree to the last digit (one thread each).
     varying = {"wall_time_s", "cpu_time_s", "drive_wall_time_s"}

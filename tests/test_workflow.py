@@ -4,8 +4,6 @@ from __future__ import annotations
 
 import json
 import re
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -13,7 +11,7 @@ import pytest
 import xarray as xr
 
 from analysis import gsl
-from tests.conftest import ROOT, snakemake, yade_available
+from tests.conftest import module, snakemake, yade_available
 
 pytestmark = [pytest.mark.yade, pytest.mark.skipif(not yade_available(), reason="YADE not installed")]
 
@@ -103,13 +101,7 @@ def test_second_invocation_has_nothing_to_do_and_status_says_done(tiny_campaign)
     again = snakemake(workdir, config)
     assert again.returncode == 0
     assert "Nothing to be done" in again.stdout + again.stderr
-    status = subprocess.run(
-        [sys.executable, "-m", "workflows.status", "--configfile", str(config), "--workdir", str(workdir)],
-        cwd=ROOT,
-        capture_output=True,
-        text=True,
-        check=False,
-    )
+    status = module("workflows.status", "--configfile", str(config), "--workdir", str(workdir))
     assert status.returncode == 0, status.stderr
     assert "done: 2" in status.stdout and "to run: 0" in status.stdout
 
