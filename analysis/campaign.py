@@ -185,6 +185,10 @@ class Campaign:
         """Wall-time request of a bed's settling on a cluster."""
         return self._runtime_minutes(cost.bed_sphere_steps(self.beds[bed_id]), attempt)
 
+    def bed_cost_rank(self, bed_id: str) -> int:
+        """Scheduling priority of a bed: settling time scales as sqrt(depth/g)."""
+        return self._bed_ranks[bed_id]
+
     def bed_memory_mb(self, bed_id: str, attempt: int) -> int:
         """Memory request of a bed's settling."""
         bed = self.beds[bed_id]
