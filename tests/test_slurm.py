@@ -2,6 +2,10 @@
 
 from __future__ import annotations
 
+import copy
+import json
+import os
+
 import numpy as np
 import pytest
 import xarray as xr
@@ -52,3 +56,39 @@ def test_a_campaign_through_the_slurm_executor_runs_every_yade_job_as_a_slurm_jo
     ):
         for name in set(local.data_vars) - {"wall_time_s"}:
             np.testing.assert_array_equal(on_slurm[name].values, local[name].values, err_msg=name)
+
+
+@pytest.mark.skipif(
+    os.environ.get("GSL_SLOW_TESTS") != "1",
+    reason="four minutes of SLURM time limits: set GSL_SLOW_TESTS=1 to run it",
+)
+def test_a_run_killed_at_its_slurm_time_limit_is_resubmitted_and_resumes(tmp_path, cluster):
+    config_dict = copy.deepcopy(TINY_CONFIG)
+    config_dict["rpm"] = [8]  # slow enough that the wheel stays on the bed for the whole drive
+    config_dict["simulation"].update(drive_tau=25.0, checkpoint={"minutes": 0})
+    config_dict["simulation"]["early_stop"]["enabled"] = False
+    config = write_config(tmp_path / "long.yaml", config_dict)
+    result = snakemake(
+        tmp_path,
+        config,
+        "--profile",
+        str(ROOT / "profiles" / "slurm"),
+        "--slurm-no-account",
+        "--slurm-status-command",
+        "squeue",
+        "--slurm-init-seconds-before-status-checks",
+        "2",
+        "--set-resources",
+        "vehicle_run:runtime=1",  # one minute: each run needs about a minute and a half
+        "--retries",
+        "4",
+    )
+    assert result.returncode == 0, result.stderr[-4000:]
+    states = {}
+    for job in cluster.jobs():
+        states.setdefault(job["comment"], []).append(job["state"])
+    for run_id in ("set1_speed1_seed1", "setheavy_speed1_seed1"):
+        (comment,) = [c for c in states if c.endswith(run_id)]
+        assert "TIMEOUT" in states[comment] and "COMPLETED" in states[comment], states
+        summary = json.loads((tmp_path / "results" / "tiny" / "runs" / run_id / "summary.json").read_text())
+        assert summary["resumes"] and summary["resumes"][0]["iteration"] > 0
