@@ -26,12 +26,10 @@ def cluster():
         pytest.skip(f"no SLURM cluster here: {why}")
 
 
-def test_a_campaign_through_the_slurm_executor_runs_every_yade_job_as_a_slurm_job(
-    tmp_path, cluster, tiny_campaign
-):
-    config = write_config(tmp_path / "tiny.yaml", TINY_CONFIG)
-    result = snakemake(
-        tmp_path,
+def submit(workdir, config, *extra: str):
+    """The campaign through the project's SLURM profile, as on a cluster without accounting."""
+    return snakemake(
+        workdir,
         config,
         "--profile",
         str(ROOT / "profiles" / "slurm"),
@@ -40,8 +38,15 @@ def test_a_campaign_through_the_slurm_executor_runs_every_yade_job_as_a_slurm_jo
         "squeue",
         "--slurm-init-seconds-before-status-checks",
         "2",
-        "--slurm-keep-successful-logs",
+        *extra,
     )
+
+
+def test_a_campaign_through_the_slurm_executor_runs_every_yade_job_as_a_slurm_job(
+    tmp_path, cluster, tiny_campaign
+):
+    config = write_config(tmp_path / "tiny.yaml", TINY_CONFIG)
+    result = submit(tmp_path, config, "--slurm-keep-successful-logs")
     assert result.returncode == 0, result.stderr[-4000:]
     jobs = cluster.jobs()
     completed = [job["comment"] for job in jobs if job["state"] == "COMPLETED"]
@@ -68,16 +73,9 @@ def test_a_run_killed_at_its_slurm_time_limit_is_resubmitted_and_resumes(tmp_pat
     config_dict["simulation"].update(drive_tau=25.0, checkpoint={"minutes": 0})
     config_dict["simulation"]["early_stop"]["enabled"] = False
     config = write_config(tmp_path / "long.yaml", config_dict)
-    result = snakemake(
+    result = submit(
         tmp_path,
         config,
-        "--profile",
-        str(ROOT / "profiles" / "slurm"),
-        "--slurm-no-account",
-        "--slurm-status-command",
-        "squeue",
-        "--slurm-init-seconds-before-status-checks",
-        "2",
         "--set-resources",
         "vehicle_run:runtime=1",  # one minute: each run needs about a minute and a half
         "--retries",
