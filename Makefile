@@ -36,8 +36,7 @@ campaign: setup
 	@$(VENV)/bin/python -m workflows.unlock --configfile $(CONFIG)
 	@$(VENV)/bin/python -m workflows.retry_failed --configfile $(CONFIG)
 	$(SNAKEMAKE) $(SNAKEMAKE_FLAGS)
-	@$(VENV)/bin/python -m workflows.status --configfile $(CONFIG) --final >/dev/null || \
-	  $(VENV)/bin/python -m workflows.status --configfile $(CONFIG) --final
+	@$(VENV)/bin/python -m workflows.status --configfile $(CONFIG) --final
 	@echo "Campaign of $(CONFIG) is complete: see results/$$($(VENV)/bin/python -m analysis.campaign name $(CONFIG))/"
 
 # The same campaign on a SLURM cluster (profiles/slurm: set partition and account there).
@@ -45,8 +44,7 @@ campaign-slurm: setup
 	@$(VENV)/bin/python -m workflows.unlock --configfile $(CONFIG)
 	@$(VENV)/bin/python -m workflows.retry_failed --configfile $(CONFIG)
 	$(SNAKEMAKE) --profile profiles/slurm --configfile $(CONFIG)
-	@$(VENV)/bin/python -m workflows.status --configfile $(CONFIG) --final >/dev/null || \
-	  $(VENV)/bin/python -m workflows.status --configfile $(CONFIG) --final
+	@$(VENV)/bin/python -m workflows.status --configfile $(CONFIG) --final
 	@echo "Campaign of $(CONFIG) is complete: see results/$$($(VENV)/bin/python -m analysis.campaign name $(CONFIG))/"
 
 dry-run: setup

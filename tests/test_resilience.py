@@ -147,7 +147,9 @@ def test_failing_runs_are_isolated_named_in_the_report_and_retried_alone(tmp_pat
     assert "impossible parameter" in moved["reason"]
     with xr.open_dataset(results / "summary.nc") as ds:
         assert int(ds["completed"].sum()) == 4 and ds.attrs["failed_runs"] == "none"
-    status = module("workflows.status", "--configfile", str(config), "--workdir", str(tmp_path), "--final")
+    final = module("workflows.status", "--configfile", str(config), "--workdir", str(tmp_path), "--final")
+    assert final.returncode == 0 and final.stdout == "", "complete: --final says nothing"
+    status = module("workflows.status", "--configfile", str(config), "--workdir", str(tmp_path))
     assert status.returncode == 0 and "done: 4" in status.stdout
 
 
@@ -213,7 +215,9 @@ def test_jobs_stopped_at_their_wall_limit_resume_until_the_campaign_completes(tm
     config_dict["simulation"]["max_wall_minutes"] = 0.2  # 12 s: every YADE job here needs more
     config = write_config(tmp_path / "tiny.yaml", config_dict)
     results = tmp_path / "results" / "tiny"
-    for attempts in range(1, 9):  # noqa: B007 - counted
+    # Each attempt gains the wall limit less a restart and the steps since the last safe point:
+    # under load that is a few seconds, so allow many attempts.
+    for attempts in range(1, 25):  # noqa: B007 - counted
         module("workflows.retry_failed", "--configfile", str(config), "--workdir", str(tmp_path))
         snakemake(tmp_path, config, "--keep-going", "--rerun-incomplete")
         status = module(

@@ -54,21 +54,26 @@ def run_states(config_path: str, workdir: Path = ROOT) -> tuple[dict[str, str], 
 def main(argv: list[str] | None = None) -> int:
     """Print one line per state with its count, then the unfinished runs.
 
-    ``--final`` (after a campaign command): exit 1 unless every run is done.
+    ``--final`` (after a campaign command): silent when every run is done, else the
+    listing and exit 1.
     """
     parser = argparse.ArgumentParser(prog="make status")
     parser.add_argument("--configfile", required=True)
     parser.add_argument("--workdir", default=str(ROOT), help="Snakemake working directory (default: project)")
-    parser.add_argument("--final", action="store_true", help="exit 1 unless every run is done")
+    parser.add_argument(
+        "--final", action="store_true", help="silent when every run is done, else list and exit 1"
+    )
     args = parser.parse_args(argv)
     try:
         states, failed = run_states(args.configfile, Path(args.workdir))
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
+    unfinished = [(r, s) for r, s in states.items() if s != "done"]
+    if args.final and not unfinished:
+        return 0
     for state in STATES:
         print(f"{state:>10}: {sum(1 for s in states.values() if s == state)}")
-    unfinished = [(r, s) for r, s in states.items() if s != "done"]
     if unfinished:
         print("unfinished runs:")
         for run_id, state in unfinished:

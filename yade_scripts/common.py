@@ -105,20 +105,29 @@ def save_scene_atomic(path: str) -> None:
     os.replace(tmp, path)
 
 
+def spent(started: float, earlier: dict | None = None) -> dict[str, float]:
+    """Wall and CPU seconds of a job so far: this attempt's (since ``started``) plus ``earlier`` attempts'."""
+    earlier = earlier or {}
+    return {
+        "wall": earlier.get("wall", 0.0) + time.time() - started,
+        "cpu": earlier.get("cpu", 0.0) + time.process_time(),
+    }
+
+
 def provenance(params: dict, started: float, earlier: dict | None = None) -> dict:
     """Provenance fields every output of a YADE script carries.
 
     ``earlier``: wall and CPU seconds spent by earlier attempts of a resumed job.
     """
-    earlier = earlier or {}
+    so_far = spent(started, earlier)
     return {
         "yade_version": str(yade.config.version),
         "python": platform.python_version(),
         "numpy": np.__version__,
         "host": socket.gethostname(),
         "threads": int(os.environ.get("OMP_NUM_THREADS", "1")),
-        "wall_time_s": earlier.get("wall", 0.0) + time.time() - started,
-        "cpu_time_s": earlier.get("cpu", 0.0) + time.process_time(),
+        "wall_time_s": so_far["wall"],
+        "cpu_time_s": so_far["cpu"],
         "seed": params.get("seed"),  # a run's replicate number, a bed's packing seed
         "bed_seed": params.get("bed_seed", params.get("seed")),
         "config_hash": params.get("config_hash"),
@@ -128,29 +137,24 @@ def provenance(params: dict, started: float, earlier: dict | None = None) -> dic
 
 def add_materials(material: dict) -> dict[str, int]:
     """Append the grain and wheel materials; returns their ids by role."""
-    grain = material["grain"]
-    grain_id = O.materials.append(
-        FrictMat(
-            young=grain["young"],
-            poisson=grain["poisson"],
-            density=grain["density"],
-            frictionAngle=math.atan(material["grain_grain"]["friction"]),
-            label="grain",
-        )
-    )
-    return {"grain": grain_id, "wheel": wheel_material(material)}
+    return {"grain": _append_material(material, "grain", "grain_grain"), "wheel": wheel_material(material)}
 
 
 def wheel_material(material: dict) -> int:
     """Append the wheel's material (a bed file holds only the grains'); returns its id."""
-    wheel = material["wheel"]
+    return _append_material(material, "wheel", "grain_wheel")
+
+
+def _append_material(material: dict, role: str, pair: str) -> int:
+    """A FrictMat labelled ``role``: the elastic constants of ``material[role]``, the pair's friction."""
+    props = material[role]
     return O.materials.append(
         FrictMat(
-            young=wheel["young"],
-            poisson=wheel["poisson"],
-            density=wheel["density"],
-            frictionAngle=math.atan(material["grain_wheel"]["friction"]),
-            label="wheel",
+            young=props["young"],
+            poisson=props["poisson"],
+            density=props["density"],
+            frictionAngle=math.atan(material[pair]["friction"]),
+            label=role,
         )
     )
 

@@ -36,6 +36,7 @@ from common import (
     material_ids,
     provenance,
     require_positive,
+    spent,
     sphere_count,
     wheel_material,
     write_json_atomic,
@@ -246,8 +247,7 @@ def main() -> None:
 
     def safe_point() -> None:
         state["spent"] = {
-            "wall": earlier["wall"] + time.time() - started,
-            "cpu": earlier["cpu"] + time.process_time(),
+            **spent(started, earlier),
             "drive_wall": earlier["drive_wall"]
             + (time.time() - drive_wall_start if state["phase"] == "driving" else 0.0),
         }

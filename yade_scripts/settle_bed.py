@@ -25,6 +25,7 @@ from common import (
     log,
     provenance,
     save_scene_atomic,
+    spent,
     sphere_count,
     write_json_atomic,
 )
@@ -214,10 +215,7 @@ def main() -> None:
     earlier = dict(state["spent"])
 
     def safe_point() -> None:
-        state["spent"] = {
-            "wall": earlier["wall"] + time.time() - started,
-            "cpu": earlier["cpu"] + time.process_time(),
-        }
+        state["spent"] = spent(started, earlier)
         checkpoint.safe_point(state)
 
     counts = state["counts"]
