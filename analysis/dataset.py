@@ -23,22 +23,26 @@ CONVENTIONS = "CF-1.10"
 # summary.json key -> (units, long_name)
 SUMMARY_VARIABLES: dict[str, tuple[str, str]] = {
     "power_mean": ("W", "steady-state mean driving power (torque times angular speed)"),
-    "power_se": ("W", "standard error of the mean driving power (batch means)"),
+    "power_se": ("W", "standard error of the mean driving power (autocorrelation-corrected)"),
     "velocity_mean": ("m s-1", "steady-state mean forward velocity"),
-    "velocity_se": ("m s-1", "standard error of the mean forward velocity (batch means)"),
+    "velocity_se": ("m s-1", "standard error of the mean forward velocity (autocorrelation-corrected)"),
     "sinkage_mean": ("m", "steady-state mean sinkage below the bed's own surface"),
-    "sinkage_se": ("m", "standard error of the mean sinkage (batch means)"),
+    "sinkage_se": ("m", "standard error of the mean sinkage (autocorrelation-corrected)"),
     "slip_mean": ("1", "steady-state mean slip 1 - V/(omega R)"),
-    "slip_se": ("1", "standard error of the mean slip (batch means)"),
+    "slip_se": ("1", "standard error of the mean slip (autocorrelation-corrected)"),
     "torque_mean": ("N m", "steady-state mean driving torque about the axle"),
-    "torque_se": ("N m", "standard error of the mean driving torque (batch means)"),
+    "torque_se": ("N m", "standard error of the mean driving torque (autocorrelation-corrected)"),
     "normal_force_mean": ("N", "steady-state mean vertical contact force on the wheel"),
-    "normal_force_se": ("N", "standard error of the mean vertical contact force"),
+    "normal_force_se": ("N", "standard error of the mean vertical contact force (autocorrelation-corrected)"),
+    "power_n_eff": ("1", "effective (independent) samples of power in the window, n / tau_int"),
+    "velocity_n_eff": ("1", "effective (independent) samples of velocity in the window, n / tau_int"),
     "sinkage_grains": ("1", "steady-state mean sinkage in mean grain diameters"),
     "window_start_time": ("s", "start of the averaging window, time since drive start"),
     "window_end_time": ("s", "end of the averaging window, time since drive start"),
     "window_start_tau": ("1", "start of the averaging window, t sqrt(g/l) since drive start"),
+    "window_end_tau": ("1", "end of the averaging window, t sqrt(g/l) since drive start"),
     "window_samples": ("1", "number of samples in the averaging window"),
+    "window_revolutions": ("1", "turns of the vehicle during the averaging window"),
     "max_drive_steps": ("1", "DEM steps of the longest driving phase the config allows"),
     "drive_time": ("s", "simulated duration of the driving phase"),
     "lowering_time": ("s", "simulated duration of the lowering phase (excluded from averages)"),
@@ -105,6 +109,14 @@ def _global_attrs(provenance: Mapping, summaries: Mapping[str, dict], title: str
         "material": provenance["material"],
         "material_source": provenance["material_source"],
         "window_method": str(first.get("window_method", "")),
+        **{
+            attr: first[key]
+            for attr, key in (
+                ("early_stop_tolerance", "early_stop_tolerance"),
+                ("min_effective_samples", "early_stop_min_effective_samples"),
+            )
+            if first.get(key) is not None
+        },
         "seeds": " ".join(str(s) for s in sorted({v.get("seed") for v in completed})),
         "failed_runs": "; ".join(f"{r}: {v.get('reason', '?')}" for r, v in failed.items()) or "none",
         "hosts": " ".join(sorted({str(v.get("host")) for v in completed})),
@@ -145,28 +157,56 @@ def build_summary(table: pd.DataFrame, summaries: Mapping[str, dict], provenance
         for run_id, pos in index.items():
             values[pos] = summaries[run_id].get(key, np.nan)
         data_vars[key] = (("set", "speed", "seed"), values, {"units": units, "long_name": long_name})
-    steady = np.zeros(shape, dtype=np.int8)
-    completed = np.zeros(shape, dtype=np.int8)
-    for run_id, pos in index.items():
-        steady[pos] = 1 if summaries[run_id].get("steady") else 0
-        completed[pos] = 0 if failures.is_failed(summaries[run_id]) else 1
-    run_id = np.full(shape, "", dtype=object)
-    reason = np.full(shape, "", dtype=object)
-    for rid, pos in index.items():
-        run_id[pos] = rid
-        reason[pos] = summaries[rid].get("reason", "") if failures.is_failed(summaries[rid]) else ""
-    data_vars["run_id"] = (("set", "speed", "seed"), run_id, {"units": "1", "long_name": "run id"})
+
+    def per_run(value, fill, dtype):
+        out = np.full(shape, fill, dtype=dtype)
+        for rid, pos in index.items():
+            out[pos] = value(rid, summaries[rid])
+        return out
+
+    def completed_only(key, fill):
+        return lambda rid, summary: fill if failures.is_failed(summary) else summary.get(key, fill)
+
+    data_vars["run_id"] = (
+        ("set", "speed", "seed"),
+        per_run(lambda rid, summary: rid, "", object),
+        {"units": "1", "long_name": "run id"},
+    )
     data_vars["failure_reason"] = (
         ("set", "speed", "seed"),
-        reason,
+        per_run(
+            lambda rid, summary: summary.get("reason", "") if failures.is_failed(summary) else "", "", object
+        ),
         {"units": "1", "long_name": "why the run failed (empty when it completed); its log has the details"},
     )
     data_vars["completed"] = _flag(
-        completed,
+        per_run(lambda rid, summary: 0 if failures.is_failed(summary) else 1, 0, np.int8),
         "whether the run completed (a failed run's values are NaN: see failure_reason)",
         "failed completed",
     )
-    data_vars["steady"] = _flag(steady, "whether the averaging window was steady", "not_steady steady")
+    data_vars["steady"] = _flag(
+        per_run(lambda rid, summary: 1 if summary.get("steady") else 0, 0, np.int8),
+        "whether the averaging window was steady",
+        "not_steady steady",
+    )
+    data_vars["steady_reason"] = (
+        ("set", "speed", "seed"),
+        per_run(completed_only("steady_reason", ""), "", object),
+        {"units": "1", "long_name": "why the window is not steady ('ok' when it is)"},
+    )
+    data_vars["tolerance_met"] = _flag(
+        per_run(lambda rid, summary: 1 if summary.get("tolerance_met") else 0, 0, np.int8),
+        "whether mean power and velocity met the early-stop tolerance on enough effective samples",
+        "tolerance_not_met tolerance_met",
+    )
+    data_vars["termination"] = (
+        ("set", "speed", "seed"),
+        per_run(completed_only("termination", ""), "", object),
+        {
+            "units": "1",
+            "long_name": "why driving ended: converged (early stop), duration (the maximum), end_of_bed",
+        },
+    )
     per_set = table.drop_duplicates("set").set_index("set").loc[sets]
     per_speed = table.drop_duplicates("speed").set_index("speed").loc[speeds]
     rpm = np.full(shape[:2], np.nan)

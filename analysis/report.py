@@ -21,6 +21,7 @@ import numpy as np  # noqa: E402
 import xarray as xr  # noqa: E402
 
 from analysis.errors import error_frame, reference_set, seed_mean  # noqa: E402
+from analysis.windows import WINDOW_COLUMNS, window_notes, window_row_class, window_rows  # noqa: E402
 
 MARKERS = "osD^v<>p*h"
 
@@ -312,6 +313,7 @@ def write_report(
                 f"{sparse} runs have straight grousers spaced wider than the spec's criterion at their "
                 "measured slip and sinkage: the rim meets soil before the next grouser."
             )
+    notes.extend(window_notes(summary))
     failed = failed_runs(summary)
     if failed:
         notes.append(
@@ -344,11 +346,19 @@ def write_report(
 <h2>Validity flags</h2><ul>{notes_html}</ul>
 {_failed_html(failed)}
 <h2>Prediction errors</h2>
-<p>Error = (measured − predicted) / predicted, in percent, ± its standard uncertainty (batch-means standard
-errors of both steady-state means); "seed sd" is the spread of the scaled set's run means over bed
-seeds (blank with one seed). Rows in yellow: sinkage below {criterion:g} grain diameters; red: not
-steady.</p>
+<p>Error = (measured − predicted) / predicted, in percent, ± its standard uncertainty (the
+autocorrelation-corrected standard errors of both steady-state means, see the runs table);
+"seed sd" is the spread of the scaled set's run means over bed seeds (blank with one seed).
+Rows in yellow: sinkage below {criterion:g} grain diameters; red: not steady.</p>
 {_table(rows, ERROR_COLUMNS, warn=_row_class)}
+<h2>Runs: averaging windows and the uncertainty of their means</h2>
+<p>Window in t sqrt(g/l) since the drive started ({html.escape(str(attrs.get("window_method")))}) and the
+vehicle's turns in it; means ± standard errors corrected for the correlation of successive samples;
+n_eff = samples / integrated autocorrelation time, the number of independent samples the error rests
+on. "ended by": converged (the early-stop rule), duration (the maximum) or end_of_bed. Yellow: the
+means did not reach the tolerance; red: the window is not steady.
+Time series: <a href="runs.html">runs.html</a>.</p>
+{_table(window_rows(summary), WINDOW_COLUMNS, warn=window_row_class)}
 <h2>Predicted against measured</h2>
 <img src="{images["predicted_vs_measured"]}" alt="predicted vs measured">
 <h2>Measured against predicted ratios</h2><img src="{images["ratios"]}" alt="ratios">

@@ -4,34 +4,65 @@ numpy only: this module is imported both by the analysis (project venv) and by
 the YADE run scripts (Debian python3), so that the run and the report decide
 steadiness with the same code.
 
-Successive DEM samples are correlated, so the naive ``std / sqrt(n)`` under-
-states the uncertainty of a mean; :func:`batch_means_se` is the estimate used
-everywhere instead.
+Successive DEM samples are correlated (a grain contact lasts many samples, and a
+grousered wheel's velocity oscillates at the grouser-passing frequency), so the
+naive ``std / sqrt(n)`` understates the uncertainty of a mean. Every standard
+error here is autocorrelation-corrected: ``se = sqrt(var * tau_int / n)`` with
+the integrated autocorrelation time ``tau_int`` from Geyer's initial monotone
+sequence estimator, and ``n / tau_int`` is the window's number of effective
+(independent) samples.
+
+All estimators of ``tau_int`` read low on windows only a few correlation times
+long. Measured on AR(1) series against their exact standard error (400 series
+each), this one gives 1.00 of the true error at 200 correlation times, 0.95 at
+20, 0.89 at 10 and 0.76 at 5, where ten-batch batch means give 0.99, 0.87, 0.75
+and 0.58. Hence the early-stop rule's minimum number of effective samples.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 
 import numpy as np
 
-DEFAULT_BATCHES = 10
+
+def autocorrelation(values: np.ndarray) -> np.ndarray:
+    """Sample autocorrelation at lags ``0 .. n-1`` (biased normalisation, via FFT)."""
+    x = np.asarray(values, dtype=float)
+    centred = x - x.mean()
+    spectrum = np.fft.rfft(centred, 2 * x.size)
+    acov = np.fft.irfft(spectrum * np.conj(spectrum))[: x.size]
+    if acov[0] <= 0.0:
+        return np.concatenate([[1.0], np.zeros(x.size - 1)])
+    return acov / acov[0]
 
 
-def batch_means_se(values: np.ndarray, n_batches: int = DEFAULT_BATCHES) -> float:
-    """Standard error of the mean of a correlated series by non-overlapping batch means.
+def integrated_autocorrelation_time(values: np.ndarray) -> float:
+    """``tau_int = 1 + 2 sum_k rho_k`` in samples, by Geyer's initial monotone sequence.
 
-    The series is cut into ``n_batches`` equal contiguous batches (a remainder
-    at the start is dropped); the SE is the standard deviation of the batch
-    means over ``sqrt(n_batches)``. Returns NaN with fewer than two samples per
-    batch.
+    The sums of adjacent pairs of autocorrelations ``rho_2m + rho_2m+1`` are
+    summed while positive and made non-increasing, which cuts off the noisy
+    tail without a tuning constant. Never less than 1: an anti-correlated
+    series is given the naive error, not a smaller one. NaN below 4 samples.
     """
     x = np.asarray(values, dtype=float)
-    size = x.size // n_batches
-    if n_batches < 2 or size < 2:
+    if x.size < 4:
         return math.nan
-    batches = x[x.size - size * n_batches :].reshape(n_batches, size).mean(axis=1)
-    return float(batches.std(ddof=1) / math.sqrt(n_batches))
+    rho = autocorrelation(x)
+    pairs = rho[0 : x.size - 1 : 2] + rho[1 : x.size : 2]
+    negative = np.flatnonzero(pairs <= 0.0)
+    pairs = pairs[: negative[0] if negative.size else pairs.size]
+    tau = -1.0 + 2.0 * float(np.minimum.accumulate(pairs).sum()) if pairs.size else 1.0
+    return max(1.0, tau)
+
+
+def effective_samples(values: np.ndarray) -> float:
+    """Number of effectively independent samples, ``n / tau_int`` (0 for an empty series)."""
+    x = np.asarray(values, dtype=float)
+    if x.size < 4:
+        return 0.0
+    return x.size / integrated_autocorrelation_time(x)
 
 
 def window_start(tau: np.ndarray, start_tau: float) -> int:
@@ -39,29 +70,37 @@ def window_start(tau: np.ndarray, start_tau: float) -> int:
     return int(np.searchsorted(np.asarray(tau, dtype=float), start_tau, side="left"))
 
 
-def mean_and_se(values: np.ndarray, n_batches: int = DEFAULT_BATCHES) -> tuple[float, float]:
-    """Mean and batch-means standard error of ``values``; NaNs if empty."""
+def mean_and_se(values: np.ndarray) -> tuple[float, float]:
+    """Mean and autocorrelation-corrected standard error of ``values``.
+
+    NaNs if empty; the error is NaN below 4 samples.
+    """
     x = np.asarray(values, dtype=float)
     if x.size == 0:
         return math.nan, math.nan
-    return float(x.mean()), batch_means_se(x, n_batches)
+    if x.size < 4:
+        return float(x.mean()), math.nan
+    variance = float(np.mean((x - x.mean()) ** 2))
+    return float(x.mean()), math.sqrt(variance * integrated_autocorrelation_time(x) / x.size)
 
 
 def drift_is_small(values: np.ndarray, z_max: float = 3.0) -> bool:
     """True when the two halves of the window agree within ``z_max`` standard errors.
 
-    Each half's mean and batch-means standard error (5 batches) are computed; the
-    noise scale is the smaller of the two errors (times sqrt 2 for a difference),
-    since a jump or trend inflates the error of the half it falls in. Catches a
-    signal that still trends (a wheel still digging in) and a late jump.
+    Each half's mean and standard error are computed; the noise scale is the
+    smaller of the two errors (times sqrt 2 for a difference), since a jump or
+    trend inflates the error of the half it falls in. Catches a signal that
+    still trends (a wheel still digging in) and a late jump. It errs on the
+    side of "drifting" in short windows, where the errors read low: steady
+    AR(1) windows of 200, 20, 10 and 5 correlation times are called drifting
+    1 %, 4 %, 11 % and 18 % of the time (300 series each).
     """
     x = np.asarray(values, dtype=float)
     half = x.size // 2
     if half < 10:
         return False
     first, second = x[x.size - 2 * half : x.size - half], x[x.size - half :]
-    m1, se1 = mean_and_se(first, 5)
-    m2, se2 = mean_and_se(second, 5)
+    (m1, se1), (m2, se2) = mean_and_se(first), mean_and_se(second)
     scale = math.sqrt(2.0) * min(se1, se2)
     if not math.isfinite(scale):
         return False
@@ -122,7 +161,7 @@ def steady_window(
 
 
 def relative_se(values: np.ndarray) -> float:
-    """Batch-means standard error of the mean over the mean's magnitude (inf for a zero mean)."""
+    """Standard error of the mean over the mean's magnitude (inf for a zero mean)."""
     mean, se = mean_and_se(values)
     if not math.isfinite(se) or mean == 0:
         return math.inf
@@ -137,11 +176,14 @@ def converged(
     start_tau: float,
     tolerance: float,
     min_window_tau: float,
+    min_effective_samples: float,
 ) -> tuple[bool, int]:
     """The early-stop rule: a steady window of ``min_window_tau`` or more, its means known to ``tolerance``.
 
     Every series in ``values`` (power and velocity) must have a relative standard
-    error of its window mean below ``tolerance``. Returns the decision and the
+    error of its window mean below ``tolerance``, measured on at least
+    ``min_effective_samples`` effective samples (below that the error itself is
+    too uncertain, and reads low, to stop on). Returns the decision and the
     window's start index. The run applies this to its series so far; the same
     function on a full series tells where such a run would have stopped.
     """
@@ -151,4 +193,18 @@ def converged(
     start, steady, _ = steady_window(values, tau, method=method, start_tau=start_tau)
     if not steady or tau[-1] - tau[min(start, tau.size - 1)] < min_window_tau:
         return False, start
-    return all(relative_se(np.asarray(v)[start:]) < tolerance for v in values.values()), start
+    windows = [np.asarray(v)[start:] for v in values.values()]
+    known = all(relative_se(w) < tolerance and effective_samples(w) >= min_effective_samples for w in windows)
+    return known, start
+
+
+def stop_rule(drive: Mapping) -> dict:
+    """Keyword arguments of :func:`converged` from a run's ``drive`` parameters."""
+    rule = drive["early_stop"]
+    return {
+        "method": drive["steady_method"],
+        "start_tau": drive["steady_start_tau"],
+        "tolerance": rule["tolerance"],
+        "min_window_tau": rule["min_window_tau"],
+        "min_effective_samples": rule["min_effective_samples"],
+    }

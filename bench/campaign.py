@@ -149,6 +149,9 @@ def main(argv: list[str] | None = None) -> int:
         max(s["power_se"] / abs(s["power_mean"]), s["velocity_se"] / abs(s["velocity_mean"]))
         for s in summaries.values()
     )
+    fewest_n_eff = min(min(s["power_n_eff"], s["velocity_n_eff"]) for s in summaries.values())
+    met = sum(1 for s in summaries.values() if s.get("tolerance_met"))
+    least_n_eff = next(iter(summaries.values())).get("early_stop_min_effective_samples")
     ratios = [s["sphere_steps_total"] / cost.run_sphere_steps(campaign.runs[r]) for r, s in summaries.items()]
     requests = [campaign.run_runtime_minutes(r, 1) for r in summaries]
     walls = [s["wall_time_s"] / 60 for s in summaries.values()]
@@ -181,6 +184,9 @@ def main(argv: list[str] | None = None) -> int:
         f"{100 * (1 - drive_sphere_steps / max_sphere_steps):.0f} % fewer driving sphere-steps than every "
         "run to its maximum",
         f"largest relative SE left      {100 * largest_se:.1f} % (power or velocity mean of one run)",
+        f"tolerance met                 {met} of {len(summaries)} runs (relative SE below {tolerance} "
+        f"on at least {least_n_eff} effective samples)",
+        f"fewest effective samples      {fewest_n_eff:.1f} (power or velocity of one run's window)",
         f"cost model                    measured / estimated upper bound of a run's sphere-steps: "
         f"{min(ratios):.2f} to {max(ratios):.2f}; runtime requests {min(requests)} to {max(requests)} min "
         f"against {min(walls):.1f} to {max(walls):.1f} min measured",

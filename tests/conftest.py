@@ -37,7 +37,8 @@ TINY_CONFIG = {
         "drive_tau": 3.0,
         "steady_start_tau": 1.0,
         "lower_tau_max": 2.0,
-        # Loose enough that a tiny run stops early by the rule (tests/test_workflow.py).
+        # Loose, so that the rule is exercised on tiny runs' noisy signals; whether they
+        # stop is replayed and checked in tests/test_workflow.py.
         "early_stop": {"tolerance": 0.3, "min_window_tau": 0.5, "check_every_tau": 0.25},
     },
 }

@@ -188,3 +188,53 @@ def test_failure_reasons_say_why(tmp_path):
     assert "timeout" in failures.reason_of(subprocess.TimeoutExpired(["python3"], 120), [])
     traceback = ["Traceback (most recent call last):", '  File "x.py", line 1', "KeyError: 'omega'"]
     assert failures.reason_of(subprocess.CalledProcessError(1, ["p"]), traceback) == "KeyError: 'omega'"
+
+
+def test_runs_table_shows_each_window_and_flags_the_untrustworthy(tiny_config, tmp_path):
+    from analysis import report, windows
+
+    table, summaries = synthetic(tiny_config)
+    short_run, unsteady_run = table["run_id"].iloc[0], table["run_id"].iloc[1]
+    for summary in summaries.values():
+        summary.update(
+            window_start_tau=2.5,
+            window_end_tau=9.0,
+            window_revolutions=1.5,
+            power_n_eff=40.0,
+            velocity_n_eff=30.0,
+            termination="converged",
+            tolerance_met=True,
+            steady_reason="ok",
+            early_stop_tolerance=0.05,
+            early_stop_min_effective_samples=20,
+        )
+    summaries[short_run].update(
+        termination="duration", tolerance_met=False, velocity_n_eff=4.0, window_revolutions=0.3
+    )
+    summaries[unsteady_run].update(steady=False, steady_reason="power still drifting in the window")
+    ds = dataset.build_summary(table, summaries, PROVENANCE)
+    assert ds.attrs["early_stop_tolerance"] == 0.05 and ds.attrs["min_effective_samples"] == 20
+    rows = {row["run"]: row for row in windows.window_rows(ds)}
+    assert set(rows) == set(table["run_id"])
+    assert rows[short_run]["termination"] == "duration" and rows[short_run]["velocity_n_eff"] == 4.0
+    assert rows[short_run]["power_rel"] == pytest.approx(1.0)  # the synthetic SE is 1 % of the mean
+    assert windows.window_row_class(rows[short_run]) == "warn"
+    assert windows.window_row_class(rows[unsteady_run]) == "bad"
+    assert "drifting" in rows[unsteady_run]["steady_txt"]
+    notes = windows.window_notes(ds)
+    assert len(notes) == 3
+    assert f"1 of {len(table)} runs ended without" in notes[0] and short_run in notes[0]
+    assert "fewer than 20 effective samples" in notes[1]
+    assert "less than one turn" in notes[2]
+
+    series = {}
+    for run_id in table["run_id"]:
+        frame = pd.DataFrame({name: np.arange(5.0) for name in dataset.SERIES_LONG_NAMES})
+        frame.attrs["units"] = {name: "1" for name in dataset.SERIES_LONG_NAMES}
+        series[run_id] = frame
+    ts = dataset.build_timeseries(table, series, summaries, PROVENANCE)
+    index, _ = report.write_report(
+        ds, ts, errors.error_table(ds, sinkage_criterion_grains=10), tmp_path, formats=("png",)
+    )
+    page = index.read_text()
+    assert "Runs: averaging windows" in page and "2.50–9.00" in page and "power still drifting" in page

@@ -17,15 +17,60 @@ def ar1(n: int, phi: float, sigma: float, rng: np.random.Generator) -> np.ndarra
     return x
 
 
-def test_batch_means_matches_the_analytic_ar1_standard_error():
+def ar1_standard_error(n: int, phi: float, sigma: float) -> float:
+    """Exact standard error of the mean of ``n`` stationary AR(1) samples."""
+    variance = sigma**2 / (1 - phi**2)
+    lags = np.arange(1, n)
+    return math.sqrt(variance / n * (1 + 2 * np.sum((1 - lags / n) * phi**lags)))
+
+
+def test_the_standard_error_matches_the_analytic_ar1_value():
     rng = np.random.default_rng(7)
     phi, sigma, n = 0.9, 1.0, 4000
-    # Variance of the mean of an AR(1) series (large n): var(x) (1 + phi) / (1 - phi) / n.
-    analytic = math.sqrt(sigma**2 / (1 - phi**2) * (1 + phi) / (1 - phi) / n)
-    estimates = [steady.batch_means_se(ar1(n, phi, sigma, rng)) for _ in range(200)]
-    assert math.sqrt(np.mean(np.square(estimates))) == pytest.approx(analytic, rel=0.2)
+    analytic = ar1_standard_error(n, phi, sigma)
+    estimates = [steady.mean_and_se(ar1(n, phi, sigma, rng))[1] for _ in range(200)]
+    assert math.sqrt(np.mean(np.square(estimates))) == pytest.approx(analytic, rel=0.1)
+    assert steady.integrated_autocorrelation_time(ar1(n, phi, sigma, rng)) == pytest.approx(
+        (1 + phi) / (1 - phi), rel=0.3
+    )
     naive = np.std(ar1(n, phi, sigma, rng)) / math.sqrt(n)
-    assert naive < 0.3 * analytic  # why batch means: the naive estimate is far too small
+    assert naive < 0.3 * analytic  # why the correction: the naive estimate is far too small
+
+
+@pytest.mark.parametrize(
+    ("correlation_times", "least_ratio"),
+    [(10, 0.75), (20, 0.85)],
+)
+def test_short_windows_read_low_by_no_more_than_the_documented_bias(correlation_times, least_ratio):
+    # The module docstring's bias figures, which justify min_effective_samples.
+    rng = np.random.default_rng(23)
+    phi = 0.95
+    n = int(correlation_times * (1 + phi) / (1 - phi))
+    analytic = ar1_standard_error(n, phi, 1.0)
+    estimates = [steady.mean_and_se(ar1(n, phi, 1.0, rng))[1] for _ in range(300)]
+    ratio = math.sqrt(np.mean(np.square(estimates))) / analytic
+    assert least_ratio <= ratio <= 1.1
+    n_eff = np.median([steady.effective_samples(ar1(n, phi, 1.0, rng)) for _ in range(50)])
+    assert n_eff == pytest.approx(correlation_times, rel=0.5)
+
+
+def test_a_periodic_signal_is_not_given_a_smaller_error_than_white_noise():
+    # A grousered wheel's velocity oscillates at the grouser-passing frequency.
+    rng = np.random.default_rng(29)
+    n = 900
+    periodic = 0.1 + 0.02 * np.sin(2 * math.pi * np.arange(n) / 320) + rng.normal(0, 0.005, n)
+    _, se = steady.mean_and_se(periodic)
+    assert se >= np.std(periodic) / math.sqrt(n)
+    assert steady.effective_samples(periodic) < n / 10
+
+
+def test_degenerate_series_have_defined_statistics():
+    assert steady.mean_and_se(np.array([])) == (pytest.approx(math.nan, nan_ok=True),) * 2
+    mean, se = steady.mean_and_se(np.full(50, 2.5))
+    assert (mean, se) == (2.5, 0.0)
+    assert steady.effective_samples(np.full(50, 2.5)) == 50
+    assert math.isnan(steady.mean_and_se(np.array([1.0, 2.0]))[1])
+    assert steady.effective_samples(np.array([1.0, 2.0])) == 0.0
 
 
 def test_mser5_finds_the_end_of_a_ramp_before_a_plateau():
@@ -82,7 +127,13 @@ def test_early_stop_rule_waits_for_a_window_and_a_small_error():
     tau = np.linspace(0, 20, n)
     power = 2.0 + ar1(n, 0.8, 0.2, rng)
     velocity = 0.1 + ar1(n, 0.8, 0.005, rng)
-    rule = {"method": "fixed", "start_tau": 2.0, "tolerance": 0.01, "min_window_tau": 2.0}
+    rule = {
+        "method": "fixed",
+        "start_tau": 2.0,
+        "tolerance": 0.01,
+        "min_window_tau": 2.0,
+        "min_effective_samples": 20,
+    }
     # Not before the minimum window has passed.
     stop, _ = steady.converged({"power": power[:500], "velocity": velocity[:500]}, tau[:500], **rule)
     assert not stop
@@ -94,7 +145,37 @@ def test_early_stop_rule_waits_for_a_window_and_a_small_error():
     )
     _, start = steady.converged({"power": power[:first], "velocity": velocity[:first]}, tau[:first], **rule)
     assert steady.relative_se(power[start:first]) < 0.01
+    assert steady.effective_samples(power[start:first]) >= 20
     assert first < n  # it did stop early
     # A noisier signal with the same rule runs on.
     noisy = 2.0 + ar1(n, 0.8, 2.0, rng)
     assert not steady.converged({"power": noisy, "velocity": velocity}, tau, **rule)[0]
+
+
+def test_the_rule_does_not_stop_on_too_few_effective_samples():
+    # A large mean makes the relative error tiny, but a slowly wandering signal has few
+    # independent samples, and an error estimated from them is not to be trusted.
+    rng = np.random.default_rng(31)
+    n = 1500
+    tau = np.linspace(0, 10, n)
+    values = {"power": 100.0 + ar1(n, 0.98, 0.05, rng), "velocity": 0.1 + ar1(n, 0.5, 1e-4, rng)}
+    rule = {"method": "fixed", "start_tau": 1.0, "tolerance": 0.05, "min_window_tau": 2.0}
+    assert steady.effective_samples(values["power"][150:]) < 20
+    assert steady.relative_se(values["power"][150:]) < 0.05
+    assert not steady.converged(values, tau, **rule, min_effective_samples=20)[0]
+    assert steady.converged(values, tau, **rule, min_effective_samples=1)[0]
+
+
+def test_stop_rule_reads_the_run_parameters():
+    drive = {
+        "steady_method": "mser5",
+        "steady_start_tau": 2.5,
+        "early_stop": {"tolerance": 0.1, "min_window_tau": 3.0, "min_effective_samples": 20, "enabled": True},
+    }
+    assert steady.stop_rule(drive) == {
+        "method": "mser5",
+        "start_tau": 2.5,
+        "tolerance": 0.1,
+        "min_window_tau": 3.0,
+        "min_effective_samples": 20,
+    }

@@ -125,55 +125,59 @@ def test_tiny_screw_campaign_runs_end_to_end(tiny_screw_campaign):
     assert (results / "report" / "index.html").exists()
 
 
-def _early_stop_replayed(results: Path, config: dict) -> list[str]:
-    """Check each run's stop decision against the rule replayed on its series; return the early stops."""
+def _stop_decision_replayed(run_dir: Path) -> bool:
+    """Check a run's stop decision against the rule replayed on its series; True if it stopped early."""
     from analysis import dataset, steady
 
-    simulation = config["simulation"]
-    rule = simulation["early_stop"]
-    sample_tau = 0.005  # the schema default sampling interval
-    check_every = round(rule["check_every_tau"] / sample_tau)
-    kwargs = {
-        "method": "fixed",
-        "start_tau": simulation["steady_start_tau"],
-        "tolerance": rule["tolerance"],
-        "min_window_tau": rule["min_window_tau"],
+    summary = json.loads((run_dir / "summary.json").read_text())
+    drive = json.loads((run_dir / "params.json").read_text())["drive"]
+    rule = steady.stop_rule(drive)
+    check_every = round(drive["early_stop"]["check_every_tau"] / drive["sample_interval_tau"])
+    series = dataset.read_series(run_dir / "timeseries.csv")
+    values = {"power": series["power"].to_numpy(), "velocity": series["velocity"].to_numpy()}
+    tau = series["tau"].to_numpy()
+    # Replaying the rule on what the run wrote reproduces the run's own decisions.
+    fired = [
+        k
+        for k in range(check_every, len(series) + 1, check_every)
+        if steady.converged({n: v[:k] for n, v in values.items()}, tau[:k], **rule)[0]
+    ]
+    if summary["termination"] != "converged":
+        assert summary["termination"] in ("duration", "end_of_bed")
+        assert not fired
+        return False
+    assert fired and fired[0] == len(series)
+    assert summary["drive_steps"] < summary["max_drive_steps"]
+    for name in ("power", "velocity"):
+        assert summary[f"{name}_se"] / abs(summary[f"{name}_mean"]) < rule["tolerance"]
+        assert summary[f"{name}_n_eff"] >= rule["min_effective_samples"]
+    assert summary["tolerance_met"]
+    return True
+
+
+def test_every_run_applies_the_early_stop_rule_at_each_check(tiny_campaign, tiny_screw_campaign):
+    for results in (tiny_campaign[2], tiny_screw_campaign[2]):
+        for run_dir in sorted((results / "runs").iterdir()):
+            _stop_decision_replayed(run_dir)
+
+
+def test_a_tiny_run_stops_early_by_the_rule(tiny_campaign, tmp_path):
+    from workflows.yade_launch import run_yade
+
+    params = json.loads((tiny_campaign[2] / "runs" / "set1_speed1_seed1" / "params.json").read_text())
+    # A rule loose enough for a tiny bed's noisy signals to meet it well before the maximum.
+    params["drive"]["drive_tau"] = 8.0
+    params["drive"]["early_stop"].update(tolerance=0.35, min_effective_samples=3, min_window_tau=1.0)
+    params["outputs"] = {
+        "series": str(tmp_path / "timeseries.csv"),
+        "summary": str(tmp_path / "summary.json"),
     }
-    stopped = []
-    for summary_path in sorted((results / "runs").glob("*/summary.json")):
-        summary = json.loads(summary_path.read_text())
-        series = dataset.read_series(summary_path.with_name("timeseries.csv"))
-        values = {"power": series["power"].to_numpy(), "velocity": series["velocity"].to_numpy()}
-        tau = series["tau"].to_numpy()
-        # Replaying the rule on what the run wrote reproduces the run's own decisions.
-        fired = [
-            k
-            for k in range(check_every, len(series) + 1, check_every)
-            if steady.converged({n: v[:k] for n, v in values.items()}, tau[:k], **kwargs)[0]
-        ]
-        if summary["termination"] == "converged":
-            assert fired and fired[0] == len(series)
-            assert summary["drive_steps"] < summary["max_drive_steps"]
-            for name in ("power", "velocity"):
-                assert summary[f"{name}_se"] / abs(summary[f"{name}_mean"]) < rule["tolerance"]
-            stopped.append(summary_path.parent.name)
-        else:
-            assert summary["termination"] in ("duration", "end_of_bed")
-            assert not fired
-    return stopped
-
-
-def test_wheel_runs_apply_the_early_stop_rule_at_each_check(tiny_campaign):
-    from tests.conftest import TINY_CONFIG
-
-    _early_stop_replayed(tiny_campaign[2], TINY_CONFIG)
-
-
-def test_a_tiny_screw_run_stops_early_by_the_rule(tiny_screw_campaign):
-    from tests.conftest import TINY_SCREW_CONFIG
-
-    stopped = _early_stop_replayed(tiny_screw_campaign[2], TINY_SCREW_CONFIG)
-    assert stopped, "no tiny screw run reached the early-stop tolerance before its maximum duration"
+    params["checkpoint"]["path"] = str(tmp_path / "checkpoint.yade.gz")
+    (tmp_path / "params.json").write_text(json.dumps(params))
+    run_yade("run_vehicle.py", tmp_path / "params.json", threads=1, log_path=tmp_path / "run.log")
+    assert _stop_decision_replayed(tmp_path), "the run did not stop early by the rule"
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    assert summary["drive_steps"] < 0.8 * summary["max_drive_steps"]
 
 
 def test_a_run_repeated_with_the_same_inputs_gives_the_same_summary(tiny_campaign, tmp_path):

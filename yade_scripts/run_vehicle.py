@@ -326,14 +326,7 @@ def main() -> None:
             break
         if stop_rule["enabled"] and len(rows) % check_every == 0:
             done = np.asarray(rows)
-            stop, _ = steady.converged(
-                _rule_series(done),
-                done[:, COLUMN["tau"]],
-                method=drive["steady_method"],
-                start_tau=drive["steady_start_tau"],
-                tolerance=stop_rule["tolerance"],
-                min_window_tau=stop_rule["min_window_tau"],
-            )
+            stop, _ = steady.converged(_rule_series(done), done[:, COLUMN["tau"]], **steady.stop_rule(drive))
             if stop:
                 reason = "converged"
                 log(f"driving: mean power and velocity known to {stop_rule['tolerance']:.0%}, t = {t:.4f} s")
@@ -351,7 +344,9 @@ def main() -> None:
             "drive_time": float(O.time - t_start),
             "drive_steps": int(O.iter - iter_start),
             "max_drive_steps": int(round(t_drive / O.dt)),
-            "early_stop_tolerance": stop_rule["tolerance"] if stop_rule["enabled"] else None,
+            "early_stop_tolerance": stop_rule["tolerance"],
+            "early_stop_min_effective_samples": stop_rule["min_effective_samples"],
+            "early_stop_enabled": bool(stop_rule["enabled"]),
             "drive_wall_time_s": earlier["drive_wall"] + time.time() - drive_wall_start,
             "sphere_steps_total": int(sphere_count() * (O.iter - state["iter_before_vehicle"])),
             "total_steps": int(O.iter),
@@ -417,7 +412,7 @@ def _rule_series(series: np.ndarray) -> dict[str, np.ndarray]:
 
 
 def summarize(series: np.ndarray, params: dict, drive: dict) -> dict:
-    """Steady-window means and batch-means standard errors of the driving phase."""
+    """Steady-window means, autocorrelation-corrected standard errors and effective samples of the drive."""
     method = drive["steady_method"]
     start, steady_ok, reason = steady.steady_window(
         _rule_series(series), series[:, COLUMN["tau"]], method=method, start_tau=drive["steady_start_tau"]
@@ -431,12 +426,21 @@ def summarize(series: np.ndarray, params: dict, drive: dict) -> dict:
         "window_start_time": float(window[0, COLUMN["time"]]) if len(window) else math.nan,
         "window_end_time": float(window[-1, COLUMN["time"]]) if len(window) else math.nan,
         "window_start_tau": float(window[0, COLUMN["tau"]]) if len(window) else math.nan,
+        "window_end_tau": float(window[-1, COLUMN["tau"]]) if len(window) else math.nan,
         "window_samples": len(window),
         "window_method": described[method],
     }
+    # Whole turns of the vehicle in the window: a mean over a fraction of a turn has not
+    # averaged the periodic forcing of its grousers or flights.
+    duration = out["window_end_time"] - out["window_start_time"] if len(window) else 0.0
+    out["window_revolutions"] = params["vehicle"]["omega"] * duration / (2 * math.pi)
     for name in ("power", "velocity", "sinkage", "slip", "torque", "normal_force"):
         mean, se = steady.mean_and_se(window[:, COLUMN[name]])
         out[f"{name}_mean"], out[f"{name}_se"] = mean, se
+        out[f"{name}_n_eff"] = steady.effective_samples(window[:, COLUMN[name]])
+    out["tolerance_met"] = bool(
+        steady.converged(_rule_series(series), series[:, COLUMN["tau"]], **steady.stop_rule(drive))[0]
+    )
     enough = len(window) >= drive["min_window_samples"]
     out["steady"] = bool(enough and steady_ok)
     out["steady_reason"] = "ok" if out["steady"] else (reason if enough else "window too short")

@@ -193,6 +193,7 @@ properties:
           tolerance: {$ref: "#/$defs/positive", default: 0.02, description: "stop once the relative standard errors of mean power and velocity are below this"}
           check_every_tau: {$ref: "#/$defs/positive", default: 0.5, description: "how often the run checks, t sqrt(g/l)"}
           min_window_tau: {$ref: "#/$defs/positive", default: 2.0, description: "shortest averaging window before a stop, t sqrt(g/l)"}
+          min_effective_samples: {$ref: "#/$defs/positive", default: 20, description: "fewest effective (independent) samples, n / tau_int, of power and velocity in the window before a stop: below it the standard error is itself too uncertain to stop on"}
       steady_start_tau: {type: number, minimum: 0, default: 3.0, description: "start of the averaging window, t sqrt(g/l) after drive start"}
       max_wall_minutes: {type: number, minimum: 0, default: 0, description: "a YADE job still running after this many wall minutes is stopped and recorded as failed (0: no limit); the retry resumes from its checkpoint; changing it re-runs nothing"}
       checkpoint:

@@ -1,0 +1,99 @@
+"""Each run's averaging window and the trust its means deserve, for the report.
+
+A reviewer asks of every mean: over which window, how many independent samples,
+how large its error, and whether the run stopped because it had converged or
+because it ran out of time. This module answers from ``summary.nc``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import xarray as xr
+
+# (row key, column heading) of the report's runs table.
+WINDOW_COLUMNS: list[tuple[str, str]] = [
+    ("run", "run"),
+    ("rpm", "rpm"),
+    ("window_tau", "window [tau]"),
+    ("window_revolutions", "turns"),
+    ("power_txt", "P [W] ± SE"),
+    ("power_rel", "P SE [%]"),
+    ("power_n_eff", "P n_eff"),
+    ("velocity_txt", "V [m/s] ± SE"),
+    ("velocity_rel", "V SE [%]"),
+    ("velocity_n_eff", "V n_eff"),
+    ("termination", "ended by"),
+    ("tolerance_txt", "tolerance met"),
+    ("steady_txt", "steady"),
+]
+
+
+def _relative_percent(mean: float, se: float) -> float:
+    return 100 * abs(se / mean) if mean else math.inf
+
+
+def window_rows(summary: xr.Dataset) -> list[dict]:
+    """One row per completed run: window, means ± standard errors, effective samples, stop reason."""
+    rows = []
+    for set_name in summary["set"].values:
+        for speed in summary["speed"].values:
+            for seed in summary["seed"].values:
+                run = summary.sel(set=set_name, speed=speed, seed=seed)
+                if "completed" in run and int(run["completed"]) == 0:
+                    continue
+                row = {
+                    "run": str(run["run_id"].values),
+                    "rpm": float(run["rpm"]),
+                    "window_tau": f"{float(run['window_start_tau']):.2f}–{float(run['window_end_tau']):.2f}",
+                    "window_revolutions": float(run["window_revolutions"]),
+                    "termination": str(run["termination"].values),
+                    "tolerance_met": bool(int(run["tolerance_met"])),
+                    "steady": bool(int(run["steady"])),
+                    "steady_reason": str(run["steady_reason"].values),
+                }
+                for name, unit_format in (("power", "{:.4g}"), ("velocity", "{:.3g}")):
+                    mean, se = float(run[f"{name}_mean"]), float(run[f"{name}_se"])
+                    row[f"{name}_txt"] = f"{unit_format.format(mean)} ± {se:.2g}"
+                    row[f"{name}_rel"] = _relative_percent(mean, se)
+                    row[f"{name}_n_eff"] = float(run[f"{name}_n_eff"])
+                row["tolerance_txt"] = "yes" if row["tolerance_met"] else "no"
+                row["steady_txt"] = "yes" if row["steady"] else f"NO: {row['steady_reason']}"
+                rows.append(row)
+    return rows
+
+
+def window_row_class(row: dict) -> str:
+    """Red for a window that is not steady, yellow for means short of the tolerance."""
+    if not row["steady"]:
+        return "bad"
+    return "" if row["tolerance_met"] else "warn"
+
+
+def window_notes(summary: xr.Dataset) -> list[str]:
+    """Validity notes on the runs' windows: tolerance not reached, too few effective samples."""
+    rows = window_rows(summary)
+    notes = []
+    tolerance = summary.attrs.get("early_stop_tolerance")
+    short = [r["run"] for r in rows if not r["tolerance_met"]]
+    if short and tolerance is not None:
+        notes.append(
+            f"{len(short)} of {len(rows)} runs ended without their mean power and velocity known to "
+            f"{100 * float(tolerance):g} % on {summary.attrs.get('min_effective_samples')} effective samples "
+            f"(yellow in the runs table): their errors are the larger ones shown. Runs: {', '.join(short)}."
+        )
+    least = summary.attrs.get("min_effective_samples")
+    if least is not None:
+        few = [r["run"] for r in rows if min(r["power_n_eff"], r["velocity_n_eff"]) < float(least)]
+        if few:
+            notes.append(
+                f"{len(few)} runs average fewer than {least} effective samples of power or velocity: "
+                "their standard errors are themselves uncertain and likely read low (see analysis/steady.py)."
+            )
+    partial = [r["run"] for r in rows if r["window_revolutions"] < 1]
+    if partial:
+        notes.append(
+            f"{len(partial)} runs average over less than one turn of the vehicle, so the periodic forcing "
+            "of its grousers or flights is only partly averaged."
+        )
+    return notes
