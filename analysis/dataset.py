@@ -158,54 +158,45 @@ def build_summary(table: pd.DataFrame, summaries: Mapping[str, dict], provenance
             values[pos] = summaries[run_id].get(key, np.nan)
         data_vars[key] = (("set", "speed", "seed"), values, {"units": units, "long_name": long_name})
 
-    def per_run(value, fill, dtype):
+    def per_run(value, fill, dtype) -> np.ndarray:
         out = np.full(shape, fill, dtype=dtype)
         for rid, pos in index.items():
             out[pos] = value(rid, summaries[rid])
         return out
 
-    def completed_only(key, fill):
-        return lambda rid, summary: fill if failures.is_failed(summary) else summary.get(key, fill)
+    def text(value, long_name: str) -> tuple:
+        return ("set", "speed", "seed"), per_run(value, "", object), {"units": "1", "long_name": long_name}
 
-    data_vars["run_id"] = (
-        ("set", "speed", "seed"),
-        per_run(lambda rid, summary: rid, "", object),
-        {"units": "1", "long_name": "run id"},
-    )
-    data_vars["failure_reason"] = (
-        ("set", "speed", "seed"),
-        per_run(
-            lambda rid, summary: summary.get("reason", "") if failures.is_failed(summary) else "", "", object
+    def flag(value, long_name: str, meanings: str) -> tuple:
+        return _flag(per_run(lambda rid, s: 1 if value(rid, s) else 0, 0, np.int8), long_name, meanings)
+
+    def of_completed(key: str):
+        return lambda rid, s: "" if failures.is_failed(s) else s.get(key, "")
+
+    data_vars.update(
+        run_id=text(lambda rid, s: rid, "run id"),
+        failure_reason=text(
+            lambda rid, s: s.get("reason", "") if failures.is_failed(s) else "",
+            "why the run failed (empty when it completed); its log has the details",
         ),
-        {"units": "1", "long_name": "why the run failed (empty when it completed); its log has the details"},
-    )
-    data_vars["completed"] = _flag(
-        per_run(lambda rid, summary: 0 if failures.is_failed(summary) else 1, 0, np.int8),
-        "whether the run completed (a failed run's values are NaN: see failure_reason)",
-        "failed completed",
-    )
-    data_vars["steady"] = _flag(
-        per_run(lambda rid, summary: 1 if summary.get("steady") else 0, 0, np.int8),
-        "whether the averaging window was steady",
-        "not_steady steady",
-    )
-    data_vars["steady_reason"] = (
-        ("set", "speed", "seed"),
-        per_run(completed_only("steady_reason", ""), "", object),
-        {"units": "1", "long_name": "why the window is not steady ('ok' when it is)"},
-    )
-    data_vars["tolerance_met"] = _flag(
-        per_run(lambda rid, summary: 1 if summary.get("tolerance_met") else 0, 0, np.int8),
-        "whether mean power and velocity met the early-stop tolerance on enough effective samples",
-        "tolerance_not_met tolerance_met",
-    )
-    data_vars["termination"] = (
-        ("set", "speed", "seed"),
-        per_run(completed_only("termination", ""), "", object),
-        {
-            "units": "1",
-            "long_name": "why driving ended: converged (early stop), duration (the maximum), end_of_bed",
-        },
+        completed=flag(
+            lambda rid, s: not failures.is_failed(s),
+            "whether the run completed (a failed run's values are NaN: see failure_reason)",
+            "failed completed",
+        ),
+        steady=flag(
+            lambda rid, s: s.get("steady"), "whether the averaging window was steady", "not_steady steady"
+        ),
+        steady_reason=text(of_completed("steady_reason"), "why the window is not steady ('ok' when it is)"),
+        tolerance_met=flag(
+            lambda rid, s: s.get("tolerance_met"),
+            "whether mean power and velocity met the early-stop tolerance on enough effective samples",
+            "tolerance_not_met tolerance_met",
+        ),
+        termination=text(
+            of_completed("termination"),
+            "why driving ended: converged (early stop), duration (the maximum), end_of_bed",
+        ),
     )
     per_set = table.drop_duplicates("set").set_index("set").loc[sets]
     per_speed = table.drop_duplicates("speed").set_index("speed").loc[speeds]

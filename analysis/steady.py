@@ -65,6 +65,13 @@ def effective_samples(values: np.ndarray) -> float:
     return x.size / integrated_autocorrelation_time(x)
 
 
+# The series whose steadiness decides the window (the spec: the window must be in steady
+# sinkage), and those whose means must also be known to the tolerance (sinkage is no
+# comparison quantity, and a relative error of a near-zero sinkage means nothing).
+STEADY_SERIES = ("power", "velocity", "sinkage")
+PRECISE_SERIES = ("power", "velocity")
+
+
 def window_start(tau: np.ndarray, start_tau: float) -> int:
     """Index of the first sample at or after dimensionless time ``start_tau``."""
     return int(np.searchsorted(np.asarray(tau, dtype=float), start_tau, side="left"))
@@ -180,8 +187,9 @@ def converged(
 ) -> tuple[bool, int]:
     """The early-stop rule: a steady window of ``min_window_tau`` or more, its means known to ``tolerance``.
 
-    Every series in ``values`` (power and velocity) must have a relative standard
-    error of its window mean below ``tolerance``, measured on at least
+    Every series in ``values`` must be steady, and those of :data:`PRECISE_SERIES`
+    (power and velocity) must have a relative standard error of their window
+    mean below ``tolerance``, measured on at least
     ``min_effective_samples`` effective samples (below that the error itself is
     too uncertain, and reads low, to stop on). Returns the decision and the
     window's start index. The run applies this to its series so far; the same
@@ -193,7 +201,7 @@ def converged(
     start, steady, _ = steady_window(values, tau, method=method, start_tau=start_tau)
     if not steady or tau[-1] - tau[min(start, tau.size - 1)] < min_window_tau:
         return False, start
-    windows = [np.asarray(v)[start:] for v in values.values()]
+    windows = [np.asarray(v)[start:] for name, v in values.items() if name in PRECISE_SERIES]
     known = all(relative_se(w) < tolerance and effective_samples(w) >= min_effective_samples for w in windows)
     return known, start
 

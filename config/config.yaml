@@ -42,5 +42,7 @@ simulation:
   drive_tau: 7.0                # the longest drive; runs stop earlier once converged
   steady_start_tau: 2.5
   # Coarse grains make noisy signals: stop a run once its mean power and velocity
-  # are known to 10 % (the schema default, 2 %, is for fine beds).
+  # are known to 10 % (the schema default, 2 %, is for fine beds) on 20 effective
+  # samples. Within 7 tau these runs' velocities reach only 3-7 effective samples, so
+  # they run to the maximum: the report says so run by run (README, default campaign).
   early_stop: {tolerance: 0.1, min_window_tau: 3.0}

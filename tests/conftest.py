@@ -95,6 +95,15 @@ def module(name: str, *args: str) -> subprocess.CompletedProcess:
     )
 
 
+def copy_beds(results: Path, workdir: Path) -> None:
+    """Give ``workdir`` the settled beds of a finished campaign's ``results``.
+
+    For tests about runs: the tiny bed takes most of a minute to settle, and a copied
+    bed is up to date for Snakemake (bed tests settle their own).
+    """
+    shutil.copytree(results / "beds", workdir / "results" / results.name / "beds")
+
+
 def _run_campaign(tmp_path_factory, config_dict: dict) -> tuple[Path, Path, Path]:
     if not yade_available():
         pytest.skip("YADE not installed")

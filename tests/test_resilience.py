@@ -15,7 +15,16 @@ import psutil
 import pytest
 import xarray as xr
 
-from tests.conftest import ROOT, SNAKEMAKE, TINY_CONFIG, module, snakemake, write_config, yade_available
+from tests.conftest import (
+    ROOT,
+    SNAKEMAKE,
+    TINY_CONFIG,
+    copy_beds,
+    module,
+    snakemake,
+    write_config,
+    yade_available,
+)
 
 pytestmark = pytest.mark.skipif(not yade_available(), reason="YADE not installed")
 
@@ -47,6 +56,7 @@ def test_a_campaign_killed_mid_run_resumes_from_its_checkpoint_and_matches(tmp_p
     config_dict = copy.deepcopy(TINY_CONFIG)
     config_dict["simulation"]["checkpoint"] = {"minutes": 0}  # write one at every safe point
     config = write_config(tmp_path / "tiny.yaml", config_dict)
+    copy_beds(tiny_campaign[2], tmp_path)  # a bed killed and resumed: the wall-limit test
     runs = tmp_path / "results" / "tiny" / "runs"
     # One core: the runs go one after another, so one can be finished while the next is in flight.
     campaign = subprocess.Popen(
@@ -100,10 +110,11 @@ def test_a_campaign_killed_mid_run_resumes_from_its_checkpoint_and_matches(tmp_p
             np.testing.assert_array_equal(killed[name].values, uninterrupted[name].values, err_msg=name)
 
 
-def test_failing_runs_are_isolated_named_in_the_report_and_retried_alone(tmp_path):
+def test_failing_runs_are_isolated_named_in_the_report_and_retried_alone(tmp_path, tiny_campaign):
     config_dict = copy.deepcopy(TINY_CONFIG)
     config_dict["rpm"] = [30, 45]
     config = write_config(tmp_path / "tiny.yaml", config_dict)
+    copy_beds(tiny_campaign[2], tmp_path)
     results = tmp_path / "results" / "tiny"
     faults = {
         "setheavy_speed1_seed1": {"override": {"vehicle.mass": -1.0}},  # rejected at start
@@ -209,9 +220,13 @@ def test_eight_runs_started_at_once_all_succeed_and_none_listens_on_a_port(tmp_p
 
 
 def test_jobs_stopped_at_their_wall_limit_resume_until_the_campaign_completes(tmp_path, tiny_campaign):
-    """What a cluster's time limit does to a job: each retry continues from the last checkpoint."""
+    """What a cluster's time limit does to a job: each retry continues from the last checkpoint.
+
+    No checkpoint file is due within an attempt (every 60 minutes): each one is written by
+    the job itself when SIGTERM tells it that its time is up, from its last safe point.
+    """
     config_dict = copy.deepcopy(TINY_CONFIG)
-    config_dict["simulation"]["checkpoint"] = {"minutes": 0}
+    config_dict["simulation"]["checkpoint"] = {"minutes": 60}
     config_dict["simulation"]["max_wall_minutes"] = 0.2  # 12 s: every YADE job here needs more
     config = write_config(tmp_path / "tiny.yaml", config_dict)
     results = tmp_path / "results" / "tiny"
@@ -234,6 +249,7 @@ def test_jobs_stopped_at_their_wall_limit_resume_until_the_campaign_completes(tm
         assert summary["resumes"], f"{run_id} should have been resumed"
         earlier = [json.loads(p.read_text()) for p in (results / "runs" / run_id).glob("failed-*.json")]
         assert earlier and all(record["reason"].startswith("timeout") for record in earlier)
+        assert any("SIGTERM: wrote the last safe point" in "\n".join(r["log_tail"]) for r in earlier)
     with (
         xr.open_dataset(results / "summary.nc") as resumed,
         xr.open_dataset(tiny_campaign[2] / "summary.nc") as uninterrupted,

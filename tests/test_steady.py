@@ -179,3 +179,21 @@ def test_stop_rule_reads_the_run_parameters():
         "min_window_tau": 3.0,
         "min_effective_samples": 20,
     }
+
+
+def test_a_sinking_wheel_is_not_steady_but_its_sinkage_needs_no_tolerance():
+    rng = np.random.default_rng(37)
+    n = 3000
+    tau = np.linspace(0, 15, n)
+    values = {
+        "power": 2.0 + ar1(n, 0.8, 0.05, rng),
+        "velocity": 0.1 + ar1(n, 0.8, 0.001, rng),
+        "sinkage": 1e-4 * ar1(n, 0.8, 1.0, rng),  # mean near zero: its relative error is meaningless
+    }
+    rule = {"method": "fixed", "start_tau": 2.0, "tolerance": 0.05, "min_window_tau": 2.0}
+    assert steady.converged(values, tau, **rule, min_effective_samples=20)[0]
+    # Still digging in: the window is not in steady sinkage, so no stop (the spec's criterion).
+    values["sinkage"] = values["sinkage"] + np.linspace(0.0, 0.01, n)
+    assert not steady.converged(values, tau, **rule, min_effective_samples=20)[0]
+    _, ok, reason = steady.steady_window(values, tau, method="fixed", start_tau=2.0)
+    assert not ok and "sinkage" in reason

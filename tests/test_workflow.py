@@ -134,7 +134,7 @@ def _stop_decision_replayed(run_dir: Path) -> bool:
     rule = steady.stop_rule(drive)
     check_every = round(drive["early_stop"]["check_every_tau"] / drive["sample_interval_tau"])
     series = dataset.read_series(run_dir / "timeseries.csv")
-    values = {"power": series["power"].to_numpy(), "velocity": series["velocity"].to_numpy()}
+    values = {name: series[name].to_numpy() for name in steady.STEADY_SERIES}
     tau = series["tau"].to_numpy()
     # Replaying the rule on what the run wrote reproduces the run's own decisions.
     fired = [

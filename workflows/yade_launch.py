@@ -46,6 +46,10 @@ def yade_command(script: str, params_path: str | os.PathLike) -> list[str]:
     return [YADE_PYTHON, str((YADE_SCRIPTS / script).resolve()), str(Path(params_path).resolve())]
 
 
+# How long a YADE job told to stop may take to write its checkpoint before it is killed.
+STOP_GRACE_S = 60.0
+
+
 def run_yade(
     script: str,
     params_path: str | os.PathLike,
@@ -58,20 +62,36 @@ def run_yade(
 
     Raises ``subprocess.CalledProcessError`` on a non-zero exit, with the log's tail
     in the message so a failing job shows why without opening the log, and
-    ``subprocess.TimeoutExpired`` (the process killed) after ``timeout`` seconds.
+    ``subprocess.TimeoutExpired`` after ``timeout`` seconds. A job out of time is
+    sent SIGTERM first, so that it writes its last safe point as a checkpoint,
+    and killed only if it has not exited ``STOP_GRACE_S`` later.
     """
+    command = yade_command(script, params_path)
     with open(log_path, "a") as log:
-        log.write(f"$ {' '.join(yade_command(script, params_path))}\n")
+        log.write(f"$ {' '.join(command)}\n")
         log.flush()
-        completed = subprocess.run(
-            yade_command(script, params_path),
+        process = subprocess.Popen(
+            command,
             env=yade_environment(threads),
             stdout=log,
             stderr=subprocess.STDOUT,
             stdin=subprocess.DEVNULL,
-            check=False,
-            timeout=timeout,
         )
-    if completed.returncode != 0:
+        try:
+            returncode = process.wait(timeout=timeout)
+        except BaseException:  # out of time, or the launcher itself interrupted: never leave YADE running
+            _stop(process)
+            raise
+    if returncode != 0:
         tail = Path(log_path).read_text().splitlines()[-15:]
-        raise subprocess.CalledProcessError(completed.returncode, completed.args, output="\n".join(tail))
+        raise subprocess.CalledProcessError(returncode, command, output="\n".join(tail))
+
+
+def _stop(process: subprocess.Popen) -> None:
+    """SIGTERM, then SIGKILL if the process has not exited within the grace period."""
+    process.terminate()
+    try:
+        process.wait(timeout=STOP_GRACE_S)
+    except subprocess.TimeoutExpired:
+        process.kill()
+        process.wait()

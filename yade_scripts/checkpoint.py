@@ -16,6 +16,13 @@ so far) goes into ``O.tags`` as JSON, so the scene file holds everything,
 and once ``minutes`` of wall time have passed since the last checkpoint the
 scene is written to the checkpoint file atomically. A checkpoint is used only
 when its key (a hash of the job's parameters and inputs) matches the job's.
+
+A job told to stop (SIGTERM: a cluster's time limit, ``max_wall_minutes``;
+SIGINT: Ctrl-C) writes the scene of its last safe point, still in memory, as
+its checkpoint and exits: it loses at most one safe-point interval, not the
+minutes since the last checkpoint file. Only a safe point's scene may be
+written, since a scene saved anywhere else would resume on another
+trajectory.
 """
 
 from __future__ import annotations
@@ -23,6 +30,7 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+import signal
 import time
 
 import yade
@@ -64,6 +72,22 @@ class Checkpointer:
         self.last_iter = O.iter
         self.last_write = time.time()
         self.written = 0
+        self.holds_safe_point = False  # whether O's temporary scene is a safe point of this attempt
+        for stop_signal in (signal.SIGTERM, signal.SIGINT):
+            signal.signal(stop_signal, self._stop)
+
+    def _stop(self, signum: int, _frame) -> None:
+        """Signal handler: write the last safe point's scene as the checkpoint, then exit."""
+        for stop_signal in (signal.SIGTERM, signal.SIGINT):  # one stop at a time
+            signal.signal(stop_signal, signal.SIG_IGN)
+        name = signal.Signals(signum).name
+        if self.path and self.holds_safe_point:
+            O.loadTmp("safe_point")
+            save_scene_atomic(self.path)
+            log(f"{name}: wrote the last safe point (iteration {O.iter}) to {self.path}; stopping")
+        else:
+            log(f"{name}: no safe point since this attempt started, nothing new to save; stopping")
+        raise SystemExit(128 + signum)
 
     def resume(self) -> dict | None:
         """Load the matching checkpoint into ``O`` and return the job state it holds, or None.
@@ -101,6 +125,7 @@ class Checkpointer:
         O.tags[KEY_TAG] = self.key
         O.tags[STATE_TAG] = json.dumps(state)
         O.saveTmp("safe_point")
+        self.holds_safe_point = True
         O.loadTmp("safe_point")
         if self.path and time.time() - self.last_write >= self.period:
             save_scene_atomic(self.path)

@@ -407,8 +407,8 @@ COLUMN = {name: i for i, (name, _) in enumerate(SERIES_COLUMNS)}
 
 
 def _rule_series(series: np.ndarray) -> dict[str, np.ndarray]:
-    """The series the steady-state rule judges: power and velocity."""
-    return {name: series[:, COLUMN[name]] for name in ("power", "velocity")}
+    """The series the steady-state rule judges (``steady.STEADY_SERIES``)."""
+    return {name: series[:, COLUMN[name]] for name in steady.STEADY_SERIES}
 
 
 def summarize(series: np.ndarray, params: dict, drive: dict) -> dict:
@@ -420,7 +420,7 @@ def summarize(series: np.ndarray, params: dict, drive: dict) -> dict:
     window = series[start:]
     described = {
         "fixed": f"fixed dimensionless window tau >= {drive['steady_start_tau']}",
-        "mser5": f"MSER-5 truncation of power and velocity, tau >= {drive['steady_start_tau']}",
+        "mser5": f"MSER-5 truncation of power, velocity and sinkage, tau >= {drive['steady_start_tau']}",
     }
     out: dict = {
         "window_start_time": float(window[0, COLUMN["time"]]) if len(window) else math.nan,

@@ -183,7 +183,7 @@ properties:
       steady_method:
         enum: [fixed, mser5]
         default: fixed
-        description: "averaging window: 'fixed' = tau >= steady_start_tau (the published practice, the same window for every set); 'mser5' = MSER-5 truncation of power and velocity, never before steady_start_tau"
+        description: "averaging window: 'fixed' = tau >= steady_start_tau (the published practice, the same window for every set); 'mser5' = MSER-5 truncation of power, velocity and sinkage, never before steady_start_tau"
       early_stop:
         type: object
         additionalProperties: false
