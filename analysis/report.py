@@ -157,21 +157,28 @@ def power_velocity_vs_rpm(summary: xr.Dataset):
     return fig
 
 
-def run_series(timeseries: xr.Dataset, run_id: str):
-    """Power, velocity and sinkage of one run against time, the averaging window shaded."""
+def run_series(timeseries: xr.Dataset, run_id: str, summary: xr.Dataset):
+    """Power, velocity and sinkage of one run against time: the window shaded, its mean ± SE drawn."""
     run = timeseries.sel(run=run_id)
+    stats = summary.where(summary["run_id"] == run_id, drop=True).squeeze()
     t = run["time"].values
     keep = np.isfinite(t)
     fig, axes = plt.subplots(3, 1, figsize=(8, 6.5), sharex=True)
-    start = float(run["window_start_time"])
+    start, end = float(run["window_start_time"]), float(t[keep].max())
     for ax, name in zip(axes, ("power", "velocity", "sinkage"), strict=True):
         ax.plot(t[keep], run[name].values[keep], lw=0.8)
-        ax.axvspan(start, t[keep].max(), color="tab:green", alpha=0.12, label="averaging window")
+        ax.axvspan(start, end, color="tab:green", alpha=0.12, label="averaging window")
+        mean, se = float(stats[f"{name}_mean"]), float(stats[f"{name}_se"])
+        ax.hlines(mean, start, end, color="k", lw=1.2, label="window mean ± SE")
+        ax.fill_between([start, end], mean - se, mean + se, color="k", alpha=0.15, lw=0)
         ax.set_ylabel(f"{name} [{run[name].attrs['units']}]")
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=8, loc="upper right")
     axes[-1].set_xlabel("time since drive start [s]")
-    axes[0].set_title(f"run {run_id}")
+    axes[0].set_title(
+        f"run {run_id}: ended by {stats['termination'].values}, "
+        f"n_eff P {float(stats['power_n_eff']):.0f}, V {float(stats['velocity_n_eff']):.0f}"
+    )
     fig.tight_layout()
     return fig
 
@@ -355,7 +362,8 @@ Rows in yellow: sinkage below {criterion:g} grain diameters; red: not steady.</p
 <p>Window in t sqrt(g/l) since the drive started ({html.escape(str(attrs.get("window_method")))}) and the
 vehicle's turns in it; means ± standard errors corrected for the correlation of successive samples;
 n_eff = samples / integrated autocorrelation time, the number of independent samples the error rests
-on. "ended by": converged (the early-stop rule), duration (the maximum) or end_of_bed. Yellow: the
+on. "ended by": converged (the early-stop rule), duration (the maximum) or end_of_bed. "needed": the
+window the tolerance would need, extrapolated from this one (errors falling as T^-1/2). Yellow: the
 means did not reach the tolerance; red: the window is not steady.
 Time series: <a href="runs.html">runs.html</a>.</p>
 {_table(window_rows(summary), WINDOW_COLUMNS, warn=window_row_class)}
@@ -374,7 +382,7 @@ data in <code>summary.nc</code>, <code>errors.nc</code>, <code>errors.csv</code>
     for run_id in timeseries["run"].values:
         if str(run_id) in failed:
             continue
-        uri = _save(run_series(timeseries, str(run_id)), figures / "runs", str(run_id), ("png",))
+        uri = _save(run_series(timeseries, str(run_id), summary), figures / "runs", str(run_id), ("png",))
         run_sections.append(
             f"<h2 id='{html.escape(str(run_id))}'>{html.escape(str(run_id))}</h2>"
             f"<img src='{uri}' alt='{html.escape(str(run_id))}'>"

@@ -206,6 +206,31 @@ def converged(
     return known, start
 
 
+def window_needed(
+    values: dict[str, np.ndarray], tau: np.ndarray, *, tolerance: float, min_effective_samples: float
+) -> float:
+    """Length of window (in ``tau`` units) at which the means of ``values`` would meet the tolerance.
+
+    ``values`` and ``tau`` are the window so far. An extrapolation that assumes the
+    signals go on as they are: a relative standard error falls as ``T**-0.5`` and the
+    effective samples grow as ``T``. Tells a user what ``drive_tau`` a run would need.
+    inf when a mean is zero or the window is too short to say.
+    """
+    t = np.asarray(tau, dtype=float)
+    if t.size < 4:
+        return math.inf
+    length = float(t[-1] - t[0])
+    needed = 0.0
+    for name, series in values.items():
+        if name not in PRECISE_SERIES:
+            continue
+        relative, n_eff = relative_se(series), effective_samples(series)
+        if not math.isfinite(relative) or n_eff <= 0:
+            return math.inf
+        needed = max(needed, length * (relative / tolerance) ** 2, length * min_effective_samples / n_eff)
+    return needed
+
+
 def stop_rule(drive: Mapping) -> dict:
     """Keyword arguments of :func:`converged` from a run's ``drive`` parameters."""
     rule = drive["early_stop"]

@@ -24,6 +24,7 @@ WINDOW_COLUMNS: list[tuple[str, str]] = [
     ("velocity_rel", "V SE [%]"),
     ("velocity_n_eff", "V n_eff"),
     ("termination", "ended by"),
+    ("window_tau_needed", "needed [tau]"),
     ("tolerance_txt", "tolerance met"),
     ("steady_txt", "steady"),
 ]
@@ -47,6 +48,7 @@ def window_rows(summary: xr.Dataset) -> list[dict]:
                     "rpm": float(run["rpm"]),
                     "window_tau": f"{float(run['window_start_tau']):.2f}–{float(run['window_end_tau']):.2f}",
                     "window_revolutions": float(run["window_revolutions"]),
+                    "window_tau_needed": float(run["window_tau_needed"]),
                     "termination": str(run["termination"].values),
                     "tolerance_met": bool(int(run["tolerance_met"])),
                     "steady": bool(int(run["steady"])),

@@ -152,6 +152,8 @@ def main(argv: list[str] | None = None) -> int:
     fewest_n_eff = min(min(s["power_n_eff"], s["velocity_n_eff"]) for s in summaries.values())
     met = sum(1 for s in summaries.values() if s.get("tolerance_met"))
     least_n_eff = next(iter(summaries.values())).get("early_stop_min_effective_samples")
+    needed = [s["window_tau_needed"] for s in summaries.values()]
+    run_windows = [s["window_end_tau"] - s["window_start_tau"] for s in summaries.values()]
     ratios = [s["sphere_steps_total"] / cost.run_sphere_steps(campaign.runs[r]) for r, s in summaries.items()]
     requests = [campaign.run_runtime_minutes(r, 1) for r in summaries]
     walls = [s["wall_time_s"] / 60 for s in summaries.values()]
@@ -181,12 +183,14 @@ def main(argv: list[str] | None = None) -> int:
         f"bare YADE, same bed and wheel {bare_rate:.3e} sphere-steps/s "
         f"(campaign at {100 * drive_rate / bare_rate:.0f} % of bare)",
         f"early stop                    {stopped} of {len(summaries)} runs stopped at tolerance {tolerance}; "
-        f"{100 * (1 - drive_sphere_steps / max_sphere_steps):.0f} % fewer driving sphere-steps than every "
-        "run to its maximum",
+        f"{round(100 * (1 - drive_sphere_steps / max_sphere_steps)) + 0} % fewer driving sphere-steps than "
+        "every run to its maximum",
         f"largest relative SE left      {100 * largest_se:.1f} % (power or velocity mean of one run)",
         f"tolerance met                 {met} of {len(summaries)} runs (relative SE below {tolerance} "
         f"on at least {least_n_eff} effective samples)",
         f"fewest effective samples      {fewest_n_eff:.1f} (power or velocity of one run's window)",
+        f"window the tolerance needs    {min(needed):.0f} to {max(needed):.0f} tau, extrapolated "
+        f"(windows run: {min(run_windows):.1f} to {max(run_windows):.1f} tau)",
         f"cost model                    measured / estimated upper bound of a run's sphere-steps: "
         f"{min(ratios):.2f} to {max(ratios):.2f}; runtime requests {min(requests)} to {max(requests)} min "
         f"against {min(walls):.1f} to {max(walls):.1f} min measured",

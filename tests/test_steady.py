@@ -197,3 +197,24 @@ def test_a_sinking_wheel_is_not_steady_but_its_sinkage_needs_no_tolerance():
     assert not steady.converged(values, tau, **rule, min_effective_samples=20)[0]
     _, ok, reason = steady.steady_window(values, tau, method="fixed", start_tau=2.0)
     assert not ok and "sinkage" in reason
+
+
+def test_the_window_needed_is_where_a_longer_run_meets_the_tolerance():
+    rng = np.random.default_rng(41)
+    phi, n_short, dtau = 0.9, 1000, 0.01
+    ratios = []
+    for _ in range(20):
+        power = 5.0 + ar1(30 * n_short, phi, 1.0, rng)
+        velocity = 0.1 + ar1(n_short, phi, 0.001, rng)
+        tau = np.arange(n_short) * dtau
+        short = {"power": power[:n_short], "velocity": velocity}
+        needed = steady.window_needed(short, tau, tolerance=0.02, min_effective_samples=20)
+        samples = int(needed / dtau)
+        assert n_short < samples < power.size
+        ratios.append(steady.relative_se(power[:samples]) / 0.02)
+    # At the predicted length the power mean is known to about the tolerance: the estimate
+    # from the short window is itself uncertain, so single runs scatter around it.
+    assert 0.8 < np.median(ratios) < 1.25
+    assert max(ratios) < 1.8
+    inf = steady.window_needed({"power": np.zeros(100)}, tau[:100], tolerance=0.1, min_effective_samples=1)
+    assert inf == math.inf

@@ -438,6 +438,13 @@ def summarize(series: np.ndarray, params: dict, drive: dict) -> dict:
         mean, se = steady.mean_and_se(window[:, COLUMN[name]])
         out[f"{name}_mean"], out[f"{name}_se"] = mean, se
         out[f"{name}_n_eff"] = steady.effective_samples(window[:, COLUMN[name]])
+    rule = drive["early_stop"]
+    out["window_tau_needed"] = steady.window_needed(
+        {name: window[:, COLUMN[name]] for name in steady.PRECISE_SERIES},
+        window[:, COLUMN["tau"]],
+        tolerance=rule["tolerance"],
+        min_effective_samples=rule["min_effective_samples"],
+    )
     out["tolerance_met"] = bool(
         steady.converged(_rule_series(series), series[:, COLUMN["tau"]], **steady.stop_rule(drive))[0]
     )
