@@ -43,6 +43,7 @@ SUMMARY_VARIABLES: dict[str, tuple[str, str]] = {
     "window_end_tau": ("1", "end of the averaging window, t sqrt(g/l) since drive start"),
     "window_samples": ("1", "number of samples in the averaging window"),
     "window_revolutions": ("1", "turns of the vehicle during the averaging window"),
+    "window_travel_grains": ("1", "distance driven during the averaging window, in mean grain diameters"),
     "window_tau_needed": (
         "1",
         "averaging window the early-stop tolerance would need, t sqrt(g/l), extrapolated from this one",

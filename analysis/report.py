@@ -359,12 +359,14 @@ autocorrelation-corrected standard errors of both steady-state means, see the ru
 Rows in yellow: sinkage below {criterion:g} grain diameters; red: not steady.</p>
 {_table(rows, ERROR_COLUMNS, warn=_row_class)}
 <h2>Runs: averaging windows and the uncertainty of their means</h2>
-<p>Window in t sqrt(g/l) since the drive started ({html.escape(str(attrs.get("window_method")))}) and the
-vehicle's turns in it; means ± standard errors corrected for the correlation of successive samples;
-n_eff = samples / integrated autocorrelation time, the number of independent samples the error rests
-on. "ended by": converged (the early-stop rule), duration (the maximum) or end_of_bed. "needed": the
-window the tolerance would need, extrapolated from this one (errors falling as T^-1/2). Yellow: the
-means did not reach the tolerance; red: the window is not steady.
+<p>Window in t sqrt(g/l) since the drive started ({html.escape(str(attrs.get("window_method")))}) and
+the vehicle's turns and distance driven (in grain diameters) in it; means ± standard errors corrected
+for the correlation of successive samples; n_eff = samples / integrated autocorrelation time, the number
+of independent samples the error rests on (signals decorrelate over a fraction of a grain diameter to
+about one driven, so n_eff grows with the travel, not with the sampling rate). "ended by": converged
+(the early-stop rule), duration (the maximum) or end_of_bed. "needed": the window the tolerance would
+need, extrapolated from this one (errors falling as T^-1/2). Yellow: the means did not reach the
+tolerance; red: the window is not steady.
 Time series: <a href="runs.html">runs.html</a>.</p>
 {_table(window_rows(summary), WINDOW_COLUMNS, warn=window_row_class)}
 <h2>Predicted against measured</h2>

@@ -4,7 +4,8 @@ Prints the seconds a dry run of a 10,000-run campaign takes (planning scale),
 wall time, YADE and bed job counts, total sphere-steps, sphere-steps per
 second per YADE thread, campaign efficiency = (sum of YADE job CPU seconds) /
 (wall time x cores), and the DEM throughput of the campaign's driving phases
-against a bare YADE run of the same bed and wheel (``bench/bare_run.py``).
+against bare YADE runs of the same bed and wheel (``bench/bare_run.py``), as
+many at once as the campaign has cores, so that both share the machine alike.
 The campaign runs in ``bench/out/`` so it never touches ``results/``.
 """
 
@@ -19,6 +20,7 @@ import subprocess
 import sys
 import tempfile
 import time
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import pandas as pd
@@ -30,6 +32,22 @@ sys.path.insert(0, str(ROOT))
 from analysis import cost, gsl  # noqa: E402
 from analysis.campaign import load  # noqa: E402
 from workflows.yade_launch import run_yade  # noqa: E402
+
+
+def _bare_rate(params: dict, *, copies: int, steps: int, threads: int) -> float:
+    """Mean sphere-steps/s of ``copies`` bare YADE runs at once, as loaded as the campaign's cores."""
+    with tempfile.TemporaryDirectory() as tmp:
+
+        def one(k: int) -> float:
+            mine = dict(params, bare_steps=steps, outputs={"result": str(Path(tmp) / f"bare{k}.json")})
+            path = Path(tmp) / f"params{k}.json"
+            path.write_text(json.dumps(mine))
+            run_yade("../bench/bare_run.py", path, threads=threads, log_path=Path(tmp) / f"bare{k}.log")
+            return json.loads(Path(mine["outputs"]["result"]).read_text())["sphere_steps_per_s"]
+
+        with ThreadPoolExecutor(max_workers=copies) as pool:
+            rates = list(pool.map(one, range(copies)))
+    return sum(rates) / len(rates)
 
 
 def _benchmarks(directory: Path) -> pd.DataFrame:
@@ -89,7 +107,7 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="make bench")
     parser.add_argument("--configfile", default=str(ROOT / "config" / "config.yaml"))
     parser.add_argument("--cores", type=int, default=2)
-    parser.add_argument("--bare-steps", type=int, default=3000)
+    parser.add_argument("--bare-steps", type=int, default=10000)
     parser.add_argument("--planning-only", action="store_true", help="only the 10,000-run dry run")
     args = parser.parse_args(argv)
     planned, planning_seconds = planning_dry_run(args.configfile)
@@ -163,14 +181,7 @@ def main(argv: list[str] | None = None) -> int:
         "bed": str(results / "beds" / reference["bed_id"] / "bed.yade.gz"),
         "meta": str(results / "beds" / reference["bed_id"] / "bed.json"),
     }
-    with tempfile.TemporaryDirectory() as tmp:
-        bare["outputs"] = {"result": str(Path(tmp) / "bare.json")}
-        bare["bare_steps"] = args.bare_steps
-        params = Path(tmp) / "params.json"
-        params.write_text(json.dumps(bare))
-        run_yade("../bench/bare_run.py", params, threads=threads, log_path=Path(tmp) / "bare.log")
-        bare_rate = json.loads(Path(bare["outputs"]["result"]).read_text())["sphere_steps_per_s"]
-
+    bare_rate = _bare_rate(bare, copies=args.cores, steps=args.bare_steps, threads=threads)
     lines = [
         f"campaign                      {campaign.name} ({args.configfile})",
         f"wall time                     {wall:.1f} s on {args.cores} cores",
@@ -180,7 +191,7 @@ def main(argv: list[str] | None = None) -> int:
         f"campaign efficiency           {cpu / (wall * args.cores):.2f}  (sum YADE CPU s / (wall x cores))",
         f"YADE jobs' wall / campaign    {yade_wall / (wall * args.cores):.2f}  (job wall s / (wall x cores))",
         f"driving-phase throughput      {drive_rate:.3e} sphere-steps/s",
-        f"bare YADE, same bed and wheel {bare_rate:.3e} sphere-steps/s "
+        f"bare YADE, same bed and wheel {bare_rate:.3e} sphere-steps/s, {args.cores} at once "
         f"(campaign at {100 * drive_rate / bare_rate:.0f} % of bare)",
         f"early stop                    {stopped} of {len(summaries)} runs stopped at tolerance {tolerance}; "
         f"{round(100 * (1 - drive_sphere_steps / max_sphere_steps)) + 0} % fewer driving sphere-steps than "

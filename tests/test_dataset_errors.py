@@ -200,6 +200,7 @@ def test_runs_table_shows_each_window_and_flags_the_untrustworthy(tiny_config, t
             window_start_tau=2.5,
             window_end_tau=9.0,
             window_revolutions=1.5,
+            window_travel_grains=12.5,
             power_n_eff=40.0,
             velocity_n_eff=30.0,
             termination="converged",
@@ -217,6 +218,7 @@ def test_runs_table_shows_each_window_and_flags_the_untrustworthy(tiny_config, t
     rows = {row["run"]: row for row in windows.window_rows(ds)}
     assert set(rows) == set(table["run_id"])
     assert rows[short_run]["termination"] == "duration" and rows[short_run]["velocity_n_eff"] == 4.0
+    assert rows[short_run]["window_travel_grains"] == 12.5
     assert rows[short_run]["power_rel"] == pytest.approx(1.0)  # the synthetic SE is 1 % of the mean
     assert windows.window_row_class(rows[short_run]) == "warn"
     assert windows.window_row_class(rows[unsteady_run]) == "bad"

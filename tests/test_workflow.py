@@ -130,12 +130,16 @@ def _stop_decision_replayed(run_dir: Path) -> bool:
     from analysis import dataset, steady
 
     summary = json.loads((run_dir / "summary.json").read_text())
-    drive = json.loads((run_dir / "params.json").read_text())["drive"]
+    params = json.loads((run_dir / "params.json").read_text())
+    drive = params["drive"]
     rule = steady.stop_rule(drive)
     check_every = round(drive["early_stop"]["check_every_tau"] / drive["sample_interval_tau"])
     series = dataset.read_series(run_dir / "timeseries.csv")
     values = {name: series[name].to_numpy() for name in steady.STEADY_SERIES}
     tau = series["tau"].to_numpy()
+    start = int(np.searchsorted(tau, summary["window_start_tau"]))
+    travel = abs(series["x"].iloc[-1] - series["x"].iloc[start])
+    assert summary["window_travel_grains"] == pytest.approx(travel / params["grain_size"])
     # Replaying the rule on what the run wrote reproduces the run's own decisions.
     fired = [
         k

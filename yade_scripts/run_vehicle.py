@@ -434,6 +434,11 @@ def summarize(series: np.ndarray, params: dict, drive: dict) -> dict:
     # averaged the periodic forcing of its grousers or flights.
     duration = out["window_end_time"] - out["window_start_time"] if len(window) else 0.0
     out["window_revolutions"] = params["vehicle"]["omega"] * duration / (2 * math.pi)
+    # Distance driven in the window in grain diameters: signals decorrelate over a fraction
+    # of a grain diameter to about one driven, so this, not the sampling rate, bounds the
+    # effective samples.
+    travel = abs(float(window[-1, COLUMN["x"]] - window[0, COLUMN["x"]])) if len(window) else 0.0
+    out["window_travel_grains"] = travel / params["grain_size"]
     for name in ("power", "velocity", "sinkage", "slip", "torque", "normal_force"):
         mean, se = steady.mean_and_se(window[:, COLUMN[name]])
         out[f"{name}_mean"], out[f"{name}_se"] = mean, se
