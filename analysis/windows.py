@@ -14,18 +14,18 @@ import xarray as xr
 # (row key, column heading) of the report's runs table.
 WINDOW_COLUMNS: list[tuple[str, str]] = [
     ("run", "run"),
-    ("rpm", "rpm"),
+    ("rpm_txt", "rpm"),
     ("window_tau", "window [tau]"),
-    ("window_revolutions", "turns"),
-    ("window_travel_grains", "travel [grains]"),
+    ("turns_txt", "turns"),
+    ("travel_txt", "travel [grains]"),
     ("power_txt", "P [W] ± SE"),
-    ("power_rel", "P SE [%]"),
-    ("power_n_eff", "P n_eff"),
+    ("power_rel_txt", "P SE [%]"),
+    ("power_n_eff_txt", "P n_eff"),
     ("velocity_txt", "V [m/s] ± SE"),
-    ("velocity_rel", "V SE [%]"),
-    ("velocity_n_eff", "V n_eff"),
+    ("velocity_rel_txt", "V SE [%]"),
+    ("velocity_n_eff_txt", "V n_eff"),
     ("termination", "ended by"),
-    ("window_tau_needed", "needed [tau]"),
+    ("needed_txt", "needed [tau]"),
     ("tolerance_txt", "tolerance met"),
     ("steady_txt", "steady"),
 ]
@@ -61,6 +61,13 @@ def window_rows(summary: xr.Dataset) -> list[dict]:
                     row[f"{name}_txt"] = f"{unit_format.format(mean)} ± {se:.2g}"
                     row[f"{name}_rel"] = _relative_percent(mean, se)
                     row[f"{name}_n_eff"] = float(run[f"{name}_n_eff"])
+                row["rpm_txt"] = f"{row['rpm']:.3g}"
+                row["turns_txt"] = f"{row['window_revolutions']:.2f}"
+                row["travel_txt"] = f"{row['window_travel_grains']:.1f}"
+                row["needed_txt"] = f"{row['window_tau_needed']:.0f}"
+                for name in ("power", "velocity"):
+                    row[f"{name}_rel_txt"] = f"{row[f'{name}_rel']:.1f}"
+                    row[f"{name}_n_eff_txt"] = f"{row[f'{name}_n_eff']:.1f}"
                 row["tolerance_txt"] = "yes" if row["tolerance_met"] else "no"
                 row["steady_txt"] = "yes" if row["steady"] else f"NO: {row['steady_reason']}"
                 rows.append(row)
