@@ -1,13 +1,15 @@
-"""Failed runs: the record a failed run leaves, how it is recognised, and how it is retried.
+"""Failed jobs: the record a failed run or bed leaves, how it is recognised, and how it is retried.
 
 A vehicle run that crashes (YADE error, NaN, escape, rejected parameter,
 timeout, killed) does not stop the campaign: its job writes a *failure
 record* in place of its summary (``status: failed``, the reason and the log's
 tail) and an empty series, so the campaign's datasets and report are built
-from the other runs and name this one. The next campaign command removes the
-records aside (:func:`clear`, to ``failed-N.json`` in the run's directory) so
-that exactly those runs are retried; a retried run continues from its
-checkpoint when it has one.
+from the other runs and name this one. A bed that fails leaves such a record
+in place of its metadata (and an empty scene), and each of its runs records
+that it failed for that reason without starting YADE. The next campaign
+command moves the records aside (:func:`clear`, to ``failed-N.json`` in the
+job's directory) so that exactly those jobs are retried; a retried job
+continues from its checkpoint when it has one.
 """
 
 from __future__ import annotations
@@ -67,20 +69,50 @@ def failed_summaries(results: Path, run_ids: list[str]) -> dict[str, dict]:
     return found
 
 
-def clear(results: Path, run_ids: list[str]) -> dict[str, dict]:
-    """Move the failure records aside (``failed-N.json``) so that those runs are retried.
+def failed_beds(results: Path, bed_ids: list[str]) -> dict[str, dict]:
+    """The failure records among the beds' metadata under ``results``, by bed id."""
+    found = {}
+    for bed_id in bed_ids:
+        path = results / "beds" / bed_id / "bed.json"
+        if path.exists():
+            meta = json.loads(path.read_text())
+            if is_failed(meta):
+                found[bed_id] = meta
+    return found
 
-    The collected ``summary.nc`` goes too: Snakemake does not re-create a missing
-    intermediate file while the files built from it are up to date, so the
-    collect step, which needs every run, must be missing for the runs to be redone.
+
+def bed_failure(run_id: str, bed_id: str, bed_record: dict) -> dict:
+    """The failure record of a run whose bed failed: it never started."""
+    return {
+        "status": FAILED,
+        "run_id": run_id,
+        "reason": f"bed {bed_id} failed: {bed_record.get('reason', '?')}",
+        "log": bed_record.get("log", ""),
+        "log_tail": bed_record.get("log_tail", []),
+    }
+
+
+def _move_aside(job_dir: Path, record: str, *outputs: str) -> None:
+    # Kept beside the job as failed-N.json (Snakemake deletes a job's log when it re-runs it).
+    attempt = len(list(job_dir.glob("failed-*.json"))) + 1
+    (job_dir / record).replace(job_dir / f"failed-{attempt}.json")
+    for name in outputs:
+        (job_dir / name).unlink(missing_ok=True)
+
+
+def clear(results: Path, run_ids: list[str], bed_ids: list[str] = ()) -> dict[str, dict]:
+    """Move the failure records of runs and beds aside (``failed-N.json``) so that those jobs are retried.
+
+    Returns the runs' records. The collected ``summary.nc`` goes too: Snakemake does
+    not re-create a missing intermediate file while the files built from it are up to
+    date, so the collect step, which needs every run, must be missing for the runs to
+    be redone.
     """
+    for bed_id in failed_beds(results, list(bed_ids)):
+        _move_aside(results / "beds" / bed_id, "bed.json", "bed.yade.gz")
     failed = failed_summaries(results, run_ids)
     for run_id in failed:
-        run_dir = results / "runs" / run_id
-        attempt = len(list(run_dir.glob("failed-*.json"))) + 1
-        # Kept beside the run (Snakemake deletes a job's log when it re-runs it).
-        (run_dir / "summary.json").replace(run_dir / f"failed-{attempt}.json")
-        (run_dir / "timeseries.csv").unlink(missing_ok=True)
+        _move_aside(results / "runs" / run_id, "summary.json", "timeseries.csv")
     if failed:
         (results / "summary.nc").unlink(missing_ok=True)
     return failed

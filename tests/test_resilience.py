@@ -5,6 +5,7 @@ from __future__ import annotations
 import copy
 import json
 import os
+import re
 import signal
 import subprocess
 import time
@@ -256,3 +257,28 @@ def test_jobs_stopped_at_their_wall_limit_resume_until_the_campaign_completes(tm
     ):
         for name in set(resumed.data_vars) - PROCESS_VARIABLES:
             np.testing.assert_array_equal(resumed[name].values, uninterrupted[name].values, err_msg=name)
+
+
+def test_a_failed_bed_fails_its_runs_with_its_reason_and_is_retried(tmp_path):
+    config = write_config(tmp_path / "tiny.yaml", copy.deepcopy(TINY_CONFIG))
+    results = tmp_path / "results" / "tiny"
+    faults = {"g9.81_seed1": {"override": {"bed.depth": -1.0}}}
+    first = snakemake(tmp_path, config, "--keep-going", env={"GSL_TEST_FAULTS": json.dumps(faults)})
+    assert first.returncode == 0, first.stderr[-4000:]
+    reason = "bed g9.81_seed1 failed: bed: impossible parameter bed.depth = -1.0 (must be a positive number)"
+    for run_id in ("set1_speed1_seed1", "setheavy_speed1_seed1"):
+        record = json.loads((results / "runs" / run_id / "summary.json").read_text())
+        assert record["status"] == "failed" and record["reason"] == reason
+    with xr.open_dataset(results / "summary.nc") as ds:
+        assert int(ds["completed"].sum()) == 0
+    assert reason in (results / "report" / "index.html").read_text()
+    status = module("workflows.status", "--configfile", str(config), "--workdir", str(tmp_path), "--final")
+    assert status.returncode == 1 and "failed: 2" in status.stdout
+
+    retry = module("workflows.retry_failed", "--configfile", str(config), "--workdir", str(tmp_path))
+    assert retry.returncode == 0 and "Retrying bed g9.81_seed1" in retry.stdout
+    assert (results / "beds" / "g9.81_seed1" / "failed-1.json").exists()
+    planned = snakemake(tmp_path, config, "--dry-run", "--quiet", "rules")
+    assert planned.returncode == 0, planned.stderr[-2000:]
+    jobs = dict(re.findall(r"^(\w+)\s+(\d+)$", planned.stdout, flags=re.MULTILINE))
+    assert jobs.get("settle_bed") == "1" and jobs.get("vehicle_run") == "2"

@@ -1,4 +1,4 @@
-"""Before a campaign starts: clear the failure records of runs that failed, so they are retried.
+"""Before a campaign starts: clear the failure records of runs and beds that failed, so they are retried.
 
 A failed run leaves a failure record in place of its summary (see
 ``analysis.failures``), which lets the rest of the campaign and its report go
@@ -30,7 +30,11 @@ def main(argv: list[str] | None = None) -> int:
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
-    cleared = failures.clear(Path(args.workdir) / campaign.results, list(campaign.runs))
+    results = Path(args.workdir) / campaign.results
+    beds = failures.failed_beds(results, list(campaign.beds))
+    for bed_id, record in beds.items():
+        print(f"Retrying bed {bed_id} that failed last time: {record.get('reason', '?')}")
+    cleared = failures.clear(results, list(campaign.runs), list(campaign.beds))
     if cleared:
         print(f"Retrying {len(cleared)} run(s) that failed last time:")
         for run_id, record in cleared.items():

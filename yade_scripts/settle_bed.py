@@ -24,6 +24,7 @@ from common import (
     load_params,
     log,
     provenance,
+    require_positive,
     save_scene_atomic,
     spent,
     sphere_count,
@@ -204,6 +205,7 @@ def clump_mass() -> float:
 def main() -> None:
     started = time.time()
     params = load_params(sys.argv)
+    require_positive(params, ["gravity", "bed.length", "bed.width", "bed.depth"], "bed")
     material, bed = params["material"], params["bed"]
     gravity = params["gravity"]
     checkpoint = Checkpointer(params, params["safe_point_steps"])

@@ -38,13 +38,24 @@ params_path.write_text(json.dumps(params, indent=2, sort_keys=True) + "\n")
 with open(job.log[0], "a") as log:  # a resumed job's log says where it resumed
     log.write(f"=== attempt started {utc_now()} ===\n")
 timeout = 60 * simulation["max_wall_minutes"] or None
+is_run = hasattr(job.output, "summary")  # Snakemake output lists test membership by value
+bed_record = json.loads(Path(job.input.meta).read_text()) if is_run else {}
+if failures.is_failed(bed_record):
+    # Its bed failed: record why, without starting YADE, so the campaign goes on.
+    record = failures.bed_failure(params["job_id"], Path(job.input.meta).parent.name, bed_record)
+    print(f"run {params['job_id']} not started: {record['reason']}", file=sys.stderr)
+    write_text_atomic(job.output.series, "")
+    write_json_atomic(job.output.summary, record)
+    sys.exit(0)
 try:
     run_yade(job.params.script, params_path, threads=job.threads, log_path=job.log[0], timeout=timeout)
 except (subprocess.CalledProcessError, subprocess.TimeoutExpired) as error:
-    if not hasattr(job.output, "summary"):  # Snakemake output lists test membership by value
-        raise  # a bed: its runs cannot start without it, Snakemake stops them
-    # A run: leave a failure record so that the campaign and its report go on without it.
+    # Leave a failure record so that the campaign and its report go on without this job.
     record = failures.failure_record(params["job_id"], error, job.log[0])
-    print(f"run {params['job_id']} failed: {record['reason']}", file=sys.stderr)
-    write_text_atomic(job.output.series, "")
-    write_json_atomic(job.output.summary, record)
+    print(f"{'run' if is_run else 'bed'} {params['job_id']} failed: {record['reason']}", file=sys.stderr)
+    if is_run:
+        write_text_atomic(job.output.series, "")
+        write_json_atomic(job.output.summary, record)
+    else:
+        write_text_atomic(job.output.bed, "")
+        write_json_atomic(job.output.meta, record)
