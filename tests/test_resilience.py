@@ -249,8 +249,14 @@ def test_jobs_stopped_at_their_wall_limit_resume_until_the_campaign_completes(tm
         summary = json.loads((results / "runs" / run_id / "summary.json").read_text())
         assert summary["resumes"], f"{run_id} should have been resumed"
         earlier = [json.loads(p.read_text()) for p in (results / "runs" / run_id).glob("failed-*.json")]
-        assert earlier and all(record["reason"].startswith("timeout") for record in earlier)
+        # Stopped at the limit itself, or not started while its bed was (the bed's reason).
+        assert all(re.match(r"(bed g9\.81_seed1 failed: )?timeout", r["reason"]) for r in earlier)
+        assert any(r["reason"].startswith("timeout") for r in earlier)
         assert any("SIGTERM: wrote the last safe point" in "\n".join(r["log_tail"]) for r in earlier)
+    bed_attempts = [
+        json.loads(p.read_text()) for p in (results / "beds" / "g9.81_seed1").glob("failed-*.json")
+    ]
+    assert bed_attempts and all(r["reason"].startswith("timeout") for r in bed_attempts)
     with (
         xr.open_dataset(results / "summary.nc") as resumed,
         xr.open_dataset(tiny_campaign[2] / "summary.nc") as uninterrupted,
