@@ -57,28 +57,26 @@ def failure_record(run_id: str, error: BaseException, log_path: str | Path) -> d
     }
 
 
+def _records(directory: Path, ids: list[str], filename: str) -> dict[str, dict]:
+    """The failure records among ``directory/<id>/<filename>``, by id."""
+    found = {}
+    for job_id in ids:
+        path = directory / job_id / filename
+        if path.exists():
+            content = json.loads(path.read_text())
+            if is_failed(content):
+                found[job_id] = content
+    return found
+
+
 def failed_summaries(results: Path, run_ids: list[str]) -> dict[str, dict]:
     """The failure records among the runs' summaries under ``results``, by run id."""
-    found = {}
-    for run_id in run_ids:
-        path = results / "runs" / run_id / "summary.json"
-        if path.exists():
-            summary = json.loads(path.read_text())
-            if is_failed(summary):
-                found[run_id] = summary
-    return found
+    return _records(results / "runs", run_ids, "summary.json")
 
 
 def failed_beds(results: Path, bed_ids: list[str]) -> dict[str, dict]:
     """The failure records among the beds' metadata under ``results``, by bed id."""
-    found = {}
-    for bed_id in bed_ids:
-        path = results / "beds" / bed_id / "bed.json"
-        if path.exists():
-            meta = json.loads(path.read_text())
-            if is_failed(meta):
-                found[bed_id] = meta
-    return found
+    return _records(results / "beds", bed_ids, "bed.json")
 
 
 def bed_failure(run_id: str, bed_id: str, bed_record: dict) -> dict:
