@@ -39,23 +39,24 @@ with open(job.log[0], "a") as log:  # a resumed job's log says where it resumed
     log.write(f"=== attempt started {utc_now()} ===\n")
 timeout = 60 * simulation["max_wall_minutes"] or None
 is_run = hasattr(job.output, "summary")  # Snakemake output lists test membership by value
+
+
+def leave_failure_record(record: dict, what: str) -> None:
+    """Outputs that say the job failed, so that the campaign and its report go on without it."""
+    print(f"{'run' if is_run else 'bed'} {params['job_id']} {what}: {record['reason']}", file=sys.stderr)
+    data, record_path = (
+        (job.output.series, job.output.summary) if is_run else (job.output.bed, job.output.meta)
+    )
+    write_text_atomic(data, "")
+    write_json_atomic(record_path, record)
+
+
 bed_record = json.loads(Path(job.input.meta).read_text()) if is_run else {}
-if failures.is_failed(bed_record):
-    # Its bed failed: record why, without starting YADE, so the campaign goes on.
-    record = failures.bed_failure(params["job_id"], Path(job.input.meta).parent.name, bed_record)
-    print(f"run {params['job_id']} not started: {record['reason']}", file=sys.stderr)
-    write_text_atomic(job.output.series, "")
-    write_json_atomic(job.output.summary, record)
+if failures.is_failed(bed_record):  # its bed failed: say why, without starting YADE
+    bed_id = Path(job.input.meta).parent.name
+    leave_failure_record(failures.bed_failure(params["job_id"], bed_id, bed_record), "not started")
     sys.exit(0)
 try:
     run_yade(job.params.script, params_path, threads=job.threads, log_path=job.log[0], timeout=timeout)
 except (subprocess.CalledProcessError, subprocess.TimeoutExpired) as error:
-    # Leave a failure record so that the campaign and its report go on without this job.
-    record = failures.failure_record(params["job_id"], error, job.log[0])
-    print(f"{'run' if is_run else 'bed'} {params['job_id']} failed: {record['reason']}", file=sys.stderr)
-    if is_run:
-        write_text_atomic(job.output.series, "")
-        write_json_atomic(job.output.summary, record)
-    else:
-        write_text_atomic(job.output.bed, "")
-        write_json_atomic(job.output.meta, record)
+    leave_failure_record(failures.failure_record(params["job_id"], error, job.log[0]), "failed")
