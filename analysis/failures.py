@@ -17,6 +17,7 @@ from __future__ import annotations
 import json
 import signal
 import subprocess
+from collections.abc import Sequence
 from pathlib import Path
 
 FAILED = "failed"
@@ -98,7 +99,7 @@ def _move_aside(job_dir: Path, record: str, *outputs: str) -> None:
         (job_dir / name).unlink(missing_ok=True)
 
 
-def clear(results: Path, run_ids: list[str], bed_ids: list[str] = ()) -> dict[str, dict]:
+def clear(results: Path, run_ids: list[str], bed_ids: Sequence[str] = ()) -> dict[str, dict]:
     """Move the failure records of runs and beds aside (``failed-N.json``) so that those jobs are retried.
 
     Returns the runs' records. The collected ``summary.nc`` goes too: Snakemake does

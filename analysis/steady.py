@@ -211,7 +211,8 @@ def window_needed(
 ) -> float:
     """Length of window (in ``tau`` units) at which the means of ``values`` would meet the tolerance.
 
-    ``values`` and ``tau`` are the window so far. An extrapolation that assumes the
+    ``values`` and ``tau`` are the window so far; only :data:`PRECISE_SERIES` are
+    judged, as in :func:`converged`. An extrapolation that assumes the
     signals go on as they are: a relative standard error falls as ``T**-0.5`` and the
     effective samples grow as ``T``. Tells a user what ``drive_tau`` a run would need.
     inf when a mean is zero or the window is too short to say.

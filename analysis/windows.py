@@ -61,13 +61,12 @@ def window_rows(summary: xr.Dataset) -> list[dict]:
                     row[f"{name}_txt"] = f"{unit_format.format(mean)} ± {se:.2g}"
                     row[f"{name}_rel"] = _relative_percent(mean, se)
                     row[f"{name}_n_eff"] = float(run[f"{name}_n_eff"])
+                    row[f"{name}_rel_txt"] = f"{row[f'{name}_rel']:.1f}"
+                    row[f"{name}_n_eff_txt"] = f"{row[f'{name}_n_eff']:.1f}"
                 row["rpm_txt"] = f"{row['rpm']:.3g}"
                 row["turns_txt"] = f"{row['window_revolutions']:.2f}"
                 row["travel_txt"] = f"{row['window_travel_grains']:.1f}"
                 row["needed_txt"] = f"{row['window_tau_needed']:.0f}"
-                for name in ("power", "velocity"):
-                    row[f"{name}_rel_txt"] = f"{row[f'{name}_rel']:.1f}"
-                    row[f"{name}_n_eff_txt"] = f"{row[f'{name}_n_eff']:.1f}"
                 row["tolerance_txt"] = "yes" if row["tolerance_met"] else "no"
                 row["steady_txt"] = "yes" if row["steady"] else f"NO: {row['steady_reason']}"
                 rows.append(row)

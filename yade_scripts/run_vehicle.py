@@ -445,7 +445,7 @@ def summarize(series: np.ndarray, params: dict, drive: dict) -> dict:
         out[f"{name}_n_eff"] = steady.effective_samples(window[:, COLUMN[name]])
     rule = drive["early_stop"]
     out["window_tau_needed"] = steady.window_needed(
-        {name: window[:, COLUMN[name]] for name in steady.PRECISE_SERIES},
+        _rule_series(window),
         window[:, COLUMN["tau"]],
         tolerance=rule["tolerance"],
         min_effective_samples=rule["min_effective_samples"],
