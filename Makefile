@@ -23,13 +23,14 @@ yade:
 
 venv: $(VENV)/.installed
 
-$(VENV)/.installed: requirements.txt
+$(VENV)/.installed: requirements.txt pyproject.toml
 	@$(PYTHON) -m venv $(VENV) 2>/dev/null || { \
 	  echo "python3 -m venv is missing: installing python3-venv from Debian"; \
 	  $(SUDO) apt-get update -qq && $(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq python3-venv; \
 	  rm -rf $(VENV); $(PYTHON) -m venv $(VENV); }
 	$(VENV)/bin/pip install --quiet --upgrade pip
 	$(VENV)/bin/pip install --quiet -r requirements.txt
+	PYTHONWARNINGS=ignore $(VENV)/bin/pip install --quiet --no-build-isolation --no-deps -e .
 	@touch $@
 
 campaign: setup
@@ -37,7 +38,7 @@ campaign: setup
 	@$(VENV)/bin/python -m workflows.retry_failed --configfile $(CONFIG)
 	$(SNAKEMAKE) $(SNAKEMAKE_FLAGS)
 	@$(VENV)/bin/python -m workflows.status --configfile $(CONFIG) --final
-	@echo "Campaign of $(CONFIG) is complete: see results/$$($(VENV)/bin/python -m analysis.campaign name $(CONFIG))/"
+	@echo "Campaign of $(CONFIG) is complete: see results/$$($(VENV)/bin/python -m workflows.describe name $(CONFIG))/"
 
 # The same campaign on a SLURM cluster (profiles/slurm: set partition and account there).
 campaign-slurm: setup
@@ -45,7 +46,7 @@ campaign-slurm: setup
 	@$(VENV)/bin/python -m workflows.retry_failed --configfile $(CONFIG)
 	$(SNAKEMAKE) --profile profiles/slurm --configfile $(CONFIG)
 	@$(VENV)/bin/python -m workflows.status --configfile $(CONFIG) --final
-	@echo "Campaign of $(CONFIG) is complete: see results/$$($(VENV)/bin/python -m analysis.campaign name $(CONFIG))/"
+	@echo "Campaign of $(CONFIG) is complete: see results/$$($(VENV)/bin/python -m workflows.describe name $(CONFIG))/"
 
 dry-run: setup
 	$(SNAKEMAKE) $(SNAKEMAKE_FLAGS) --dry-run

@@ -1,8 +1,8 @@
 # gsl-campaigns: one campaign config in, every YADE run it implies, a dataset and an error report out.
-# Run with `make campaign` (or `snakemake --configfile CONFIG --cores N`).
-
-
-configfile: "config/config.yaml"
+# Run with `make campaign` (or `snakemake --configfile CONFIG --cores N`). No `configfile:` here on
+# purpose: Snakemake would deep-merge a user's config into it, so that every key the user's campaign
+# leaves out came from the default campaign instead of the schema. common.smk reads the default
+# campaign only when no config is given.
 
 
 include: "workflows/rules/common.smk"

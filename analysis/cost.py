@@ -13,8 +13,8 @@ from __future__ import annotations
 
 import math
 
-from analysis import gsl
-from yade_scripts.geometry import generated_sphere_count, smallest_member_radius
+from analysis import gsl, kinds
+from analysis.clumps import generated_sphere_count, smallest_member_radius
 
 # Sphere-steps per second and thread, measured by `make bench` on the development
 # machine (1.46e6 at the last bench); a cluster's own figure goes in the profile
@@ -52,7 +52,7 @@ def run_spheres(run_spec: dict) -> int:
 def run_sphere_steps(run_spec: dict) -> float:
     """Upper bound of a run's work: lowering and driving both to their longest."""
     drive, vehicle = run_spec["drive"], run_spec["vehicle"]
-    length = vehicle["diameter"] if vehicle["kind"] == "wheel" else vehicle["pitch"]
+    length = vehicle[kinds.KINDS[vehicle["kind"]].law.length_key]
     simulated = gsl.time_from_dimensionless(
         tau=drive["lower_tau_max"] + drive["drive_tau"], gravity=run_spec["gravity"], length=length
     )

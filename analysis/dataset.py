@@ -14,88 +14,13 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from analysis import failures
+from analysis import failures, kinds, quantities
 from analysis.gsl import GEOMETRY_UNITS
 from analysis.provenance import utc_now
 
 CONVENTIONS = "CF-1.10"
 
-# summary.json key -> (units, long_name)
-SUMMARY_VARIABLES: dict[str, tuple[str, str]] = {
-    "power_mean": ("W", "steady-state mean driving power (torque times angular speed)"),
-    "power_se": ("W", "standard error of the mean driving power (autocorrelation-corrected)"),
-    "velocity_mean": ("m s-1", "steady-state mean forward velocity"),
-    "velocity_se": ("m s-1", "standard error of the mean forward velocity (autocorrelation-corrected)"),
-    "sinkage_mean": ("m", "steady-state mean sinkage below the bed's own surface"),
-    "sinkage_se": ("m", "standard error of the mean sinkage (autocorrelation-corrected)"),
-    "slip_mean": ("1", "steady-state mean slip 1 - V/(omega R)"),
-    "slip_se": ("1", "standard error of the mean slip (autocorrelation-corrected)"),
-    "torque_mean": ("N m", "steady-state mean driving torque about the axle"),
-    "torque_se": ("N m", "standard error of the mean driving torque (autocorrelation-corrected)"),
-    "normal_force_mean": ("N", "steady-state mean vertical contact force on the wheel"),
-    "normal_force_se": ("N", "standard error of the mean vertical contact force (autocorrelation-corrected)"),
-    "power_n_eff": ("1", "effective (independent) samples of power in the window, n / tau_int"),
-    "velocity_n_eff": ("1", "effective (independent) samples of velocity in the window, n / tau_int"),
-    "sinkage_grains": ("1", "steady-state mean sinkage in mean grain diameters"),
-    "window_start_time": ("s", "start of the averaging window, time since drive start"),
-    "window_end_time": ("s", "end of the averaging window, time since drive start"),
-    "window_start_tau": ("1", "start of the averaging window, t sqrt(g/l) since drive start"),
-    "window_end_tau": ("1", "end of the averaging window, t sqrt(g/l) since drive start"),
-    "window_samples": ("1", "number of samples in the averaging window"),
-    "window_revolutions": ("1", "turns of the vehicle during the averaging window"),
-    "window_travel_grains": ("1", "distance driven during the averaging window, in mean grain diameters"),
-    "window_tau_needed": (
-        "1",
-        "averaging window the early-stop tolerance would need, t sqrt(g/l), extrapolated from this one",
-    ),
-    "max_drive_steps": ("1", "DEM steps of the longest driving phase the config allows"),
-    "drive_time": ("s", "simulated duration of the driving phase"),
-    "lowering_time": ("s", "simulated duration of the lowering phase (excluded from averages)"),
-    "lowering_weight_ratio": ("1", "vertical contact force over weight at the end of lowering"),
-    "timestep": ("s", "DEM time step"),
-    "critical_timestep": ("s", "P-wave critical time step"),
-    "spheres": ("1", "number of spheres (clump members) in the run"),
-    "sphere_steps": ("1", "spheres times DEM steps of the driving phase"),
-    "total_steps": ("1", "DEM steps of the scene since bed generation"),
-    "wall_time_s": ("s", "wall-clock time of the YADE run"),
-    "bed_porosity": ("1", "porosity of the settled bed"),
-    "grouser_spacing": ("rad", "angular spacing of the straight grousers"),
-    "grouser_spacing_ok": ("1", "1 when the straight grousers meet the spec's spacing criterion, else 0"),
-    "grouser_spacing_bound": (
-        "rad",
-        "largest grouser spacing meeting the spec criterion at the measured slip and sinkage",
-    ),
-}
-
-
-GEOMETRY_LONG_NAMES = {
-    "wheel": {"diameter": "wheel rim diameter", "width": "wheel width", "mass": "wheel load mass"},
-    "screw": {
-        "pitch": "screw pitch",
-        "r_inner": "screw core radius",
-        "r_outer": "screw flight tip radius",
-        "length": "screw pontoon length",
-        "mass": "vehicle mass",
-    },
-}
-SCALAR_LONG_NAMES = {
-    "wheel": {"r": "length scalar r", "s": "mass scalar s", "q": "gravity scalar q"},
-    "screw": {"a": "pitch scalar a", "b": "mass scalar b", "c": "gravity scalar c"},
-}
-
-
-def read_series(path: str | Path) -> pd.DataFrame:
-    """A run's time-series CSV; the ``name [unit]`` header becomes names, units in ``attrs``."""
-    frame = pd.read_csv(path)
-    units = {}
-    names = []
-    for column in frame.columns:
-        name, _, unit = column.partition(" [")
-        names.append(name)
-        units[name] = unit.rstrip("]")
-    frame.columns = names
-    frame.attrs["units"] = units
-    return frame
+SUMMARY_VARIABLES = quantities.summary_variables()
 
 
 def _global_attrs(provenance: Mapping, summaries: Mapping[str, dict], title: str) -> dict:
@@ -109,6 +34,8 @@ def _global_attrs(provenance: Mapping, summaries: Mapping[str, dict], title: str
         "history": f"{utc_now()} created by analysis.dataset",
         "campaign": provenance["campaign"],
         "config_hash": provenance["config_hash"],
+        # The whole campaign as it ran, defaults included: every value any run used.
+        "campaign_config": provenance["campaign_config"],
         "git_revision": first.get("git_revision") or "unknown",
         "yade_version": str(first.get("yade_version")),
         "material": provenance["material"],
@@ -148,6 +75,7 @@ def build_summary(table: pd.DataFrame, summaries: Mapping[str, dict], provenance
     the run's summary JSON.
     """
     kind_name = str(table["kind"].iloc[0])
+    kind = kinds.KINDS[kind_name]
     sets = list(dict.fromkeys(table["set"].astype(str)))
     speeds = sorted(table["speed"].unique())
     seeds = sorted(table["seed"].unique())
@@ -240,11 +168,11 @@ def build_summary(table: pd.DataFrame, summaries: Mapping[str, dict], provenance
         "gravity": ("set", per_set["gravity"].to_numpy(), {"units": "m s-2", "long_name": "gravity"}),
         **{
             key: ("set", per_set[key].to_numpy(), {"units": GEOMETRY_UNITS[key], "long_name": long_name})
-            for key, long_name in GEOMETRY_LONG_NAMES[kind_name].items()
+            for key, long_name in kind.geometry_long_names.items()
         },
         **{
             key: ("set", per_set[key].to_numpy(), {"units": "1", "long_name": long_name})
-            for key, long_name in SCALAR_LONG_NAMES[kind_name].items()
+            for key, long_name in kind.scalar_long_names.items()
         },
     }
     ds = xr.Dataset(data_vars, coords=coords)
@@ -268,18 +196,17 @@ def build_timeseries(
     """
     run_ids = list(table["run_id"])
     length = max((len(frame) for frame in series.values()), default=0)
-    first = next(iter(series.values()), None)
     data_vars = {}
-    for name in [] if first is None else first.columns:
+    for quantity in quantities.SERIES if series else ():
         values = np.full((len(run_ids), length), np.nan)
         for i, run_id in enumerate(run_ids):
             if run_id in series:
-                column = series[run_id][name].to_numpy()
+                column = series[run_id][quantity.name].to_numpy()
                 values[i, : column.size] = column
-        data_vars[name] = (
+        data_vars[quantity.name] = (
             ("run", "sample"),
             values,
-            {"units": first.attrs["units"][name], "long_name": SERIES_LONG_NAMES[name]},
+            {"units": quantity.units, "long_name": quantity.long_name},
         )
     coords = {
         "run": ("run", np.array(run_ids, dtype=object), {"long_name": "run id", "units": "1"}),
@@ -301,22 +228,6 @@ def build_timeseries(
         provenance, summaries, "Driving-phase time series of a granular scaling-law campaign"
     )
     return ds
-
-
-SERIES_LONG_NAMES = {
-    "time": "time since the start of the driving phase",
-    "tau": "dimensionless time t sqrt(g/l) since the start of the driving phase",
-    "x": "wheel centre position along travel",
-    "z": "wheel centre height above the bed bottom",
-    "velocity": "forward velocity of the wheel centre",
-    "vertical_velocity": "vertical velocity of the wheel centre",
-    "sinkage": "sinkage of the rim bottom below the bed's own surface",
-    "torque": "driving torque about the axle",
-    "power": "driving power",
-    "slip": "slip 1 - V/(omega R)",
-    "normal_force": "vertical contact force on the wheel",
-    "traction_force": "forward contact force on the wheel",
-}
 
 
 def write_netcdf(ds: xr.Dataset, path: str | Path, compress: bool = False) -> None:

@@ -19,9 +19,7 @@ from dataclasses import dataclass
 import yaml
 
 from analysis import gsl
-
-WHEEL_SCALARS = gsl.KINDS["wheel"].scalar_names
-SCREW_SCALARS = gsl.KINDS["screw"].scalar_names
+from analysis.kinds import KINDS
 
 
 @dataclass(frozen=True)
@@ -59,9 +57,6 @@ def parse_set(text: str, index: int, scalar_names: Sequence[str]) -> ScalarSet:
     return ScalarSet(name, values[length_name], values[mass_name], values[gravity_name])
 
 
-KINDS = gsl.KINDS
-
-
 def design_rows(
     kind: str,
     *,
@@ -75,7 +70,7 @@ def design_rows(
     ``geometry`` holds the reference design (``diameter, width, mass`` for a
     wheel; ``pitch, r_inner, r_outer, length, mass`` for a screw).
     """
-    spec = KINDS[kind]
+    spec = KINDS[kind].law
     rows = []
     for scalar_set in (ScalarSet("1", 1.0, 1.0, 1.0), *sets):
         scalars = dict(
@@ -124,7 +119,7 @@ def format_table(rows: Sequence[dict]) -> str:
 
 def config_fragment(kind: str, args: argparse.Namespace, rows: Sequence[dict]) -> object:
     """The part of a campaign config this design defines, with the derived table."""
-    spec = KINDS[kind]
+    spec = KINDS[kind].law
     scalar_names, geometry_keys = spec.scalar_names, spec.geometry_keys
     vehicle: dict = {"kind": kind, **{k: getattr(args, k) for k in geometry_keys}}
     vehicle["sets"] = [{"name": row["set"], **{k: row[k] for k in scalar_names}} for row in rows]
@@ -165,19 +160,12 @@ def build_parser() -> argparse.ArgumentParser:
         description="Design a scaled campaign from a reference wheel or screw pontoon.",
     )
     sub = parser.add_subparsers(dest="kind", required=True, parser_class=_OneLineParser)
-    wheel = sub.add_parser("wheel", help="wheel (GSL), scalars r, s, q")
-    for key, help_text in (("diameter", "m"), ("width", "m"), ("mass", "kg")):
-        wheel.add_argument(f"--{key}", type=_positive, required=True, help=help_text)
-    screw = sub.add_parser("screw", help="screw pontoons (HGSL), scalars a, b, c")
-    for key, help_text in (
-        ("pitch", "m"),
-        ("r-inner", "m"),
-        ("r-outer", "m"),
-        ("length", "m"),
-        ("mass", "kg (whole vehicle)"),
-    ):
-        screw.add_argument(f"--{key}", type=_positive, required=True, help=help_text)
-    for p, names in ((wheel, WHEEL_SCALARS), (screw, SCREW_SCALARS)):
+    for kind in KINDS.values():
+        names = kind.law.scalar_names
+        p = sub.add_parser(kind.name, help=f"{kind.title}, scalars {', '.join(names)}")
+        for key in kind.law.geometry_keys:
+            help_text = f"{gsl.GEOMETRY_UNITS[key]} ({kind.geometry_long_names[key]})"
+            p.add_argument(f"--{key.replace('_', '-')}", type=_positive, required=True, help=help_text)
         p.add_argument(
             "--rpm", type=_positive, nargs="+", required=True, help="reference angular speeds, 1/min"
         )
@@ -203,15 +191,17 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Entry point; returns the process exit status."""
     parser = build_parser()
     args = parser.parse_args(argv)
-    scalar_names = KINDS[args.kind].scalar_names
+    scalar_names = KINDS[args.kind].law.scalar_names
     try:
         sets = [parse_set(text, i + 2, scalar_names) for i, text in enumerate(args.sets)]
         names = ["1", *(s.name for s in sets)]
         if len(set(names)) != len(names):
             raise ValueError(f"--set: set names must be unique, got {names}")
-        if args.kind == "screw" and args.r_inner >= args.r_outer:
-            raise ValueError("--r-inner must be smaller than --r-outer")
-        geometry = {key: getattr(args, key) for key in KINDS[args.kind].geometry_keys}
+        geometry = {key: getattr(args, key) for key in KINDS[args.kind].law.geometry_keys}
+        problem = KINDS[args.kind].check(geometry)
+        if problem:
+            key, message = problem
+            raise ValueError(f"--{key.removeprefix('vehicle.').replace('_', '-')} {message}")
         rows = design_rows(args.kind, geometry=geometry, rpm=args.rpm, gravity=args.gravity, sets=sets)
     except (ValueError, gsl.ScalingError) as exc:
         parser.exit(2, f"{parser.prog}: error: {exc}\n")

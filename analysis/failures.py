@@ -24,6 +24,8 @@ FAILED = "failed"
 COMPLETED = "completed"
 # Prefixes of the one-line reasons the YADE scripts exit with (SystemExit messages).
 REASON_PREFIXES = ("run:", "bed:", "settling:", "resettling:", "relaxing:")
+# Exit statuses of a YADE job that stopped on a signal after saving (yade_scripts/checkpoint.py).
+STOPPED_EXITS = {128 + s: s.name for s in (signal.SIGTERM, signal.SIGINT)}
 
 
 def is_failed(summary: dict) -> bool:
@@ -37,6 +39,9 @@ def reason_of(error: BaseException, log_tail: list[str]) -> str:
         return f"timeout: still running after {error.timeout / 60:.3g} min (simulation.max_wall_minutes)"
     if isinstance(error, subprocess.CalledProcessError) and error.returncode < 0:
         return f"killed by signal {signal.Signals(-error.returncode).name}"
+    if isinstance(error, subprocess.CalledProcessError) and error.returncode in STOPPED_EXITS:
+        name = STOPPED_EXITS[error.returncode]
+        return f"stopped by {name}: wrote its last safe point as a checkpoint, resumes from it"
     for line in reversed(log_tail):
         text = line.strip()
         if text.startswith(REASON_PREFIXES):

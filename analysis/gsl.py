@@ -178,15 +178,16 @@ def predict_screw(
     return power * f.power, velocity * f.velocity
 
 
-# ------------------------------------------------------- vehicle kinds
+# ------------------------------------------------------- the two parameterisations
 
 
 @dataclass(frozen=True)
-class VehicleKind:
+class Law:
     """One parameterisation of the law: its scalar names, design keys and functions.
 
     ``length_key`` is the law's characteristic length (``L`` of the groups),
-    ``width_key`` the extent tied to mass by ``s r^-2`` (``b a^-2``).
+    ``width_key`` the extent tied to mass by ``s r^-2`` (``b a^-2``). The vehicle
+    kinds that use them are registered in :mod:`analysis.kinds`.
     """
 
     scalar_names: tuple[str, str, str]
@@ -197,7 +198,10 @@ class VehicleKind:
     predict: Callable[..., tuple[float, float]]
 
 
-# SI units of every design key of either kind.
+# What the law predicts, in the order ``Law.predict`` returns them.
+LAW_OUTPUTS = ("power", "velocity")
+
+# SI units of every design key of either parameterisation.
 GEOMETRY_UNITS = {
     "diameter": "m",
     "width": "m",
@@ -208,21 +212,17 @@ GEOMETRY_UNITS = {
     "mass": "kg",
 }
 
-KINDS: dict[str, VehicleKind] = {
-    "wheel": VehicleKind(
-        ("r", "s", "q"), ("diameter", "width", "mass"), "diameter", "width", scale_wheel, predict_wheel
-    ),
-    "screw": VehicleKind(
-        ("a", "b", "c"),
-        ("pitch", "r_inner", "r_outer", "length", "mass"),
-        "pitch",
-        "length",
-        scale_screw,
-        predict_screw,
-    ),
-}
-
-ALL_SCALAR_NAMES = tuple(name for kind in KINDS.values() for name in kind.scalar_names)
+WHEEL_LAW = Law(
+    ("r", "s", "q"), ("diameter", "width", "mass"), "diameter", "width", scale_wheel, predict_wheel
+)
+SCREW_LAW = Law(
+    ("a", "b", "c"),
+    ("pitch", "r_inner", "r_outer", "length", "mass"),
+    "pitch",
+    "length",
+    scale_screw,
+    predict_screw,
+)
 
 
 # ----------------------------------------------------- dimensionless groups

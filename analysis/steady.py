@@ -26,6 +26,8 @@ from collections.abc import Mapping
 
 import numpy as np
 
+from analysis import quantities
+
 
 def autocorrelation(values: np.ndarray) -> np.ndarray:
     """Sample autocorrelation at lags ``0 .. n-1`` (biased normalisation, via FFT)."""
@@ -66,10 +68,10 @@ def effective_samples(values: np.ndarray) -> float:
 
 
 # The series whose steadiness decides the window (the spec: the window must be in steady
-# sinkage), and those whose means must also be known to the tolerance (sinkage is no
-# comparison quantity, and a relative error of a near-zero sinkage means nothing).
-STEADY_SERIES = ("power", "velocity", "sinkage")
-PRECISE_SERIES = ("power", "velocity")
+# sinkage), and those whose means must also be known to the tolerance: the compared ones
+# (sinkage is no comparison quantity, and a relative error of a near-zero sinkage means nothing).
+STEADY_SERIES = quantities.STEADINESS
+PRECISE_SERIES = tuple(q.name for q in quantities.COMPARED)
 
 
 def window_start(tau: np.ndarray, start_tau: float) -> int:

@@ -11,6 +11,8 @@ import math
 
 import xarray as xr
 
+from analysis import quantities
+
 # (row key, column heading) of the report's runs table.
 WINDOW_COLUMNS: list[tuple[str, str]] = [
     ("run", "run"),
@@ -18,12 +20,11 @@ WINDOW_COLUMNS: list[tuple[str, str]] = [
     ("window_tau", "window [tau]"),
     ("turns_txt", "turns"),
     ("travel_txt", "travel [grains]"),
-    ("power_txt", "P [W] ± SE"),
-    ("power_rel_txt", "P SE [%]"),
-    ("power_n_eff_txt", "P n_eff"),
-    ("velocity_txt", "V [m/s] ± SE"),
-    ("velocity_rel_txt", "V SE [%]"),
-    ("velocity_n_eff_txt", "V n_eff"),
+    *quantities.compared_columns(
+        ("{q.name}_txt", "{q.symbol} [{q.units}] ± SE"),
+        ("{q.name}_rel_txt", "{q.symbol} SE [%]"),
+        ("{q.name}_n_eff_txt", "{q.symbol} n_eff"),
+    ),
     ("termination", "ended by"),
     ("needed_txt", "needed [tau]"),
     ("tolerance_txt", "tolerance met"),
@@ -56,9 +57,9 @@ def window_rows(summary: xr.Dataset) -> list[dict]:
                     "steady": bool(int(run["steady"])),
                     "steady_reason": str(run["steady_reason"].values),
                 }
-                for name, unit_format in (("power", "{:.4g}"), ("velocity", "{:.3g}")):
+                for name in (q.name for q in quantities.COMPARED):
                     mean, se = float(run[f"{name}_mean"]), float(run[f"{name}_se"])
-                    row[f"{name}_txt"] = f"{unit_format.format(mean)} ± {se:.2g}"
+                    row[f"{name}_txt"] = f"{mean:.4g} ± {se:.2g}"
                     row[f"{name}_rel"] = _relative_percent(mean, se)
                     row[f"{name}_n_eff"] = float(run[f"{name}_n_eff"])
                     row[f"{name}_rel_txt"] = f"{row[f'{name}_rel']:.1f}"
@@ -94,7 +95,9 @@ def window_notes(summary: xr.Dataset) -> list[str]:
         )
     least = summary.attrs.get("min_effective_samples")
     if least is not None:
-        few = [r["run"] for r in rows if min(r["power_n_eff"], r["velocity_n_eff"]) < float(least)]
+        few = [
+            r["run"] for r in rows if min(r[f"{q.name}_n_eff"] for q in quantities.COMPARED) < float(least)
+        ]
         if few:
             notes.append(
                 f"{len(few)} runs average fewer than {least} effective samples of power or velocity: "

@@ -10,13 +10,14 @@ import sys
 import time
 
 import numpy as np
-from common import (
+from yade import O
+
+from yade_scripts.common import (
     load_params,
     sphere_count,
 )
-from run_vehicle import load_bed_scene
-from vehicles import build_vehicle
-from yade import O
+from yade_scripts.run_vehicle import load_bed_scene
+from yade_scripts.vehicles import build_vehicle
 
 params = load_params(sys.argv)
 ids, _, meta = load_bed_scene(params)

@@ -26,12 +26,12 @@ from pathlib import Path
 import pandas as pd
 import yaml
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
+from analysis import cost, kinds
+from analysis.campaign import load
+from analysis.resources import Resources
+from workflows.yade_launch import run_yade
 
-from analysis import cost, gsl  # noqa: E402
-from analysis.campaign import load  # noqa: E402
-from workflows.yade_launch import run_yade  # noqa: E402
+ROOT = Path(__file__).resolve().parents[1]
 
 
 def _bare_rate(params: dict, *, copies: int, steps: int, threads: int) -> float:
@@ -66,7 +66,7 @@ def planning_config(base: dict) -> dict:
     config["seeds"] = 10
     config["bed"].update(length=0.6, width=0.2)
     kind = config["vehicle"].get("kind", "wheel")
-    length, mass, gravity = gsl.KINDS[kind].scalar_names
+    length, mass, gravity = kinds.KINDS[kind].law.scalar_names
     config["vehicle"]["sets"] = [
         {"name": f"s{i}", length: 1, mass: 1 + 0.02 * i, gravity: 1 if i % 2 == 0 else 0.5} for i in range(20)
     ]
@@ -173,7 +173,7 @@ def main(argv: list[str] | None = None) -> int:
     needed = [s["window_tau_needed"] for s in summaries.values()]
     run_windows = [s["window_end_tau"] - s["window_start_tau"] for s in summaries.values()]
     ratios = [s["sphere_steps_total"] / cost.run_sphere_steps(campaign.runs[r]) for r, s in summaries.items()]
-    requests = [campaign.run_runtime_minutes(r, 1) for r in summaries]
+    requests = [Resources(campaign).run_runtime_minutes(r, 1) for r in summaries]
     walls = [s["wall_time_s"] / 60 for s in summaries.values()]
     reference = next(r for r in campaign.runs.values() if r["set"] == campaign.sets[0]["name"])
     bare = dict(reference)

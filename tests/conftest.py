@@ -31,6 +31,7 @@ TINY_CONFIG = {
         "width": 0.025,
         "mass": 0.5,
         "segments": 24,
+        "outline": {"type": "straight_grousers", "count": 12, "height": 0.005, "thickness": 0.002},
         "sets": [{"name": "1", "r": 1, "s": 1}, {"name": "heavy", "r": 1, "s": 1.4}],
     },
     "simulation": {
@@ -65,22 +66,16 @@ SNAKEMAKE = str(Path(sys.executable).with_name("snakemake"))
 
 
 def snakemake(
-    workdir: Path, config: Path, *extra: str, env: dict | None = None
+    workdir: Path, config: Path | None, *extra: str, env: dict | None = None
 ) -> subprocess.CompletedProcess:
-    """Run the project's workflow in ``workdir`` on ``config`` with two cores (``env``: extra variables)."""
+    """Run the project's workflow in ``workdir`` on ``config`` (None: none given) with two cores.
+
+    ``env``: extra environment variables.
+    """
+    configfile = [] if config is None else ["--configfile", str(config)]
     return subprocess.run(
-        [
-            SNAKEMAKE,
-            "-s",
-            str(ROOT / "Snakefile"),
-            "--directory",
-            str(workdir),
-            "--configfile",
-            str(config),
-            "--cores",
-            "2",
-            *extra,
-        ],
+        [SNAKEMAKE, "-s", str(ROOT / "Snakefile"), "--directory", str(workdir), *configfile]
+        + ["--cores", "2", *extra],
         capture_output=True,
         text=True,
         check=False,

@@ -1,4 +1,4 @@
-"""Config validation and expansion (analysis.campaign)."""
+"""Config validation (analysis.config, analysis.config_checks) and expansion (analysis.campaign)."""
 
 import copy
 import math
@@ -7,27 +7,29 @@ import sys
 
 import pytest
 
-from analysis import campaign, gsl
+from analysis import campaign, config_checks, gsl
+from analysis import config as config_module
+from analysis.resources import Resources
 from tests.conftest import ROOT, write_config
 
 
 def expand(config):
-    return campaign.expand(campaign.validate(config))
+    return campaign.expand(config_module.validate(config))
 
 
 def test_defaults_are_filled_and_material_is_bp1(tiny_config):
     del tiny_config["material"]
-    config = campaign.validate(tiny_config)
+    config = config_module.validate(tiny_config)
     assert config["material"]["grain"] == {"density": 3150, "young": 7.3e7, "poisson": 0.25}
     assert config["material"]["grain_wheel"]["friction"] == 0.57
     assert config["material"]["clumps"]["bisphere_fraction"] == 0.5
     assert config["simulation"]["threads"] == 1
-    assert campaign.set_scalars(config, 1) == {"r": 1, "s": 1.4, "q": 1.0}
+    assert config_checks.set_scalars(config, 1) == {"r": 1, "s": 1.4, "q": 1.0}
 
 
 def test_yaml11_exponent_strings_are_numbers(tiny_config):
     tiny_config["material"]["grain"]["young"] = "7.3e6"
-    assert campaign.validate(tiny_config)["material"]["grain"]["young"] == 7.3e6
+    assert config_module.validate(tiny_config)["material"]["grain"]["young"] == 7.3e6
 
 
 @pytest.mark.parametrize(
@@ -47,8 +49,8 @@ def test_yaml11_exponent_strings_are_numbers(tiny_config):
 )
 def test_schema_errors_name_the_key(tiny_config, mutate, key):
     mutate(tiny_config)
-    with pytest.raises(campaign.ConfigError) as info:
-        campaign.validate(tiny_config)
+    with pytest.raises(config_module.ConfigError) as info:
+        config_module.validate(tiny_config)
     assert f"config key {key}" in str(info.value)
 
 
@@ -68,7 +70,7 @@ def test_schema_errors_name_the_key(tiny_config, mutate, key):
 )
 def test_semantic_errors_name_the_key(tiny_config, mutate, key):
     mutate(tiny_config)
-    with pytest.raises(campaign.ConfigError) as info:
+    with pytest.raises(config_module.ConfigError) as info:
         expand(tiny_config)
     assert f"config key {key}" in str(info.value)
 
@@ -138,7 +140,7 @@ def test_beds_are_shared_per_gravity_and_seed(tiny_config):
 def test_bed_seeds_are_derived_from_material_box_and_replicate_only(tiny_config):
     tiny_config["seeds"] = 2
     tiny_config["vehicle"]["sets"].append({"name": "moon", "r": 1, "s": 1, "q": 1 / 6})
-    c = expand(campaign.validate(tiny_config))
+    c = expand(config_module.validate(tiny_config))
     by_replicate: dict[int, set[int]] = {}
     for bed in c.beds.values():
         by_replicate.setdefault(bed["replicate"], set()).add(bed["seed"])
@@ -146,21 +148,21 @@ def test_bed_seeds_are_derived_from_material_box_and_replicate_only(tiny_config)
     assert all(len(seeds) == 1 for seeds in by_replicate.values())
     assert by_replicate[1] != by_replicate[2]
     assert all(run["bed_seed"] == c.beds[run["bed_id"]]["seed"] for run in c.runs.values())
-    again = expand(campaign.validate(copy.deepcopy(tiny_config)))
+    again = expand(config_module.validate(copy.deepcopy(tiny_config)))
     assert {b: v["seed"] for b, v in again.beds.items()} == {b: v["seed"] for b, v in c.beds.items()}
     tiny_config["bed"]["length"] = 0.25
-    moved = expand(campaign.validate(tiny_config))
+    moved = expand(config_module.validate(tiny_config))
     assert {v["seed"] for v in moved.beds.values()}.isdisjoint({v["seed"] for v in c.beds.values()})
     tiny_config["bed"]["length"] = 0.24
     tiny_config["rpm"] = [20]  # run parameters do not touch the packing
-    assert {v["seed"] for v in expand(campaign.validate(tiny_config)).beds.values()} == {
+    assert {v["seed"] for v in expand(config_module.validate(tiny_config)).beds.values()} == {
         v["seed"] for v in c.beds.values()
     }
 
 
 def test_seed_count_means_one_to_n(tiny_config):
     tiny_config["seeds"] = 3
-    assert campaign.seeds_of(campaign.validate(tiny_config)) == [1, 2, 3]
+    assert campaign.seeds_of(config_module.validate(tiny_config)) == [1, 2, 3]
 
 
 def test_report_options_do_not_change_run_parameters(tiny_config):
@@ -179,7 +181,7 @@ def test_campaign_cli_reports_bad_file(tmp_path, tiny_config):
     tiny_config["vehicle"]["mass"] = -3
     path = write_config(tmp_path / "bad.yaml", tiny_config)
     result = subprocess.run(
-        [sys.executable, "-m", "analysis.campaign", "check", str(path)],
+        [sys.executable, "-m", "workflows.describe", "check", str(path)],
         cwd=ROOT,
         capture_output=True,
         text=True,
@@ -192,10 +194,11 @@ def test_campaign_cli_reports_bad_file(tmp_path, tiny_config):
 def test_longest_runs_are_scheduled_first(tiny_config):
     tiny_config["vehicle"]["sets"].append({"name": "moon", "r": 1, "s": 1, "q": 1 / 6})
     c = expand(tiny_config)
-    assert c.run_cost_rank("setmoon_speed1_seed1") > c.run_cost_rank("setheavy_speed1_seed1")
+    resources = Resources(c)
+    assert resources.run_priority("setmoon_speed1_seed1") > resources.run_priority("setheavy_speed1_seed1")
     lunar_bed = c.runs["setmoon_speed1_seed1"]["bed_id"]
     earth_bed = c.runs["set1_speed1_seed1"]["bed_id"]
-    assert c.bed_cost_rank(lunar_bed) > c.bed_cost_rank(earth_bed)
+    assert Resources(c).bed_priority(lunar_bed) > Resources(c).bed_priority(earth_bed)
 
 
 def test_bihelix_outline_scales_lengths_but_not_angles(tiny_config):
@@ -256,15 +259,15 @@ def test_screw_sets_are_derived_by_the_helical_law(tiny_screw_config):
 )
 def test_screw_config_errors_name_the_key(tiny_screw_config, mutate, key):
     mutate(tiny_screw_config)
-    with pytest.raises(campaign.ConfigError) as info:
+    with pytest.raises(config_module.ConfigError) as info:
         expand(tiny_screw_config)
     assert f"config key {key}" in str(info.value)
 
 
 def test_screw_config_needs_its_geometry(tiny_screw_config):
     del tiny_screw_config["vehicle"]["pitch"]
-    with pytest.raises(campaign.ConfigError, match="config key vehicle: 'pitch' is a required property"):
-        campaign.validate(tiny_screw_config)
+    with pytest.raises(config_module.ConfigError, match="config key vehicle: 'pitch' is a required property"):
+        config_module.validate(tiny_screw_config)
 
 
 def test_run_and_bed_ids_follow_the_grammar_the_workflow_constrains_them_to(tiny_config):
@@ -272,20 +275,21 @@ def test_run_and_bed_ids_follow_the_grammar_the_workflow_constrains_them_to(tiny
 
     tiny_config["seeds"] = 2
     tiny_config["vehicle"]["sets"].append({"name": "Moon-2", "r": 1, "s": 1, "q": 1 / 6})
-    c = expand(campaign.validate(tiny_config))
+    c = expand(config_module.validate(tiny_config))
     assert all(re.fullmatch(campaign.RUN_ID_PATTERN, run_id) for run_id in c.runs)
     assert all(re.fullmatch(campaign.BED_ID_PATTERN, bed_id) for bed_id in c.beds)
 
 
 def test_cluster_requests_grow_with_work_and_attempt(tiny_config):
-    c = expand(campaign.validate(tiny_config))
+    c = expand(config_module.validate(tiny_config))
     run_id = "set1_speed1_seed1"
-    first, second = c.run_runtime_minutes(run_id, 1), c.run_runtime_minutes(run_id, 2)
+    resources = Resources(c)
+    first, second = resources.run_runtime_minutes(run_id, 1), resources.run_runtime_minutes(run_id, 2)
     assert first >= 1 and second == pytest.approx(2 * first, abs=1)
-    assert c.run_memory_mb(run_id, 2) == pytest.approx(2 * c.run_memory_mb(run_id, 1), abs=1)
+    assert resources.run_memory_mb(run_id, 2) == pytest.approx(2 * resources.run_memory_mb(run_id, 1), abs=1)
     longer = copy.deepcopy(tiny_config)
     longer["simulation"]["drive_tau"] = 30.0
-    assert expand(campaign.validate(longer)).run_runtime_minutes(run_id, 1) > first
+    assert Resources(expand(config_module.validate(longer))).run_runtime_minutes(run_id, 1) > first
     slower = copy.deepcopy(tiny_config)
     slower["cluster"] = {"sphere_steps_per_second": 1.0e5}
-    assert expand(campaign.validate(slower)).run_runtime_minutes(run_id, 1) > first
+    assert Resources(expand(config_module.validate(slower))).run_runtime_minutes(run_id, 1) > first

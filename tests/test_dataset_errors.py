@@ -6,19 +6,25 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from analysis import campaign, dataset, errors, gsl
+from analysis import campaign, config, dataset, errors, gsl, kinds, quantities
 
-PROVENANCE = {"campaign": "tiny", "config_hash": "abc", "material": "BP-1", "material_source": "spec"}
+PROVENANCE = {
+    "campaign": "tiny",
+    "config_hash": "abc",
+    "campaign_config": "{}",
+    "material": "BP-1",
+    "material_source": "spec",
+}
 
 
 def synthetic(tiny_config, power_error=0.05, velocity_error=-0.02):
     """Run table and summaries where the scaled set misses the law by known fractions."""
     tiny_config["rpm"] = [20, 40]
     tiny_config["seeds"] = 2
-    kind = gsl.KINDS[tiny_config["vehicle"].get("kind", "wheel")]
+    kind = kinds.KINDS[tiny_config["vehicle"].get("kind", "wheel")].law
     moon = dict(zip(kind.scalar_names, (1, 1, 1 / 6), strict=True))
     tiny_config["vehicle"]["sets"].append({"name": "moon", **moon})
-    c = campaign.expand(campaign.validate(tiny_config))
+    c = campaign.expand(config.validate(tiny_config))
     table = pd.DataFrame(c.run_rows())
     summaries = {}
     for row in table.to_dict("records"):
@@ -98,13 +104,13 @@ def test_timeseries_dataset_pads_shorter_runs(tiny_config):
     series = {}
     for k, run_id in enumerate(table["run_id"]):
         n = 5 + k
-        frame = pd.DataFrame({name: np.arange(n, dtype=float) for name in dataset.SERIES_LONG_NAMES})
-        frame.attrs["units"] = {name: "1" for name in dataset.SERIES_LONG_NAMES}
+        frame = pd.DataFrame({name: np.arange(n, dtype=float) for name in quantities.SERIES_NAMES})
+        frame.attrs["units"] = {name: "1" for name in quantities.SERIES_NAMES}
         series[run_id] = frame
     ds = dataset.build_timeseries(table, series, summaries, PROVENANCE)
     assert ds.sizes["run"] == len(table) and ds.sizes["sample"] == 5 + len(table) - 1
     assert np.isnan(ds["power"].isel(run=0).values[-1])
-    assert ds["power"].attrs["long_name"] == "driving power"
+    assert ds["power"].attrs["long_name"] == quantities.BY_NAME["power"].long_name
 
 
 def test_screw_errors_use_the_helical_law(tiny_screw_config):
@@ -136,7 +142,7 @@ def test_a_failed_run_is_named_and_left_out_not_averaged(tiny_config, tmp_path):
 
     import xarray as xr
 
-    from analysis import failures, report
+    from analysis import failures, notes, report
 
     table, summaries = synthetic(tiny_config)
     log = tmp_path / "run.log"
@@ -161,8 +167,8 @@ def test_a_failed_run_is_named_and_left_out_not_averaged(tiny_config, tmp_path):
     series = {}
     for run_id in table["run_id"]:
         if run_id != failed_id:
-            frame = pd.DataFrame({name: np.arange(5.0) for name in dataset.SERIES_LONG_NAMES})
-            frame.attrs["units"] = {name: "1" for name in dataset.SERIES_LONG_NAMES}
+            frame = pd.DataFrame({name: np.arange(5.0) for name in quantities.SERIES_NAMES})
+            frame.attrs["units"] = {name: "1" for name in quantities.SERIES_NAMES}
             series[run_id] = frame
     ts = dataset.build_timeseries(table, series, summaries, PROVENANCE)
     assert np.all(np.isnan(ts["power"].sel(run=failed_id).values))
@@ -170,7 +176,7 @@ def test_a_failed_run_is_named_and_left_out_not_averaged(tiny_config, tmp_path):
     path = tmp_path / "summary.nc"
     dataset.write_netcdf(ds, path)
     with xr.open_dataset(path) as back:
-        assert report.failed_runs(back) == {failed_id: summaries[failed_id]["reason"]}
+        assert notes.failed_runs(back) == {failed_id: summaries[failed_id]["reason"]}
     table_ds = errors.error_table(ds, sinkage_criterion_grains=10)
     index, _ = report.write_report(ds, ts, table_ds, tmp_path / "report", formats=("png",))
     html = index.read_text()
@@ -231,8 +237,8 @@ def test_runs_table_shows_each_window_and_flags_the_untrustworthy(tiny_config, t
 
     series = {}
     for run_id in table["run_id"]:
-        frame = pd.DataFrame({name: np.arange(5.0) for name in dataset.SERIES_LONG_NAMES})
-        frame.attrs["units"] = {name: "1" for name in dataset.SERIES_LONG_NAMES}
+        frame = pd.DataFrame({name: np.arange(5.0) for name in quantities.SERIES_NAMES})
+        frame.attrs["units"] = {name: "1" for name in quantities.SERIES_NAMES}
         series[run_id] = frame
     ts = dataset.build_timeseries(table, series, summaries, PROVENANCE)
     index, _ = report.write_report(

@@ -11,6 +11,7 @@ import pytest
 import yaml
 
 from analysis import design, gsl
+from analysis.kinds import KINDS
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -185,5 +186,5 @@ def test_bad_arguments_get_one_line_and_status_2(args, named):
 
 
 def test_parse_set_defaults_gravity_and_numbers_unnamed_sets():
-    got = design.parse_set("r=2,s=3", 4, design.WHEEL_SCALARS)
+    got = design.parse_set("r=2,s=3", 4, KINDS["wheel"].law.scalar_names)
     assert got == design.ScalarSet("4", 2.0, 3.0, 1.0)

@@ -1,4 +1,4 @@
-"""Wheel facet meshes and clump recipes (yade_scripts.geometry, numpy only)."""
+"""Wheel facet meshes (yade_scripts.geometry), the outline registry and clump recipes (numpy only)."""
 
 import math
 from collections import Counter
@@ -6,6 +6,7 @@ from collections import Counter
 import numpy as np
 import pytest
 
+from analysis import clumps, outlines
 from yade_scripts import geometry
 
 GROUSERS = {"type": "straight_grousers", "count": 10, "height": 0.005, "thickness": 0.002}
@@ -40,8 +41,8 @@ def test_grouser_plates_are_closed_apart_from_their_hidden_inner_face():
 
 
 def test_outer_radius_includes_grousers():
-    assert geometry.outer_radius(diameter=0.1, outline=GROUSERS) == pytest.approx(0.055)
-    assert geometry.outer_radius(diameter=0.1, outline={"type": "smooth"}) == pytest.approx(0.05)
+    assert outlines.outer_radius(diameter=0.1, outline=GROUSERS) == pytest.approx(0.055)
+    assert outlines.outer_radius(diameter=0.1, outline={"type": "smooth"}) == pytest.approx(0.05)
     pts = geometry.wheel_mesh(diameter=0.1, width=0.04, outline=GROUSERS, segments=24).reshape(-1, 3)
     assert np.hypot(pts[:, 0], pts[:, 2]).max() == pytest.approx(math.hypot(0.055, 0.001))
 
@@ -50,7 +51,7 @@ def test_outer_radius_includes_grousers():
 def test_scaled_mesh_is_the_reference_times_r_and_width_by_s_over_r2(outline):
     r, s = 1.7, 2.3
     ref = geometry.wheel_mesh(diameter=0.1, width=0.04, outline=outline, segments=24)
-    scaled_outline = {k: (v * r if k in ("height", "thickness") else v) for k, v in outline.items()}
+    scaled_outline = outlines.outline_of(outline).scaled(outline, r)
     new = geometry.wheel_mesh(diameter=0.1 * r, width=0.04 * s / r**2, outline=scaled_outline, segments=24)
     expected = ref * np.array([r, s / r**2, r])
     np.testing.assert_allclose(new, expected, rtol=1e-12, atol=1e-15)
@@ -63,13 +64,13 @@ def test_unknown_outline_is_refused_by_key():
 
 @pytest.mark.parametrize("kind", ["bisphere", "tetrasphere"])
 def test_clumps_have_the_configured_overall_size_and_touching_members(kind):
-    members = geometry.clump_members(kind, 0.012)
+    members = clumps.clump_members(kind, 0.012)
     extent = max(np.linalg.norm(off) + rad for off, rad in members)
     assert 2 * extent == pytest.approx(0.012)
     for i, (a, ra) in enumerate(members):
         for b, rb in members[i + 1 :]:
             assert np.linalg.norm(a - b) == pytest.approx(ra + rb)  # touching, no overlap
-    assert geometry.clump_volume(kind, 0.012) == pytest.approx(
+    assert clumps.clump_volume(kind, 0.012) == pytest.approx(
         sum(4 / 3 * math.pi * rad**3 for _, rad in members)
     )
 
@@ -81,8 +82,8 @@ def test_mean_grain_size_weights_by_fraction():
         "bisphere_size": 0.004,
         "tetrasphere_size": 0.008,
     }
-    assert geometry.mean_grain_size(recipe) == pytest.approx(0.007)
-    assert geometry.smallest_member_radius(recipe) == pytest.approx(
+    assert clumps.mean_grain_size(recipe) == pytest.approx(0.007)
+    assert clumps.smallest_member_radius(recipe) == pytest.approx(
         min(0.001, 0.008 / (2 * (1 + math.sqrt(1.5))))
     )
 

@@ -7,6 +7,7 @@ import json
 import pytest
 
 from analysis import campaign
+from analysis import config as config_module
 from tests.conftest import TINY_CONFIG, yade_available
 from workflows.yade_launch import ROOT, run_yade
 
@@ -41,7 +42,7 @@ SCREW = {
 
 def run_check(tmp_path, check: str, outline: str = "smooth", **extra) -> dict:
     """Run one check of tests/yade_checks/vehicle_checks.py on a 0.1 m wheel (or the screw pair)."""
-    config = campaign.validate(TINY_CONFIG)
+    config = config_module.validate(TINY_CONFIG)
     wheel = {
         "kind": "wheel",
         "diameter": 0.1,
@@ -73,11 +74,19 @@ def run_check(tmp_path, check: str, outline: str = "smooth", **extra) -> dict:
 def bed_check(tmp_path, tiny_campaign, check: str, **extra) -> tuple[dict, dict]:
     """Run ``check`` on the tiny campaign's bed with its reference run's parameters."""
     _, _, results = tiny_campaign
-    spec = campaign.expand(campaign.validate(TINY_CONFIG)).runs["set1_speed1_seed1"]
+    spec = campaign.expand(config_module.validate(TINY_CONFIG)).runs["set1_speed1_seed1"]
     bed = results / "beds" / spec["bed_id"]
     keys = ("material", "timestep_safety", "rolling_radius", "gravity", "drive")
     inputs = {"bed": str(bed / "bed.yade.gz"), "meta": str(bed / "bed.json")}
     return run_check(tmp_path, check, **{k: spec[k] for k in keys}, inputs=inputs, **extra), spec
+
+
+def test_the_yade_side_registers_every_kind_and_quantity(tmp_path):
+    from analysis import kinds, quantities
+
+    result = run_check(tmp_path, "registries")
+    assert result["vehicles"] == sorted(kinds.KINDS)
+    assert result["samplers"] == sorted(quantities.SERIES_NAMES)
 
 
 @pytest.mark.parametrize(

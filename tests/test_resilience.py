@@ -194,7 +194,7 @@ def test_eight_runs_started_at_once_all_succeed_and_none_listens_on_a_port(tmp_p
                     stderr=subprocess.STDOUT,
                 )
             )
-    listening, polls = [], 0
+    listening, watched_alive = [], set()
     try:
         while any(p.poll() is None for p in processes):
             for process in processes:
@@ -203,15 +203,16 @@ def test_eight_runs_started_at_once_all_succeed_and_none_listens_on_a_port(tmp_p
                     for proc in (watched, *watched.children(recursive=True)):
                         found = proc.net_connections(kind="inet")
                         listening += [c for c in found if c.status == psutil.CONN_LISTEN]
+                    watched_alive.add(process.pid)
                 except psutil.NoSuchProcess:
                     continue
-            polls += 1
-            time.sleep(0.1)
+            time.sleep(0.05)
     finally:
         for process in processes:
             process.wait(timeout=600)
     assert [p.returncode for p in processes] == [0] * 8, (tmp_path / "run0" / "log").read_text()[-2000:]
-    assert polls > 10, "the runs ended before they could be watched"
+    # Every run was looked at while it ran (a YADE process lives for seconds, polls are 50 ms apart).
+    assert watched_alive == {p.pid for p in processes}, "a run ended before it could be watched"
     assert listening == []
     # Eight concurrent copies of one run agree to the last digit (one thread each).
     varying = {"wall_time_s", "cpu_time_s", "drive_wall_time_s"}
@@ -220,49 +221,103 @@ def test_eight_runs_started_at_once_all_succeed_and_none_listens_on_a_port(tmp_p
     assert all({k: v for k, v in s.items() if k not in varying} == first for s in summaries[1:])
 
 
-def test_jobs_stopped_at_their_wall_limit_resume_until_the_campaign_completes(tmp_path, tiny_campaign):
-    """What a cluster's time limit does to a job: each retry continues from the last checkpoint.
+def campaign_rounds(config: Path, workdir: Path, faults: dict, most: int) -> int:
+    """What `make campaign` does, repeated until the campaign is complete; returns the rounds it took."""
+    env = {"GSL_TEST_FAULTS": json.dumps(faults)}
+    for rounds in range(1, most + 1):
+        module("workflows.retry_failed", "--configfile", str(config), "--workdir", str(workdir))
+        snakemake(workdir, config, "--keep-going", "--rerun-incomplete", env=env)
+        status = module("workflows.status", "--configfile", str(config), "--workdir", str(workdir), "--final")
+        if status.returncode == 0:
+            return rounds
+    raise AssertionError(f"not complete after {most} rounds: {status.stdout}")
 
-    No checkpoint file is due within an attempt (every 60 minutes): each one is written by
-    the job itself when SIGTERM tells it that its time is up, from its last safe point.
+
+def assert_equal_to_uninterrupted(results: Path, uninterrupted: Path) -> None:
+    with (
+        xr.open_dataset(results / "summary.nc") as resumed,
+        xr.open_dataset(uninterrupted / "summary.nc") as reference,
+    ):
+        assert set(resumed.data_vars) == set(reference.data_vars)
+        for name in set(resumed.data_vars) - PROCESS_VARIABLES:
+            np.testing.assert_array_equal(resumed[name].values, reference[name].values, err_msg=name)
+
+
+def earlier_attempts(job_dir: Path) -> list[dict]:
+    return [json.loads(p.read_text()) for p in sorted(job_dir.glob("failed-*.json"))]
+
+
+def test_jobs_stopped_by_sigterm_resume_until_the_campaign_completes(tmp_path, tiny_campaign):
+    """What a cluster's time limit does to a job: each retry continues from the checkpoint it saved.
+
+    Every attempt of the bed is stopped at its first safe point 12,000 DEM steps in or later,
+    every attempt of a run 6,000 steps in (an injected SIGTERM, through the same handler as a
+    real one; safe points come every 4,000 steps), so the stops fall on the same steps on any
+    machine: the bed (33,450 steps) is stopped twice, each run (11,687 steps) once. No checkpoint
+    file is due (every 60 minutes): each one is the job's own last safe point, written when it
+    was told to stop.
     """
     config_dict = copy.deepcopy(TINY_CONFIG)
     config_dict["simulation"]["checkpoint"] = {"minutes": 60}
-    config_dict["simulation"]["max_wall_minutes"] = 0.2  # 12 s: every YADE job here needs more
     config = write_config(tmp_path / "tiny.yaml", config_dict)
     results = tmp_path / "results" / "tiny"
-    # Each attempt gains the wall limit less a restart and the steps since the last safe point:
-    # under load that is a few seconds, so allow many attempts.
-    for attempts in range(1, 25):  # noqa: B007 - counted
-        module("workflows.retry_failed", "--configfile", str(config), "--workdir", str(tmp_path))
-        snakemake(tmp_path, config, "--keep-going", "--rerun-incomplete")
-        status = module(
-            "workflows.status", "--configfile", str(config), "--workdir", str(tmp_path), "--final"
-        )
-        if status.returncode == 0:
-            break
-    assert status.returncode == 0, status.stdout
-    assert attempts >= 3, "the wall limit should have stopped the bed and the runs at least once"
+    runs = ("set1_speed1_seed1", "setheavy_speed1_seed1")
+    faults = {"g9.81_seed1": {"stop_after_steps": 12000}, **{r: {"stop_after_steps": 6000} for r in runs}}
+    assert campaign_rounds(config, tmp_path, faults, most=6) == 4
     bed = json.loads((results / "beds" / "g9.81_seed1" / "bed.json").read_text())
-    assert bed["resumes"], "the bed should have been resumed"
-    for run_id in ("set1_speed1_seed1", "setheavy_speed1_seed1"):
+    first, second = (r["iteration"] for r in bed["resumes"])
+    assert 12000 <= first < 16000 and 12000 <= second - first < 16000
+    stopped = earlier_attempts(results / "beds" / "g9.81_seed1")
+    assert [r["reason"].startswith("stopped by SIGTERM") for r in stopped] == [True, True]
+    assert all("SIGTERM: wrote the last safe point" in "\n".join(r["log_tail"]) for r in stopped)
+    for run_id in runs:
         summary = json.loads((results / "runs" / run_id / "summary.json").read_text())
-        assert summary["resumes"], f"{run_id} should have been resumed"
-        earlier = [json.loads(p.read_text()) for p in (results / "runs" / run_id).glob("failed-*.json")]
-        # Stopped at the limit itself, or not started while its bed was (the bed's reason).
-        assert all(re.match(r"(bed g9\.81_seed1 failed: )?timeout", r["reason"]) for r in earlier)
-        assert any(r["reason"].startswith("timeout") for r in earlier)
-        assert any("SIGTERM: wrote the last safe point" in "\n".join(r["log_tail"]) for r in earlier)
-    bed_attempts = [
-        json.loads(p.read_text()) for p in (results / "beds" / "g9.81_seed1").glob("failed-*.json")
-    ]
-    assert bed_attempts and all(r["reason"].startswith("timeout") for r in bed_attempts)
-    with (
-        xr.open_dataset(results / "summary.nc") as resumed,
-        xr.open_dataset(tiny_campaign[2] / "summary.nc") as uninterrupted,
-    ):
-        for name in set(resumed.data_vars) - PROCESS_VARIABLES:
-            np.testing.assert_array_equal(resumed[name].values, uninterrupted[name].values, err_msg=name)
+        ((resumed_at),) = [r["iteration"] - bed["iterations"] for r in summary["resumes"]]
+        assert 8000 <= resumed_at < 12000  # the second safe point, the first past 6,000 steps
+        reasons = [r["reason"] for r in earlier_attempts(results / "runs" / run_id)]
+        # Twice not started while its bed was stopped, then stopped itself.
+        assert [r.split(":")[0] for r in reasons] == [
+            "bed g9.81_seed1 failed",
+            "bed g9.81_seed1 failed",
+            "stopped by SIGTERM",
+        ]
+    assert not list(results.glob("*/*/checkpoint*")), (
+        "checkpoints are removed once a job's outputs are written"
+    )
+    assert_equal_to_uninterrupted(results, tiny_campaign[2])
+
+
+def test_a_job_past_its_wall_limit_is_told_to_stop_saves_and_resumes(tmp_path, tiny_campaign):
+    """The launcher's own wall limit (`simulation.max_wall_minutes`): SIGTERM, checkpoint, retry.
+
+    Each run waits at its first safe point (after the first block of its lowering) until the
+    limit stops it, so the limit, not the machine's speed, decides where it stops; it assumes
+    only that a run reaches that safe point within the 30 s limit (about 5 s here).
+    """
+    config_dict = copy.deepcopy(TINY_CONFIG)
+    config_dict["simulation"]["checkpoint"] = {"minutes": 60}
+    config_dict["simulation"]["max_wall_minutes"] = 0.5
+    config = write_config(tmp_path / "tiny.yaml", config_dict)
+    copy_beds(tiny_campaign[2], tmp_path)
+    results = tmp_path / "results" / "tiny"
+    runs = ("set1_speed1_seed1", "setheavy_speed1_seed1")
+    first = snakemake(
+        tmp_path,
+        config,
+        "--keep-going",
+        env={"GSL_TEST_FAULTS": json.dumps({r: {"wait_after_steps": 1} for r in runs})},
+    )
+    assert first.returncode == 0, first.stderr[-3000:]
+    assert campaign_rounds(config, tmp_path, {}, most=1) == 1
+    bed = json.loads((results / "beds" / "g9.81_seed1" / "bed.json").read_text())
+    for run_id in runs:
+        (timed_out,) = earlier_attempts(results / "runs" / run_id)
+        assert timed_out["reason"].startswith("timeout: still running after 0.5 min")
+        assert "SIGTERM: wrote the last safe point" in "\n".join(timed_out["log_tail"])
+        summary = json.loads((results / "runs" / run_id / "summary.json").read_text())
+        ((resumed_at),) = [r["iteration"] - bed["iterations"] for r in summary["resumes"]]
+        assert 0 < resumed_at < 4000  # its first safe point, after the first block of its lowering
+    assert_equal_to_uninterrupted(results, tiny_campaign[2])
 
 
 def test_a_failed_bed_fails_its_runs_with_its_reason_and_is_retried(tmp_path):

@@ -127,14 +127,15 @@ def test_tiny_screw_campaign_runs_end_to_end(tiny_screw_campaign):
 
 def _stop_decision_replayed(run_dir: Path) -> bool:
     """Check a run's stop decision against the rule replayed on its series; True if it stopped early."""
-    from analysis import dataset, steady
+    from analysis import steady
+    from analysis.series_io import read_series
 
     summary = json.loads((run_dir / "summary.json").read_text())
     params = json.loads((run_dir / "params.json").read_text())
     drive = params["drive"]
     rule = steady.stop_rule(drive)
     check_every = round(drive["early_stop"]["check_every_tau"] / drive["sample_interval_tau"])
-    series = dataset.read_series(run_dir / "timeseries.csv")
+    series = read_series(run_dir / "timeseries.csv")
     values = {name: series[name].to_numpy() for name in steady.STEADY_SERIES}
     tau = series["tau"].to_numpy()
     start = int(np.searchsorted(tau, summary["window_start_tau"]))
@@ -246,10 +247,10 @@ def test_a_changed_parameter_re_runs_exactly_the_runs_it_affects(tiny_campaign):
 
 
 def test_the_cost_model_bounds_the_real_runs(tiny_campaign):
-    from analysis import campaign, cost
+    from analysis import campaign, config, cost
     from tests.conftest import TINY_CONFIG
 
-    c = campaign.expand(campaign.validate(TINY_CONFIG))
+    c = campaign.expand(config.validate(TINY_CONFIG))
     results = tiny_campaign[2]
     for run_id, spec in c.runs.items():
         summary = json.loads((results / "runs" / run_id / "summary.json").read_text())
@@ -258,8 +259,8 @@ def test_the_cost_model_bounds_the_real_runs(tiny_campaign):
         )
         assert cost.run_spheres(spec) == pytest.approx(summary["spheres"], rel=0.25)
         assert 0.2 < summary["sphere_steps_total"] / cost.run_sphere_steps(spec) <= 1.0
-        assert c.run_runtime_minutes(run_id, 1) * 60 > summary["wall_time_s"]
     for bed_id, spec in c.beds.items():
         meta = json.loads((results / "beds" / bed_id / "bed.json").read_text())
         assert meta["sphere_steps"] <= cost.bed_sphere_steps(spec)
-        assert c.bed_runtime_minutes(bed_id, 1) * 60 > meta["wall_time_s"]
+    # Whether the runtime requests cover the measured wall times depends on the machine's
+    # speed: `make bench` prints the requests against the measured runs.

@@ -14,12 +14,11 @@ import base64
 import sys
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
-if str(ROOT) not in sys.path:
-    sys.path.insert(0, str(ROOT))
+from analysis import failures
+from analysis.campaign import load
+from analysis.config import ConfigError
 
-from analysis import failures  # noqa: E402
-from analysis.campaign import ConfigError, load  # noqa: E402
+ROOT = Path(__file__).resolve().parents[1]
 
 STATES = ("done", "incomplete", "failed", "to run")
 

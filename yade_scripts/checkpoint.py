@@ -34,12 +34,13 @@ import signal
 import time
 
 import yade
-from common import log, save_scene_atomic
 from yade import O
+
+from yade_scripts.common import log, save_scene_atomic
 
 KEY_TAG, STATE_TAG = "gsl_checkpoint_key", "gsl_state"
 # Parameters that do not change what the job computes.
-NOT_IN_KEY = ("outputs", "git_revision", "checkpoint")
+NOT_IN_KEY = ("outputs", "git_revision", "checkpoint", "config_hash", "campaign_config", "test_fault")
 
 
 def job_key(params: dict) -> str:

@@ -17,6 +17,7 @@ import json
 import math
 import os
 import platform
+import signal
 import socket
 import sys
 import time
@@ -55,9 +56,13 @@ def log(message: str) -> None:
     print(f"[{time.strftime('%H:%M:%S')}] {message}", flush=True)
 
 
-# Fault injection for the tests of failure isolation: JSON mapping a job id to
-# {"override": {"dotted.key": value}} (parameters the script must reject) or
-# {"nan_after_drive_steps": n} (a NaN put into the vehicle's motion).
+# Fault injection for the tests of failure isolation and resume: JSON mapping a job id to
+# {"override": {"dotted.key": value}} (parameters the script must reject),
+# {"nan_after_drive_steps": n} (a NaN put into the vehicle's motion),
+# {"stop_after_steps": n} (the job sends itself SIGTERM at its first safe point n or more
+# DEM steps into each attempt, as a cluster's time limit would), or
+# {"wait_after_steps": n} (at that safe point the job waits for a signal instead, so that
+# the launcher's wall limit is what stops it).
 TEST_FAULTS_ENV = "GSL_TEST_FAULTS"
 
 
@@ -78,6 +83,28 @@ def load_params(argv: list[str]) -> dict:
             target[leaf] = value
         params["test_fault"] = fault
     return params
+
+
+def test_stop(params: dict):
+    """The injected stop of ``params["test_fault"]``, as a function to call right after each safe point.
+
+    Counts DEM steps from the start of this attempt, so that a test stops a job at the
+    same safe point of its trajectory on any machine, and every stopped attempt leaves
+    a checkpoint further on. Does nothing without such a fault.
+    """
+    fault = params.get("test_fault", {})
+    first_iter = O.iter
+
+    def after_safe_point() -> None:
+        for key, action in (("stop_after_steps", "sending itself SIGTERM"), ("wait_after_steps", "waiting")):
+            if key in fault and O.iter - first_iter >= fault[key]:
+                log(f"test fault: {O.iter - first_iter} steps into this attempt, {action}")
+                if key == "stop_after_steps":
+                    os.kill(os.getpid(), signal.SIGTERM)
+                while True:  # the signal's handler (the checkpointer's) ends the job
+                    signal.pause()
+
+    return after_safe_point
 
 
 def require_positive(params: dict, keys: list[str], prefix: str) -> None:

@@ -1,11 +1,13 @@
 """Facet meshes of vehicle outlines, as plain numpy triangles.
 
 Runs inside YADE (Debian python3 + numpy) and in the project venv (tests), so
-it imports nothing but numpy. Coordinates are in the wheel frame: axle along
-``y``, origin at the wheel centre, ``x`` forward, ``z`` up. Every length of an
-outline is given in metres for the set being built; the campaign expansion
-scales them with the set's length scalar, so a scaled wheel's mesh is exactly
-the reference mesh with ``x, z`` times ``r`` and ``y`` times ``s / r^2``.
+it imports nothing but numpy. The outline types and their keys are declared in
+``analysis/outlines.py``; the grains' clump recipes are in ``analysis/clumps.py``.
+Coordinates are in the wheel frame: axle along ``y``, origin at the wheel
+centre, ``x`` forward, ``z`` up. Every length of an outline is given in metres
+for the set being built; the campaign expansion scales them with the set's
+length scalar, so a scaled wheel's mesh is exactly the reference mesh with
+``x, z`` times ``r`` and ``y`` times ``s / r^2``.
 """
 
 from __future__ import annotations
@@ -129,36 +131,42 @@ def bihelix_grousers(
     return np.asarray(plates, dtype=float)
 
 
+def _grousers(outline: dict, **common) -> Triangles:
+    """The grouser plates of a grousered outline (the rim comes from :func:`wheel_mesh`)."""
+    if outline["type"] == "straight_grousers":
+        return straight_grousers(count=int(outline["count"]), **common)
+    return bihelix_grousers(
+        windings=int(outline["windings"]),
+        sweep=float(outline["sweep"]),
+        band=float(outline["band"]),
+        **common,
+    )
+
+
+# Mesh builders of the outline types of analysis.outlines (a test holds the two to the same types).
+MESHES = {"smooth": None, "straight_grousers": _grousers, "bihelix": _grousers}
+
+
 def wheel_mesh(*, diameter: float, width: float, outline: dict, segments: int) -> Triangles:
     """Triangles of a wheel of ``diameter`` and ``width`` with the given outline.
 
-    ``outline`` is the config's outline mapping, lengths already scaled to this set:
-    ``{"type": "smooth"}``, ``{"type": "straight_grousers", "count", "height", "thickness"}``
-    or ``{"type": "bihelix", "windings", "height", "thickness", "sweep", "band"}``.
+    ``outline`` is the config's outline mapping, lengths already scaled to this set
+    (see ``analysis/outlines.py`` for the types and their keys).
     """
     radius = diameter / 2
     parts = [rim(radius=radius, width=width, segments=segments)]
     kind = outline["type"]
-    common = {
-        "radius": radius,
-        "width": width,
-        "height": float(outline.get("height", 0.0)),
-        "thickness": float(outline.get("thickness", 0.0)),
-        "segments": segments,
-    }
-    if kind == "straight_grousers":
-        parts.append(straight_grousers(count=int(outline["count"]), **common))
-    elif kind == "bihelix":
-        parts.append(
-            bihelix_grousers(
-                windings=int(outline["windings"]),
-                sweep=float(outline["sweep"]),
-                band=float(outline["band"]),
-                **common,
-            )
-        )
-    elif kind != "smooth":
+    if kind not in MESHES:
         raise ValueError(f"vehicle.outline.type: unknown outline {kind!r}")
+    if MESHES[kind] is not None:
+        common = {
+            "radius": radius,
+            "width": width,
+            "height": float(outline["height"]),
+            "thickness": float(outline["thickness"]),
+            "segments": segments,
+        }
+        parts.append(MESHES[kind](outline, **common))
     return np.concatenate(parts)
 
 
@@ -203,65 +211,3 @@ def screw_mesh(
             )
         )
     return np.concatenate([core, np.asarray(_swept_plate(stations), dtype=float)])
-
-
-def outer_radius(*, diameter: float, outline: dict) -> float:
-    """Radius of the outermost point of the outline (rim plus grousers)."""
-    extra = float(outline.get("height", 0.0)) if outline["type"] != "smooth" else 0.0
-    return diameter / 2 + extra
-
-
-# Tetrasphere: four equal spheres touching pairwise on a regular tetrahedron;
-# circumradius of the centres = sqrt(3/2) sphere radii.
-TETRA_CENTRE_RATIO = math.sqrt(1.5)
-TETRA_DIRECTIONS = np.array([[1, 1, 1], [1, -1, -1], [-1, 1, -1], [-1, -1, 1]]) / math.sqrt(3)
-
-
-def clump_members(kind: str, size: float) -> list[tuple[np.ndarray, float]]:
-    """Member (offset, radius) pairs of a clump whose circumscribed diameter is ``size``.
-
-    Members touch without overlapping, so the clump volume (and mass) is the
-    exact sum of the members'.
-    """
-    if kind == "bisphere":
-        radius = size / 4
-        return [(np.array([-radius, 0.0, 0.0]), radius), (np.array([radius, 0.0, 0.0]), radius)]
-    radius = size / (2 * (1 + TETRA_CENTRE_RATIO))
-    return [(d * TETRA_CENTRE_RATIO * radius, radius) for d in TETRA_DIRECTIONS]
-
-
-def clump_volume(kind: str, size: float) -> float:
-    """Solid volume of one clump."""
-    return sum(4.0 / 3.0 * math.pi * r**3 for _, r in clump_members(kind, size))
-
-
-def mean_grain_size(clumps: dict) -> float:
-    """Mean overall clump size of the recipe, weighted by number fraction: the 'grain diameter'."""
-    return (
-        clumps["bisphere_fraction"] * clumps["bisphere_size"]
-        + clumps["tetrasphere_fraction"] * clumps["tetrasphere_size"]
-    )
-
-
-def smallest_member_radius(clumps: dict) -> float:
-    """Radius of the smallest sphere in the recipe (sets the rolling stiffness scale)."""
-    return min(
-        r for kind in ("bisphere", "tetrasphere") for _, r in clump_members(kind, clumps[f"{kind}_size"])
-    )
-
-
-def generated_clump_counts(bed: dict, clumps: dict) -> dict[str, int]:
-    """Clumps a bed is generated with: enough solid to overfill the nominal depth at the expected porosity."""
-    kinds = {"bisphere": clumps["bisphere_size"], "tetrasphere": clumps["tetrasphere_size"]}
-    fractions = {"bisphere": clumps["bisphere_fraction"], "tetrasphere": clumps["tetrasphere_fraction"]}
-    mean_volume = sum(fractions[k] * clump_volume(k, kinds[k]) for k in kinds)
-    solid = bed["length"] * bed["width"] * bed["depth"] * bed["overfill"] * (1 - bed["expected_porosity"])
-    total = int(math.ceil(solid / mean_volume))
-    n_bi = int(round(total * fractions["bisphere"]))
-    return {"clumps": total, "bispheres": n_bi, "tetraspheres": total - n_bi}
-
-
-def generated_sphere_count(bed: dict, clumps: dict) -> int:
-    """Spheres (clump members) of a freshly generated bed."""
-    counts = generated_clump_counts(bed, clumps)
-    return 2 * counts["bispheres"] + len(TETRA_DIRECTIONS) * counts["tetraspheres"]

@@ -3,30 +3,33 @@
 Usage (through the launcher): ``python3 run_vehicle.py PARAMS.json``.
 
 Phases:
-1. lowering: the vehicle, not spinning, free only to sink, until it carries its
-   weight (a wheel dropped already spinning runs backwards while it lands);
+1. lowering (``lowering.py``): the vehicle, not spinning, free only to sink,
+   until it carries its weight;
 2. driving: spin held exactly at ``omega`` about each axle, forward motion (x)
    and sinkage (z) free, every other degree of freedom held.
 
-Samples (every ``sample_interval`` s of the driving phase) are read after the
+Samples (every ``sample_interval`` s of the driving phase, the quantities of
+``analysis/quantities.py`` read by ``sampling.py``) are taken after the
 integrator of a step, so forces are complete. Writes the time series (CSV) and
-the steady-state summary (JSON), atomically; exits non-zero on NaN or escape.
+the steady-state summary (JSON, ``analysis/run_summary.py``), atomically;
+exits non-zero on NaN or escape.
 """
 
 from __future__ import annotations
 
-import csv
 import json
 import math
-import os
 import sys
 import time
 
 import numpy as np
-from checkpoint import Checkpointer
-from common import (
+from yade import O
+from yade.minieigenHP import Vector3
+
+from analysis import gsl, kinds, run_summary, series_io
+from yade_scripts.checkpoint import Checkpointer
+from yade_scripts.common import (
     Progress,
-    advance,
     build_engines,
     contact_description,
     contact_functor,
@@ -38,119 +41,13 @@ from common import (
     require_positive,
     spent,
     sphere_count,
+    test_stop,
     wheel_material,
     write_json_atomic,
 )
-from vehicles import VEHICLES as VEHICLE_CLASSES
-from vehicles import attach_vehicle, build_vehicle
-from yade import O, Sphere
-from yade.minieigenHP import Vector3
-
-from analysis import gsl, steady, validity
-
-SERIES_COLUMNS = (
-    ("time", "s"),
-    ("tau", "1"),
-    ("x", "m"),
-    ("z", "m"),
-    ("velocity", "m/s"),
-    ("vertical_velocity", "m/s"),
-    ("sinkage", "m"),
-    ("torque", "N m"),
-    ("power", "W"),
-    ("slip", "1"),
-    ("normal_force", "N"),
-    ("traction_force", "N"),
-)
-
-
-def surface_profile(band_half_width: float, cell: float, length: float) -> tuple[np.ndarray, np.ndarray]:
-    """Bed surface height along x under the wheel's track, from the bed's own grains.
-
-    The track is cut into square cells of one grain size; a cell's height is
-    its highest grain top, and the surface at x is the mean over the cells
-    across the track.
-    """
-    pos, top = [], []
-    for b in O.bodies:
-        if b is None or not isinstance(b.shape, Sphere):
-            continue
-        p = b.state.pos
-        if abs(p[1]) <= band_half_width:
-            pos.append((p[0], p[1]))
-            top.append(p[2] + b.shape.radius)
-    pos_a, top_a = np.asarray(pos), np.asarray(top)
-    nx, ny = max(1, int(length / cell)), max(1, int(2 * band_half_width / cell))
-    ix = np.clip((pos_a[:, 0] / length * nx).astype(int), 0, nx - 1)
-    iy = np.clip(((pos_a[:, 1] + band_half_width) / (2 * band_half_width) * ny).astype(int), 0, ny - 1)
-    grid = np.full((nx, ny), np.nan)
-    for i, j, z in zip(ix, iy, top_a, strict=True):
-        if not z <= grid[i, j]:
-            grid[i, j] = z
-    centres = (np.arange(nx) + 0.5) * length / nx
-    return centres, np.nanmean(grid, axis=1)
-
-
-def step(vehicle, steps: int) -> None:
-    """Advance ``steps`` DEM steps, keeping a multi-body vehicle rigid after each one."""
-    if len(vehicle.bodies) == 1:
-        advance(steps)
-    else:
-        for _ in range(int(steps)):
-            O.step()
-            vehicle.couple()
-    vehicle.correct_rolling_limits()
-
-
-def fresh_lowering() -> dict:
-    """Loop state of a lowering phase starting now."""
-    return {"start": O.time, "ratio": math.nan, "settled": False}
-
-
-def lower(vehicle, params: dict, gravity: float, state: dict | None = None, safe_point=lambda: None) -> dict:
-    """Let the non-spinning vehicle sink until its contact force carries its weight.
-
-    A viscous damper on the vehicle's vertical velocity alone (a permanent force
-    ``-c v_z``, updated every few steps) kills the landing bounce without
-    touching the grains or slowing the sinkage under load as local damping
-    would; it is removed before the drive starts. The vehicle is held
-    (``vehicle.hold()``) beforehand. ``state`` holds the loop's variables
-    (resumable; default :func:`fresh_lowering`); ``safe_point()`` runs between blocks.
-    """
-    state = fresh_lowering() if state is None else state
-    drive = params["drive"]
-    length = vehicle.length
-    mass = params["vehicle"]["mass"]
-    # Critical damping of a vehicle resting on a contact that sinks l/10 under its weight.
-    coefficient = drive["lower_damping"] * 2 * mass * math.sqrt(10 * gravity / length)
-    t_min = gsl.time_from_dimensionless(tau=drive["lower_tau_min"], gravity=gravity, length=length)
-    t_max = gsl.time_from_dimensionless(tau=drive["lower_tau_max"], gravity=gravity, length=length)
-    weight = mass * gravity
-    update = 5
-    block = max(1, int(t_min / 10 / (update * O.dt)))
-    start = state["start"]
-    progress = Progress("lowering", t_max)
-    while O.time - start < t_max:
-        normal, vertical = [], []
-        for _ in range(block):
-            # Set before every update: a permanent force does not survive a scene reload.
-            damper = -coefficient * vehicle.velocity()[2]
-            vehicle.set_vertical_force(damper)
-            step(vehicle, update)
-            normal.append(vehicle.force_and_drive_torque()[0][2] - damper)
-            vertical.append(vehicle.velocity()[2])
-        ratio = float(np.mean(normal)) / weight
-        progress(extra=f"carried weight {100 * ratio:.0f} %, max |vz| {max(map(abs, vertical)):.2g} m/s")
-        still = float(np.max(np.abs(vertical))) < drive["lower_still_velocity"] * math.sqrt(gravity * length)
-        state["ratio"], state["settled"] = (
-            ratio,
-            bool(still and abs(ratio - 1) < drive["lower_weight_tolerance"]),
-        )
-        if O.time - start >= t_min and state["settled"]:
-            break
-        safe_point()
-    vehicle.set_vertical_force(0.0)
-    return {"duration": O.time - start, "weight_ratio": state["ratio"], "reached": state["settled"]}
+from yade_scripts.lowering import fresh_lowering, lower
+from yade_scripts.sampling import read_vehicle, sample_row, step, surface_profile
+from yade_scripts.vehicles import attach_vehicle, build_vehicle, vehicle_class
 
 
 def load_bed_scene(params: dict) -> tuple[dict[str, int], float, dict]:
@@ -205,7 +102,7 @@ def start_run(params: dict, vehicle_class):
     return vehicle, state
 
 
-# Parameters a run cannot start with unless positive; the vehicle's own geometry is added per kind.
+# Parameters a run cannot start with unless positive; the vehicle's own lengths come from its kind.
 POSITIVE_PARAMS = [
     "gravity",
     "grain_size",
@@ -218,25 +115,24 @@ POSITIVE_PARAMS = [
     "drive.drive_tau",
     "drive.sample_interval",
 ]
-GEOMETRY_PARAMS = {
-    "wheel": ["vehicle.diameter", "vehicle.width"],
-    "screw": ["vehicle.pitch", "vehicle.r_inner", "vehicle.r_outer", "vehicle.length"],
-}
 
 
 def main() -> None:
     started = time.time()
     params = load_params(sys.argv)
-    kind = params["vehicle"].get("kind", "wheel")
-    require_positive(params, POSITIVE_PARAMS + GEOMETRY_PARAMS[kind], "run")
+    try:
+        kind = kinds.kind_of(params["vehicle"]["kind"])
+    except ValueError as error:
+        raise SystemExit(f"run: {error}") from None
+    require_positive(params, POSITIVE_PARAMS + [f"vehicle.{k}" for k in kind.length_params], "run")
     spec, drive, bed = params["vehicle"], params["drive"], params["bed"]
     gravity = params["gravity"]
     grain_size = params["grain_size"]
-    vehicle_class = VEHICLE_CLASSES[kind]
+    vehicle_type = vehicle_class(kind.name)
     checkpoint = Checkpointer(params, drive["safe_point_steps"])
     state = checkpoint.resume()
     if state is None:
-        vehicle, state = start_run(params, vehicle_class)
+        vehicle, state = start_run(params, vehicle_type)
     else:
         vehicle = attach_vehicle(
             spec, state["vehicle"], params["material"]["grain_wheel"]["rolling_friction"]
@@ -244,6 +140,7 @@ def main() -> None:
         state["resumes"].append({"iteration": O.iter, "time": O.time, "phase": state["phase"]})
     earlier = dict(state["spent"])
     drive_wall_start = time.time()
+    stop_for_test = test_stop(params)
 
     def safe_point() -> None:
         state["spent"] = {
@@ -253,6 +150,7 @@ def main() -> None:
         }
         if checkpoint.safe_point(state):
             vehicle.rebind()
+            stop_for_test()
 
     bed_meta = read_bed_meta(params)
     critical = state["critical_timestep"]
@@ -276,11 +174,10 @@ def main() -> None:
             phase="driving", landing=landing, driving={"t_start": O.time, "iter_start": O.iter, "rows": []}
         )
     landing = state["landing"]
-    xs, surface = np.asarray(state["surface"]["x"]), np.asarray(state["surface"]["z"], dtype=float)
+    surface = (np.asarray(state["surface"]["x"]), np.asarray(state["surface"]["z"], dtype=float))
     t_drive = gsl.time_from_dimensionless(tau=drive["drive_tau"], gravity=gravity, length=vehicle.length)
     interval = max(1, int(round(drive["sample_interval"] / O.dt)))
-    x_stop = bed["length"] - vehicle_class.reach_of(spec) - 2 * grain_size
-    no_slip = vehicle.no_slip_speed(omega)
+    x_stop = bed["length"] - vehicle_type.reach_of(spec) - 2 * grain_size
     stop_rule = drive["early_stop"]
     check_every = max(1, int(round(stop_rule["check_every_tau"] / drive["sample_interval_tau"])))
     rows: list[list[float]] = state["driving"]["rows"]
@@ -292,51 +189,33 @@ def main() -> None:
         step(vehicle, interval)
         if nan_after is not None and O.iter - iter_start >= nan_after:
             vehicle.bodies[0].state.vel = Vector3(math.nan, 0.0, math.nan)
-        force, drive_torque = vehicle.force_and_drive_torque()
-        (x, _, z), (v, _, vz) = vehicle.position(), vehicle.velocity()
         t = O.time - t_start
-        sink = float(np.interp(x, xs, surface)) - (z - vehicle.bottom_offset)
-        rows.append(
-            [
-                float(value)
-                for value in (
-                    t,
-                    gsl.dimensionless_time(time=t, gravity=gravity, length=vehicle.length),
-                    x,
-                    z,
-                    v,
-                    vz,
-                    sink,
-                    drive_torque,
-                    drive_torque * omega,
-                    1.0 - v / no_slip,
-                    force[2],
-                    force[0],
-                )
-            ]
-        )
+        reading = read_vehicle(vehicle, time=t, gravity=gravity, omega=omega, surface=surface)
+        rows.append(sample_row(reading))
         if not all(math.isfinite(value) for value in rows[-1]):
             raise SystemExit(f"run: non-finite sample at t = {t:.4f} s: {rows[-1]}")
+        x, z = reading.position[0], reading.position[2]
         if z < 0 or z > bed["depth"] + 10 * vehicle.reach:
             raise SystemExit(f"run: vehicle left the bed (z = {z:.4f} m at t = {t:.4f} s)")
-        progress(extra=f"x = {x:.3f} m, P = {drive_torque * omega:.3g} W")
+        progress(extra=f"x = {x:.3f} m, P = {reading.drive_torque * omega:.3g} W")
         if x >= x_stop:
             reason = "end_of_bed"
             log(f"driving: vehicle reached the end of the bed at t = {t:.4f} s")
             break
-        if stop_rule["enabled"] and len(rows) % check_every == 0:
-            done = np.asarray(rows)
-            stop, _ = steady.converged(_rule_series(done), done[:, COLUMN["tau"]], **steady.stop_rule(drive))
-            if stop:
-                reason = "converged"
-                log(f"driving: mean power and velocity known to {stop_rule['tolerance']:.0%}, t = {t:.4f} s")
-                break
+        if (
+            stop_rule["enabled"]
+            and len(rows) % check_every == 0
+            and run_summary.is_converged(np.asarray(rows), drive)
+        ):
+            reason = "converged"
+            log(f"driving: mean power and velocity known to {stop_rule['tolerance']:.0%}, t = {t:.4f} s")
+            break
         safe_point()
     progress(force=True)
 
     series = np.asarray(rows)
-    write_series(params["outputs"]["series"], series)
-    summary = summarize(series, params, drive)
+    series_io.write_series(params["outputs"]["series"], series)
+    summary = run_summary.summarize(series, params)
     summary.update(
         {
             "vehicle_kind": vehicle.kind,
@@ -366,7 +245,14 @@ def main() -> None:
             **provenance(params, started, earlier),
         }
     )
-    summary.update(grouser_check(spec, summary))
+    grousers = run_summary.grouser_check(spec, summary)
+    if grousers and not grousers["grouser_spacing_ok"]:
+        log(
+            f"WARNING: grouser spacing {grousers['grouser_spacing']:.3f} rad exceeds the bound "
+            f"{grousers['grouser_spacing_bound']:.3f} rad at the measured slip and sinkage: the rim "
+            "meets soil before the next grouser (spec section 4)"
+        )
+    summary.update(grousers)
     write_json_atomic(params["outputs"]["summary"], summary)
     checkpoint.finish()
     log(
@@ -374,100 +260,6 @@ def main() -> None:
         f"V = {summary['velocity_mean']:.4g} +- {summary['velocity_se']:.2g} m/s, "
         f"sinkage {summary['sinkage_grains']:.2f} grain diameters, steady = {summary['steady']}"
     )
-
-
-def grouser_check(vehicle: dict, summary: dict) -> dict:
-    """The spec's straight-grouser spacing criterion at the measured slip and sinkage; warns in the log."""
-    outline = vehicle.get("outline", {"type": "none"})
-    if outline["type"] != "straight_grousers":
-        return {}
-    bound = validity.grouser_spacing_bound(
-        slip=summary["slip_mean"],
-        grouser_height=outline["height"],
-        sinkage=summary["sinkage_mean"],
-        rim_radius=vehicle["diameter"] / 2,
-    )
-    spacing = 2 * math.pi / outline["count"]
-    ok = validity.grouser_spacing_ok(
-        count=outline["count"],
-        slip=summary["slip_mean"],
-        grouser_height=outline["height"],
-        sinkage=summary["sinkage_mean"],
-        rim_radius=vehicle["diameter"] / 2,
-    )
-    if not ok:
-        log(
-            f"WARNING: grouser spacing {spacing:.3f} rad exceeds the bound {bound:.3f} rad at the measured "
-            f"slip and sinkage: the rim meets soil before the next grouser (spec section 4)"
-        )
-    return {"grouser_spacing": spacing, "grouser_spacing_bound": bound, "grouser_spacing_ok": bool(ok)}
-
-
-COLUMN = {name: i for i, (name, _) in enumerate(SERIES_COLUMNS)}
-
-
-def _rule_series(series: np.ndarray) -> dict[str, np.ndarray]:
-    """The series the steady-state rule judges (``steady.STEADY_SERIES``)."""
-    return {name: series[:, COLUMN[name]] for name in steady.STEADY_SERIES}
-
-
-def summarize(series: np.ndarray, params: dict, drive: dict) -> dict:
-    """Steady-window means, autocorrelation-corrected standard errors and effective samples of the drive."""
-    method = drive["steady_method"]
-    start, steady_ok, reason = steady.steady_window(
-        _rule_series(series), series[:, COLUMN["tau"]], method=method, start_tau=drive["steady_start_tau"]
-    )
-    window = series[start:]
-    described = {
-        "fixed": f"fixed dimensionless window tau >= {drive['steady_start_tau']}",
-        "mser5": f"MSER-5 truncation of power, velocity and sinkage, tau >= {drive['steady_start_tau']}",
-    }
-    out: dict = {
-        "window_start_time": float(window[0, COLUMN["time"]]) if len(window) else math.nan,
-        "window_end_time": float(window[-1, COLUMN["time"]]) if len(window) else math.nan,
-        "window_start_tau": float(window[0, COLUMN["tau"]]) if len(window) else math.nan,
-        "window_end_tau": float(window[-1, COLUMN["tau"]]) if len(window) else math.nan,
-        "window_samples": len(window),
-        "window_method": described[method],
-    }
-    # Whole turns of the vehicle in the window: a mean over a fraction of a turn has not
-    # averaged the periodic forcing of its grousers or flights.
-    duration = out["window_end_time"] - out["window_start_time"] if len(window) else 0.0
-    out["window_revolutions"] = params["vehicle"]["omega"] * duration / (2 * math.pi)
-    # Distance driven in the window in grain diameters: signals decorrelate over a fraction
-    # of a grain diameter to about one driven, so this, not the sampling rate, bounds the
-    # effective samples.
-    travel = abs(float(window[-1, COLUMN["x"]] - window[0, COLUMN["x"]])) if len(window) else 0.0
-    out["window_travel_grains"] = travel / params["grain_size"]
-    for name in ("power", "velocity", "sinkage", "slip", "torque", "normal_force"):
-        mean, se = steady.mean_and_se(window[:, COLUMN[name]])
-        out[f"{name}_mean"], out[f"{name}_se"] = mean, se
-        out[f"{name}_n_eff"] = steady.effective_samples(window[:, COLUMN[name]])
-    rule = drive["early_stop"]
-    out["window_tau_needed"] = steady.window_needed(
-        _rule_series(window),
-        window[:, COLUMN["tau"]],
-        tolerance=rule["tolerance"],
-        min_effective_samples=rule["min_effective_samples"],
-    )
-    out["tolerance_met"] = bool(
-        steady.converged(_rule_series(series), series[:, COLUMN["tau"]], **steady.stop_rule(drive))[0]
-    )
-    enough = len(window) >= drive["min_window_samples"]
-    out["steady"] = bool(enough and steady_ok)
-    out["steady_reason"] = "ok" if out["steady"] else (reason if enough else "window too short")
-    out["sinkage_grains"] = out["sinkage_mean"] / params["grain_size"]
-    return out
-
-
-def write_series(path: str, series: np.ndarray) -> None:
-    """Time series as CSV with a ``name [unit]`` header, written atomically."""
-    tmp = f"{path}.tmp{os.getpid()}"
-    with open(tmp, "w", newline="") as handle:
-        writer = csv.writer(handle)
-        writer.writerow([f"{name} [{unit}]" for name, unit in SERIES_COLUMNS])
-        writer.writerows([[repr(float(v)) for v in row] for row in series])
-    os.replace(tmp, path)
 
 
 if __name__ == "__main__":

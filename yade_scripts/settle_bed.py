@@ -13,8 +13,12 @@ import sys
 import time
 
 import numpy as np
-from checkpoint import Checkpointer
-from common import (
+from yade import O, Sphere, utils
+from yade.minieigenHP import Quaternion, Vector3
+
+from analysis.clumps import clump_members, generated_clump_counts
+from yade_scripts.checkpoint import Checkpointer
+from yade_scripts.common import (
     Progress,
     add_materials,
     advance,
@@ -28,11 +32,9 @@ from common import (
     save_scene_atomic,
     spent,
     sphere_count,
+    test_stop,
     write_json_atomic,
 )
-from geometry import clump_members, generated_clump_counts
-from yade import O, Sphere, utils
-from yade.minieigenHP import Quaternion, Vector3
 
 
 def random_rotation(rng: np.random.Generator) -> Quaternion:
@@ -215,10 +217,12 @@ def main() -> None:
     else:
         state["resumes"].append({"iteration": O.iter, "time": O.time, "phase": state["phase"]})
     earlier = dict(state["spent"])
+    stop_for_test = test_stop(params)
 
     def safe_point() -> None:
         state["spent"] = spent(started, earlier)
-        checkpoint.safe_point(state)
+        if checkpoint.safe_point(state):
+            stop_for_test()
 
     counts = state["counts"]
     log(f"bed: {counts['clumps']} clumps, {sphere_count()} spheres, dt = {O.dt:.3e} s, g = {gravity} m/s2")

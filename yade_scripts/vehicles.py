@@ -12,9 +12,11 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from geometry import outer_radius, screw_mesh, wheel_mesh
 from yade import O, utils
 from yade.minieigenHP import Vector3
+
+from analysis.outlines import outer_radius
+from yade_scripts.geometry import screw_mesh, wheel_mesh
 
 
 def _clump(triangles: np.ndarray, material_id: int, centre: np.ndarray, mass: float, inertia: Vector3):
@@ -274,7 +276,15 @@ class ScrewPair(_Vehicle):
             O.forces.setPermF(body.id, Vector3(0, 0, force / len(self.bodies)))
 
 
-VEHICLES = {"wheel": Wheel, "screw": ScrewPair}
+# The YADE side of analysis.kinds: one class per registered kind (a test holds them equal).
+VEHICLES = {cls.kind: cls for cls in (Wheel, ScrewPair)}
+
+
+def vehicle_class(kind: str):
+    """The vehicle class of a kind; exits naming an unknown one."""
+    if kind not in VEHICLES:
+        raise SystemExit(f"run: no YADE vehicle for kind {kind!r} (known: {', '.join(VEHICLES)})")
+    return VEHICLES[kind]
 
 
 def build_vehicle(vehicle: dict, material_id: int, centre: np.ndarray, rolling_friction: float | None = None):
@@ -283,9 +293,9 @@ def build_vehicle(vehicle: dict, material_id: int, centre: np.ndarray, rolling_f
     ``rolling_friction``: the grain-wheel rolling coefficient its contacts get (see
     :meth:`_Vehicle.correct_rolling_limits`); None leaves the Ip2's value.
     """
-    return VEHICLES[vehicle.get("kind", "wheel")].build(vehicle, material_id, centre, rolling_friction)
+    return vehicle_class(vehicle["kind"]).build(vehicle, material_id, centre, rolling_friction)
 
 
 def attach_vehicle(vehicle: dict, ids: dict, rolling_friction: float | None = None):
     """The vehicle of a reloaded scene, from what :meth:`_Vehicle.ids` recorded."""
-    return VEHICLES[vehicle.get("kind", "wheel")](vehicle, ids["bodies"], ids["members"], rolling_friction)
+    return vehicle_class(vehicle["kind"])(vehicle, ids["bodies"], ids["members"], rolling_friction)

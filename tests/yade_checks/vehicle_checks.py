@@ -10,17 +10,20 @@ import math
 import sys
 
 import numpy as np
-from common import (
+from yade import O, utils
+from yade.minieigenHP import Vector3
+
+from yade_scripts.common import (
     add_materials,
     advance,
     build_engines,
     contact_functor,
     load_params,
 )
-from run_vehicle import load_bed_scene, lower, step
-from vehicles import _force_and_torque, build_vehicle
-from yade import O, utils
-from yade.minieigenHP import Vector3
+from yade_scripts.lowering import lower
+from yade_scripts.run_vehicle import load_bed_scene
+from yade_scripts.sampling import step
+from yade_scripts.vehicles import _force_and_torque, build_vehicle
 
 
 def free_fall(params: dict) -> dict:
@@ -236,7 +239,7 @@ def power_balance(params: dict) -> dict:
 
 def surface(params: dict) -> dict:
     """Sinkage reference: the surface profile read from grains placed at known heights."""
-    from run_vehicle import surface_profile
+    from yade_scripts.sampling import surface_profile
 
     ids = add_materials(params["material"])
     radius = params["radius"]
@@ -253,7 +256,16 @@ def surface(params: dict) -> dict:
     return {"x": xs.tolist(), "surface": heights.tolist()}
 
 
+def registries(params: dict) -> dict:
+    """What the YADE side registers: its vehicle classes by kind and its samplers by quantity."""
+    from yade_scripts.sampling import SAMPLERS
+    from yade_scripts.vehicles import VEHICLES
+
+    return {"vehicles": sorted(VEHICLES), "samplers": sorted(SAMPLERS)}
+
+
 CHECKS = {
+    "registries": registries,
     "free_fall": free_fall,
     "rolling": rolling,
     "bed_torque": bed_torque,

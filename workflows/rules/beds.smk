@@ -7,7 +7,6 @@ rule settle_bed:
         meta=f"{RESULTS}/beds/{{bed_id}}/bed.json",
     params:
         spec=bed_spec,
-        script="settle_bed.py",
     log:
         f"{RESULTS}/logs/beds/{{bed_id}}.log",
     benchmark:
@@ -20,4 +19,4 @@ rule settle_bed:
         mem_mb=bed_memory,
         cpus_per_task=yade_threads,
     script:
-        "../scripts/yade_job.py"
+        "../scripts/bed_job.py"

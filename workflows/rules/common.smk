@@ -1,21 +1,32 @@
 # Helpers shared by every rule: config validation and expansion, input functions, constraints.
-import sys
-from pathlib import Path
-
-sys.path.insert(0, str(Path(workflow.basedir)))
-
+# The project's modules are imported as modules only: a bare name imported here becomes a
+# Snakefile global and can shadow Snakemake's own (`Resources` does).
 from snakemake.exceptions import WorkflowError
 
 from analysis import campaign as campaign_module
+from analysis import config as config_module
+from analysis import figures as figures_module
+from analysis import resources as resources_module
 
+# A campaign is its own config file plus the schema's defaults; the default campaign
+# only when none is given. `config` is filled in place so that the jobs' scripts see it.
 try:
-    CAMPAIGN = campaign_module.expand(campaign_module.validate(config))
-except campaign_module.ConfigError as error:
+    _given = config_module.campaign_config(config)
+    config.clear()
+    config.update(_given)
+    CAMPAIGN = campaign_module.expand(config_module.validate(config))
+except config_module.ConfigError as error:
     raise WorkflowError(f"Invalid campaign config: {error}") from None
 
 RESULTS = CAMPAIGN.results
 RUN_IDS = list(CAMPAIGN.runs)
 BED_IDS = list(CAMPAIGN.beds)
+RESOURCES = resources_module.Resources(CAMPAIGN)
+REPORT_FIGURES = [
+    f"{RESULTS}/report/figures/{name}.{fmt}"
+    for name in figures_module.CAMPAIGN_FIGURES
+    for fmt in CAMPAIGN.config["report"]["figure_formats"]
+]
 
 
 # The id grammar of analysis.campaign (set names are [A-Za-z0-9-]+), not the list of ids:
@@ -43,27 +54,27 @@ def run_bed(wildcards):
 
 def run_priority(wildcards):
     """Longest runs first (simulated time grows as sqrt(l/g)), so no core idles at the end."""
-    return CAMPAIGN.run_cost_rank(wildcards.run_id)
+    return RESOURCES.run_priority(wildcards.run_id)
 
 
 def bed_priority(wildcards):
-    return CAMPAIGN.bed_cost_rank(wildcards.bed_id)
+    return RESOURCES.bed_priority(wildcards.bed_id)
 
 
 def run_runtime(wildcards, attempt):
-    return CAMPAIGN.run_runtime_minutes(wildcards.run_id, attempt)
+    return RESOURCES.run_runtime_minutes(wildcards.run_id, attempt)
 
 
 def run_memory(wildcards, attempt):
-    return CAMPAIGN.run_memory_mb(wildcards.run_id, attempt)
+    return RESOURCES.run_memory_mb(wildcards.run_id, attempt)
 
 
 def bed_runtime(wildcards, attempt):
-    return CAMPAIGN.bed_runtime_minutes(wildcards.bed_id, attempt)
+    return RESOURCES.bed_runtime_minutes(wildcards.bed_id, attempt)
 
 
 def bed_memory(wildcards, attempt):
-    return CAMPAIGN.bed_memory_mb(wildcards.bed_id, attempt)
+    return RESOURCES.bed_memory_mb(wildcards.bed_id, attempt)
 
 
 def yade_threads(wildcards):
@@ -81,7 +92,8 @@ def report_options(wildcards):
 def campaign_provenance(wildcards):
     return {
         "campaign": CAMPAIGN.name,
-        "config_hash": campaign_module.config_hash(CAMPAIGN.config),
+        "config_hash": config_module.config_hash(CAMPAIGN.config),
+        "campaign_config": config_module.canonical_json(CAMPAIGN.config),
         "material": CAMPAIGN.config["material"]["name"],
         "material_source": CAMPAIGN.config["material"]["source"],
     }

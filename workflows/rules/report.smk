@@ -23,6 +23,8 @@ rule report:
     output:
         html=f"{RESULTS}/report/index.html",
         runs_html=f"{RESULTS}/report/runs.html",
+        figures=REPORT_FIGURES,
+        run_figures=expand(f"{RESULTS}/report/figures/runs/{{run_id}}.png", run_id=RUN_IDS),
     params:
         options=report_options,
     log:

@@ -9,7 +9,6 @@ rule vehicle_run:
         summary=f"{RESULTS}/runs/{{run_id}}/summary.json",
     params:
         spec=run_spec,
-        script="run_vehicle.py",
     log:
         f"{RESULTS}/logs/runs/{{run_id}}.log",
     benchmark:
@@ -22,4 +21,4 @@ rule vehicle_run:
         mem_mb=run_memory,
         cpus_per_task=yade_threads,
     script:
-        "../scripts/yade_job.py"
+        "../scripts/run_job.py"

@@ -1,23 +1,21 @@
 """Snakemake script: gather run summaries and series into summary.nc and timeseries.nc."""
 
-import sys
-from pathlib import Path
+from workflows.scripts._setup import start
 
-sys.path.insert(0, str(Path(snakemake.scriptdir).resolve().parents[1]))  # noqa: F821
+start(snakemake)  # noqa: F821 - stderr to the log before anything can fail
 
-from workflows.scripts._setup import start  # noqa: E402
-
-start(snakemake)  # noqa: F821
+from pathlib import Path  # noqa: E402
 
 import pandas as pd  # noqa: E402
 
 from analysis import dataset, failures  # noqa: E402
+from analysis.series_io import read_series  # noqa: E402
 
 job = snakemake  # noqa: F821
 table = pd.read_csv(job.input.table, dtype={"set": str})
 summaries = dataset.load_summaries(list(job.input.summaries))
 series = {
-    Path(p).parent.name: dataset.read_series(p)
+    Path(p).parent.name: read_series(p)
     for p in job.input.series
     if not failures.is_failed(summaries[Path(p).parent.name])
 }

@@ -1,13 +1,10 @@
 """Snakemake script: the HTML report and its figures."""
 
-import sys
-from pathlib import Path
+from workflows.scripts._setup import start
 
-sys.path.insert(0, str(Path(snakemake.scriptdir).resolve().parents[1]))  # noqa: F821
+start(snakemake)  # noqa: F821 - stderr to the log before anything can fail
 
-from workflows.scripts._setup import start  # noqa: E402
-
-start(snakemake)  # noqa: F821
+from pathlib import Path  # noqa: E402
 
 import xarray as xr  # noqa: E402
 

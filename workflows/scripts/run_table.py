@@ -1,13 +1,8 @@
 """Snakemake script: the campaign's run table as CSV (an explicit input of the collect rule)."""
 
-import sys
-from pathlib import Path
+from workflows.scripts._setup import start
 
-sys.path.insert(0, str(Path(snakemake.scriptdir).resolve().parents[1]))  # noqa: F821
-
-from workflows.scripts._setup import start  # noqa: E402
-
-start(snakemake)  # noqa: F821
+start(snakemake)  # noqa: F821 - stderr to the log before anything can fail
 
 import pandas as pd  # noqa: E402
 

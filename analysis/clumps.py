@@ -1,0 +1,63 @@
+"""The grains of a bed: rigid clumps of spheres (bispheres and tetraspheres) and how many a bed gets.
+
+numpy only: the bed settling inside YADE builds its clumps from these
+recipes, and the campaign expansion and the cost model count spheres with
+the same ones.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+# Tetrasphere: four equal spheres touching pairwise on a regular tetrahedron;
+# circumradius of the centres = sqrt(3/2) sphere radii.
+TETRA_CENTRE_RATIO = math.sqrt(1.5)
+TETRA_DIRECTIONS = np.array([[1, 1, 1], [1, -1, -1], [-1, 1, -1], [-1, -1, 1]]) / math.sqrt(3)
+CLUMP_KINDS = ("bisphere", "tetrasphere")
+
+
+def clump_members(kind: str, size: float) -> list[tuple[np.ndarray, float]]:
+    """Member (offset, radius) pairs of a clump whose circumscribed diameter is ``size``.
+
+    Members touch without overlapping, so the clump volume (and mass) is the
+    exact sum of the members'.
+    """
+    if kind == "bisphere":
+        radius = size / 4
+        return [(np.array([-radius, 0.0, 0.0]), radius), (np.array([radius, 0.0, 0.0]), radius)]
+    radius = size / (2 * (1 + TETRA_CENTRE_RATIO))
+    return [(d * TETRA_CENTRE_RATIO * radius, radius) for d in TETRA_DIRECTIONS]
+
+
+def clump_volume(kind: str, size: float) -> float:
+    """Solid volume of one clump."""
+    return sum(4.0 / 3.0 * math.pi * r**3 for _, r in clump_members(kind, size))
+
+
+def mean_grain_size(clumps: dict) -> float:
+    """Mean overall clump size of the recipe, weighted by number fraction: the 'grain diameter'."""
+    return sum(clumps[f"{kind}_fraction"] * clumps[f"{kind}_size"] for kind in CLUMP_KINDS)
+
+
+def smallest_member_radius(clumps: dict) -> float:
+    """Radius of the smallest sphere in the recipe (sets the rolling stiffness scale)."""
+    return min(r for kind in CLUMP_KINDS for _, r in clump_members(kind, clumps[f"{kind}_size"]))
+
+
+def generated_clump_counts(bed: dict, clumps: dict) -> dict[str, int]:
+    """Clumps a bed is generated with: enough solid to overfill the nominal depth at the expected porosity."""
+    mean_volume = sum(
+        clumps[f"{kind}_fraction"] * clump_volume(kind, clumps[f"{kind}_size"]) for kind in CLUMP_KINDS
+    )
+    solid = bed["length"] * bed["width"] * bed["depth"] * bed["overfill"] * (1 - bed["expected_porosity"])
+    total = int(math.ceil(solid / mean_volume))
+    n_bi = int(round(total * clumps["bisphere_fraction"]))
+    return {"clumps": total, "bispheres": n_bi, "tetraspheres": total - n_bi}
+
+
+def generated_sphere_count(bed: dict, clumps: dict) -> int:
+    """Spheres (clump members) of a freshly generated bed."""
+    counts = generated_clump_counts(bed, clumps)
+    return 2 * counts["bispheres"] + len(TETRA_DIRECTIONS) * counts["tetraspheres"]

@@ -1,0 +1,126 @@
+"""What a campaign config must satisfy beyond its schema: the reference set, the law, a large enough box.
+
+Each check raises :class:`analysis.config.ConfigError` naming the offending
+key (and the set, where one is at fault), before any job starts.
+"""
+
+from __future__ import annotations
+
+import math
+
+from analysis import kinds
+from analysis.config import ConfigError
+
+REL_TOL = 1e-6
+
+
+def vehicle_kind(config: dict) -> kinds.VehicleKind:
+    """The registered kind of the config's vehicle."""
+    return kinds.KINDS[config["vehicle"]["kind"]]
+
+
+def set_scalars(config: dict, index: int) -> dict[str, float]:
+    """Scalars of ``vehicle.sets[index]`` under the vehicle kind's names, gravity scalar defaulting to 1."""
+    law = vehicle_kind(config).law
+    item = config["vehicle"]["sets"][index]
+    length_name, mass_name, gravity_name = law.scalar_names
+    stray = sorted((set(kinds.ALL_SCALAR_NAMES) - set(law.scalar_names)) & set(item))
+    if stray:
+        raise ConfigError(
+            f"config key vehicle.sets[{index}].{stray[0]}: a {config['vehicle']['kind']} set takes "
+            f"the scalars {', '.join(law.scalar_names)}"
+        )
+    for key in (length_name, mass_name):
+        if key not in item:
+            raise ConfigError(f"config key vehicle.sets[{index}]: '{key}' is a required property")
+    return {
+        length_name: item[length_name],
+        mass_name: item[mass_name],
+        gravity_name: item.get(gravity_name, 1.0),
+    }
+
+
+def check_sets(config: dict) -> None:
+    """The reference set first with unit scalars, unique names, a valid vehicle, geometry by the law."""
+    vehicle = config["vehicle"]
+    kind = vehicle_kind(config)
+    law = kind.law
+    sets = vehicle["sets"]
+    if any(v != 1 for v in set_scalars(config, 0).values()):
+        names = " = ".join(law.scalar_names)
+        raise ConfigError(
+            f"config key vehicle.sets[0]: the first set is the reference and must have {names} = 1"
+        )
+    names = [s["name"] for s in sets]
+    duplicates = sorted({n for n in names if names.count(n) > 1})
+    if duplicates:
+        raise ConfigError(f"config key vehicle.sets: set names must be unique, repeated: {duplicates}")
+    problem = kind.check(vehicle)
+    if problem:
+        raise ConfigError(f"config key {problem[0]}: {problem[1]}")
+    reference = {k: vehicle[k] for k in law.geometry_keys}
+    for i, item in enumerate(sets):
+        scalars = set_scalars(config, i)
+        derived = law.scale(**reference, omega=1.0, gravity=config["gravity"], **scalars)
+        for key in law.geometry_keys:
+            if key in item and not math.isclose(item[key], derived[key], rel_tol=REL_TOL):
+                given = ", ".join(f"{k} = {v}" for k, v in scalars.items())
+                raise ConfigError(
+                    f"config key vehicle.sets[{i}].{key}: {item[key]} does not follow the scaling law "
+                    f"({given} give {derived[key]:.6g})"
+                )
+
+
+def check_material(config: dict) -> None:
+    """The clump fractions add up to one."""
+    clumps = config["material"]["clumps"]
+    total = clumps["bisphere_fraction"] + clumps["tetrasphere_fraction"]
+    if not math.isclose(total, 1.0, rel_tol=1e-9):
+        raise ConfigError(
+            f"config key material.clumps: bisphere_fraction + tetrasphere_fraction must be 1, got {total}"
+        )
+
+
+def check_design(config: dict, sets: list[dict]) -> None:
+    """A designer table included in the config must agree with what the law derives now."""
+    by_name = {s["name"]: s for s in sets}
+    for i, row in enumerate(config.get("design", [])):
+        name = str(row.get("set"))
+        if name not in by_name:
+            raise ConfigError(f"config key design[{i}].set: no set named {name!r} in vehicle.sets")
+        derived = by_name[name]
+        for key in (*vehicle_kind(config).law.geometry_keys, "gravity"):
+            if key in row and not math.isclose(row[key], derived[key], rel_tol=REL_TOL):
+                raise ConfigError(
+                    f"config key design[{i}].{key}: {row[key]} differs from the law's {derived[key]:.6g}"
+                )
+        if "rpm" in row:
+            rpms = list(row["rpm"])
+            if len(rpms) != len(derived["rpm"]) or not all(
+                math.isclose(a, b, rel_tol=REL_TOL) for a, b in zip(rpms, derived["rpm"], strict=False)
+            ):
+                raise ConfigError(
+                    f"config key design[{i}].rpm: {rpms} differs from the law's {derived['rpm']}"
+                )
+
+
+def check_box(config: dict, sets: list[dict], grain: float) -> None:
+    """The bed box is wide, long and deep enough for every set."""
+    bed = config["bed"]
+    for i, s in enumerate(sets):
+        footprint = s["footprint"]
+        if bed["width"] < footprint.width + 4 * grain:
+            raise ConfigError(
+                f"config key bed.width: {bed['width']} m is too narrow for set {s['name']} "
+                f"(vehicle.sets[{i}]): the vehicle is {footprint.width:.4g} m wide and needs two grain "
+                f"sizes ({grain:.3g} m) of clearance to each side wall"
+            )
+        if bed["length"] < 3 * footprint.length:
+            raise ConfigError(
+                f"config key bed.length: {bed['length']} m leaves no room to drive set {s['name']} "
+                f"(vehicle.sets[{i}], {footprint.length:.4g} m long); use at least 3 vehicle lengths"
+            )
+    if bed["depth"] < 3 * grain:
+        raise ConfigError(
+            f"config key bed.depth: {bed['depth']} m is under three grain sizes ({grain:.3g} m)"
+        )

@@ -1,0 +1,127 @@
+"""The registry of vehicle kinds: everything that differs between a wheel and a pair of screw pontoons.
+
+One entry per kind holds its law parameterisation (:mod:`analysis.gsl`), the
+shape keys beyond the law's geometry and which of them are lengths (scaled by
+the set's length scalar), its footprint on the bed, the long names of its
+geometry and scalars in the datasets, and its own config checks. Nothing
+else in the project keys a table by kind; the YADE side's vehicle classes
+(``yade_scripts/vehicles.py``) are held to this registry by a test. Pure
+Python: imported by the campaign expansion and inside YADE.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+from analysis import gsl
+from analysis.outlines import outline_of
+
+
+@dataclass(frozen=True)
+class Footprint:
+    """What a set's vehicle covers of the bed: across the track and along it."""
+
+    width: float
+    length: float
+
+
+@dataclass(frozen=True)
+class VehicleKind:
+    """One kind of vehicle (see the module docstring).
+
+    ``shape_lengths``: shape keys of the config's ``vehicle`` block beyond the
+    law's geometry that are lengths; ``outline`` says whether the kind takes a
+    wheel outline (whose lengths :mod:`analysis.outlines` declares);
+    ``footprint(geometry, shape)`` gives the bed a set needs from its scaled
+    geometry and shape; ``check(vehicle)`` returns a config error (key, message)
+    or None.
+    """
+
+    name: str
+    title: str
+    law: gsl.Law
+    shape_lengths: tuple[str, ...]
+    outline: bool
+    footprint: Callable[[dict, dict], Footprint]
+    geometry_long_names: dict[str, str]
+    scalar_long_names: dict[str, str]
+    check: Callable[[dict], tuple[str, str] | None] = field(default=lambda vehicle: None)
+
+    @property
+    def shape_keys(self) -> tuple[str, ...]:
+        """Keys of a run's ``vehicle`` parameters beyond the law's geometry."""
+        return (*self.shape_lengths, *(("outline",) if self.outline else ()))
+
+    @property
+    def length_params(self) -> tuple[str, ...]:
+        """Every length of a run's vehicle that must be a positive number (the law's and the shape's)."""
+        return (*(k for k in self.law.geometry_keys if gsl.GEOMETRY_UNITS[k] == "m"), *self.shape_lengths)
+
+    def shape(self, vehicle: dict, length_scalar: float) -> dict:
+        """A set's shape keys: every length of the reference's scaled by ``length_scalar``."""
+        shape = {key: vehicle[key] * length_scalar for key in self.shape_lengths}
+        if self.outline:
+            shape["outline"] = outline_of(vehicle["outline"]).scaled(vehicle["outline"], length_scalar)
+        return shape
+
+
+def _wheel_footprint(geometry: dict, shape: dict) -> Footprint:
+    outline = shape["outline"]
+    height = float(outline["height"]) if "height" in outline_of(outline).keys else 0.0
+    return Footprint(width=geometry["width"], length=geometry["diameter"] + 2 * height)
+
+
+def _screw_footprint(geometry: dict, shape: dict) -> Footprint:
+    return Footprint(width=shape["separation"] + 2 * geometry["r_outer"], length=geometry["length"])
+
+
+def _screw_check(vehicle: dict) -> tuple[str, str] | None:
+    if vehicle["r_inner"] >= vehicle["r_outer"]:
+        return "vehicle.r_inner", "must be smaller than vehicle.r_outer"
+    return None
+
+
+KINDS: dict[str, VehicleKind] = {
+    "wheel": VehicleKind(
+        name="wheel",
+        title="wheel (GSL)",
+        law=gsl.WHEEL_LAW,
+        shape_lengths=(),
+        outline=True,
+        footprint=_wheel_footprint,
+        geometry_long_names={
+            "diameter": "wheel rim diameter",
+            "width": "wheel width",
+            "mass": "wheel load mass",
+        },
+        scalar_long_names={"r": "length scalar r", "s": "mass scalar s", "q": "gravity scalar q"},
+    ),
+    "screw": VehicleKind(
+        name="screw",
+        title="screw pontoons (HGSL)",
+        law=gsl.SCREW_LAW,
+        shape_lengths=("flight_thickness", "separation"),
+        outline=False,
+        footprint=_screw_footprint,
+        geometry_long_names={
+            "pitch": "screw pitch",
+            "r_inner": "screw core radius",
+            "r_outer": "screw flight tip radius",
+            "length": "screw pontoon length",
+            "mass": "vehicle mass",
+        },
+        scalar_long_names={"a": "pitch scalar a", "b": "mass scalar b", "c": "gravity scalar c"},
+        check=_screw_check,
+    ),
+}
+
+ALL_SCALAR_NAMES = tuple(name for kind in KINDS.values() for name in kind.law.scalar_names)
+
+
+def kind_of(name: str) -> VehicleKind:
+    """The registry entry of a vehicle kind; ValueError naming an unknown kind."""
+    try:
+        return KINDS[name]
+    except KeyError:
+        raise ValueError(f"vehicle.kind: unknown vehicle kind {name!r} (known: {', '.join(KINDS)})") from None

@@ -1,0 +1,67 @@
+"""The report's validity notes: what a reader must know before trusting a comparison or a run.
+
+Each note is one sentence with counts and the remedy where there is one:
+shallow sinkage (spec section 4), windows that are not steady, vehicles that
+drove before carrying their weight, grousers spaced wider than the spec's
+criterion, the windows' own notes (:func:`analysis.windows.window_notes`),
+and failed runs.
+"""
+
+from __future__ import annotations
+
+import xarray as xr
+
+from analysis.windows import window_notes
+
+
+def failed_runs(summary: xr.Dataset) -> dict[str, str]:
+    """Run id -> reason of every failed run in ``summary``."""
+    if "completed" not in summary:
+        return {}
+    failed = summary["completed"].values == 0
+    return {
+        str(run): str(reason)
+        for run, reason in zip(
+            summary["run_id"].values[failed], summary["failure_reason"].values[failed], strict=True
+        )
+    }
+
+
+def validity_notes(
+    summary: xr.Dataset, comparisons: list[dict], sinkage_criterion_grains: float
+) -> list[str]:
+    """The notes of a campaign; ``comparisons`` are the error table's rows (``sinkage_ok``, ``steady``)."""
+    notes = []
+    shallow = [r for r in comparisons if not r["sinkage_ok"]]
+    if shallow:
+        notes.append(
+            f"{len(shallow)} of {len(comparisons)} comparisons sink less than {sinkage_criterion_grains:g} "
+            "mean grain diameters: surface effects may break the continuum assumption of the law there."
+        )
+    unsteady = [r for r in comparisons if not r["steady"]]
+    if unsteady:
+        notes.append(
+            f"{len(unsteady)} comparisons include a run whose window was not steady: treat them "
+            "with suspicion."
+        )
+    unsettled = int((abs(summary["lowering_weight_ratio"] - 1) > 0.1).sum())
+    if unsettled:
+        notes.append(
+            f"{unsettled} runs started driving before the vehicle carried its weight within 10 % "
+            "(lowering_weight_ratio in summary.nc): lengthen simulation.lower_tau_max."
+        )
+    if "grouser_spacing_ok" in summary:
+        sparse = int((summary["grouser_spacing_ok"] == 0).sum())
+        if sparse:
+            notes.append(
+                f"{sparse} runs have straight grousers spaced wider than the spec's criterion at their "
+                "measured slip and sinkage: the rim meets soil before the next grouser."
+            )
+    notes.extend(window_notes(summary))
+    failed = failed_runs(summary)
+    if failed:
+        notes.append(
+            f"{len(failed)} runs failed (listed below): their comparisons are missing or rest on "
+            "the other seeds. The next campaign command retries them."
+        )
+    return notes

@@ -1,0 +1,120 @@
+"""What a run measures of its vehicle at each sample: one sampler per declared quantity.
+
+The quantities, their order, units and names are declared once in
+:mod:`analysis.quantities`; this module holds how each is read off the
+scene, from one :class:`Reading` of the vehicle taken after the integrator
+of a step (so forces are complete). A declared quantity without a sampler,
+or a sampler without a declaration, stops the run at import.
+Runs inside YADE (Debian python3, numpy, yade).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+from yade import O, Sphere
+
+from analysis import gsl, quantities
+from yade_scripts.common import advance
+
+
+@dataclass(frozen=True)
+class Reading:
+    """The vehicle's state at one sample, and what turns it into the declared quantities."""
+
+    time: float  # since the drive started
+    position: np.ndarray
+    velocity: np.ndarray
+    force: np.ndarray  # contact force on the vehicle
+    drive_torque: float
+    omega: float
+    gravity: float
+    length: float  # the law's characteristic length
+    no_slip_speed: float
+    surface_under: float  # bed surface height under the vehicle's centre
+    bottom_offset: float  # centre to the point sinkage is measured at
+
+
+SAMPLERS: dict[str, Callable[[Reading], float]] = {
+    "time": lambda r: r.time,
+    "tau": lambda r: gsl.dimensionless_time(time=r.time, gravity=r.gravity, length=r.length),
+    "x": lambda r: r.position[0],
+    "z": lambda r: r.position[2],
+    "power": lambda r: r.drive_torque * r.omega,
+    "velocity": lambda r: r.velocity[0],
+    "sinkage": lambda r: r.surface_under - (r.position[2] - r.bottom_offset),
+    "vertical_velocity": lambda r: r.velocity[2],
+    "torque": lambda r: r.drive_torque,
+    "slip": lambda r: 1.0 - r.velocity[0] / r.no_slip_speed,
+    "normal_force": lambda r: r.force[2],
+    "traction_force": lambda r: r.force[0],
+}
+if set(SAMPLERS) != set(quantities.SERIES_NAMES):
+    raise SystemExit(
+        "sampling: samplers and analysis.quantities.SERIES disagree: "
+        f"{sorted(set(SAMPLERS) ^ set(quantities.SERIES_NAMES))}"
+    )
+
+
+def sample_row(reading: Reading) -> list[float]:
+    """The declared quantities of one reading, in the order of :data:`analysis.quantities.SERIES`."""
+    return [float(SAMPLERS[name](reading)) for name in quantities.SERIES_NAMES]
+
+
+def read_vehicle(vehicle, *, time: float, gravity: float, omega: float, surface: tuple) -> Reading:
+    """A :class:`Reading` of ``vehicle`` now; ``surface`` is the bed's (x, z) profile under its track."""
+    force, drive_torque = vehicle.force_and_drive_torque()
+    position = vehicle.position()
+    return Reading(
+        time=time,
+        position=position,
+        velocity=vehicle.velocity(),
+        force=force,
+        drive_torque=drive_torque,
+        omega=omega,
+        gravity=gravity,
+        length=vehicle.length,
+        no_slip_speed=vehicle.no_slip_speed(omega),
+        surface_under=float(np.interp(position[0], surface[0], surface[1])),
+        bottom_offset=vehicle.bottom_offset,
+    )
+
+
+def surface_profile(band_half_width: float, cell: float, length: float) -> tuple[np.ndarray, np.ndarray]:
+    """Bed surface height along x under the vehicle's track, from the bed's own grains.
+
+    The track is cut into square cells of one grain size; a cell's height is
+    its highest grain top, and the surface at x is the mean over the cells
+    across the track.
+    """
+    pos, top = [], []
+    for b in O.bodies:
+        if b is None or not isinstance(b.shape, Sphere):
+            continue
+        p = b.state.pos
+        if abs(p[1]) <= band_half_width:
+            pos.append((p[0], p[1]))
+            top.append(p[2] + b.shape.radius)
+    pos_a, top_a = np.asarray(pos), np.asarray(top)
+    nx, ny = max(1, int(length / cell)), max(1, int(2 * band_half_width / cell))
+    ix = np.clip((pos_a[:, 0] / length * nx).astype(int), 0, nx - 1)
+    iy = np.clip(((pos_a[:, 1] + band_half_width) / (2 * band_half_width) * ny).astype(int), 0, ny - 1)
+    grid = np.full((nx, ny), np.nan)
+    for i, j, z in zip(ix, iy, top_a, strict=True):
+        if not z <= grid[i, j]:
+            grid[i, j] = z
+    centres = (np.arange(nx) + 0.5) * length / nx
+    return centres, np.nanmean(grid, axis=1)
+
+
+def step(vehicle, steps: int) -> None:
+    """Advance ``steps`` DEM steps, keeping a multi-body vehicle rigid after each one."""
+    if len(vehicle.bodies) == 1:
+        advance(steps)
+    else:
+        for _ in range(int(steps)):
+            O.step()
+            vehicle.couple()
+    vehicle.correct_rolling_limits()
