@@ -111,23 +111,46 @@ def derive_sets(config: dict) -> list[dict]:
     return sets
 
 
-def _drive(sim: dict, gravity: float, length: float) -> dict:
-    """A run's driving-phase parameters (lowering, drive, steady window, early stop, sampling)."""
+def duration_tau(duration: dict, *, omega: float, gravity: float, length: float) -> float:
+    """A config duration (``{turns: n}`` or ``{tau: t}``) as ``t sqrt(g/l)`` for a run at ``omega``."""
+    ((unit, value),) = duration.items()
+    if unit == "tau":
+        return float(value)
+    return gsl.tau_of_turns(turns=value, omega=omega, gravity=gravity, length=length)
+
+
+def _drive(sim: dict, *, omega: float, gravity: float, length: float) -> dict:
+    """A run's driving-phase parameters (lowering, drive, steady window, early stop, sampling).
+
+    Every duration of the drive is given to the run as ``tau`` (``t sqrt(g/l)``), whatever
+    unit the config states it in.
+    """
     keys = (
         "lower_tau_min",
         "lower_tau_max",
         "lower_damping",
         "lower_still_velocity",
         "lower_weight_tolerance",
-        "drive_tau",
-        "steady_start_tau",
-        "steady_method",
-        "early_stop",
-        "min_window_samples",
-        "sample_interval_tau",
     )
+
+    def tau(duration: dict) -> float:
+        return duration_tau(duration, omega=omega, gravity=gravity, length=length)
+
+    rule = sim["early_stop"]
     return {
         **{key: sim[key] for key in keys},
+        "drive_tau": tau(sim["drive"]),
+        "steady_start_tau": tau(sim["steady_start"]),
+        "steady_method": sim["steady_method"],
+        "early_stop": {
+            "enabled": rule["enabled"],
+            "tolerance": rule["tolerance"],
+            "min_effective_samples": rule["min_effective_samples"],
+            "check_every_tau": tau(rule["check_every"]),
+            "min_window_tau": tau(rule["min_window"]),
+        },
+        "min_window_samples": sim["min_window_samples"],
+        "sample_interval_tau": sim["sample_interval_tau"],
         "safe_point_steps": sim["checkpoint"]["safe_point_steps"],
         "sample_interval": gsl.time_from_dimensionless(
             tau=sim["sample_interval_tau"], gravity=gravity, length=length
@@ -186,7 +209,7 @@ def expand(config: dict) -> Campaign:
                         "omega": omega,
                         "segments": vehicle["segments"],
                     },
-                    "drive": _drive(sim, s["gravity"], s[law.length_key]),
+                    "drive": _drive(sim, omega=omega, gravity=s["gravity"], length=s[law.length_key]),
                 }
     return campaign
 

@@ -102,13 +102,22 @@ def load_config(path: str | Path) -> dict:
     return validate(read_config_file(path))
 
 
-def campaign_config(given: dict) -> dict:
-    """The config a workflow runs: ``given`` (its config file, as Snakemake read it), else the default.
+def campaign_file(configfiles, overrides=None) -> Path:
+    """The one config file a workflow runs: the file given, else the default campaign's.
 
-    An empty ``given`` means no config was named; anything else is taken as the
-    whole campaign, so that a key it leaves out gets the schema's default.
+    ``configfiles`` and ``overrides`` are what Snakemake was given (``--configfile``,
+    ``--config``). Several files, or overrides on the command line, would make a campaign
+    that no file holds and the tools cannot read: both are refused.
     """
-    return copy.deepcopy(given) if given else read_config_file(DEFAULT_CONFIG_PATH)
+    files = [Path(f) for f in configfiles or ()]
+    if overrides:
+        raise ConfigError(
+            f"--config {' '.join(f'{k}=...' for k in overrides)}: command-line overrides are not "
+            "read by the campaign tools; write them into the campaign file"
+        )
+    if len(files) > 1:
+        raise ConfigError(f"--configfile {' '.join(map(str, files))}: a campaign is one config file")
+    return files[0] if files else DEFAULT_CONFIG_PATH
 
 
 def config_hash(config: dict) -> str:

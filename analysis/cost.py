@@ -40,7 +40,11 @@ def bed_sphere_steps(bed_spec: dict) -> float:
     """Upper bound of a bed's work: every settling phase (settle, resettle, relax) running to its limit."""
     spheres = generated_sphere_count(bed_spec["bed"], bed_spec["material"]["clumps"])
     dt = timestep(bed_spec["material"], bed_spec["timestep_safety"])
-    return spheres * 3 * bed_spec["bed"]["max_settle_time"] / dt
+    bed = bed_spec["bed"]
+    longest = gsl.time_from_dimensionless(
+        tau=bed["max_settle_tau"], gravity=bed_spec["gravity"], length=bed["depth"]
+    )
+    return spheres * 3 * longest / dt
 
 
 def run_spheres(run_spec: dict) -> int:

@@ -34,7 +34,8 @@ def _global_attrs(provenance: Mapping, summaries: Mapping[str, dict], title: str
         "history": f"{utc_now()} created by analysis.dataset",
         "campaign": provenance["campaign"],
         "config_hash": provenance["config_hash"],
-        # The whole campaign as it ran, defaults included: every value any run used.
+        # The whole campaign as resolved now, defaults included (a run kept from an earlier
+        # config has that config's hash and copy in its own params.json).
         "campaign_config": provenance["campaign_config"],
         "git_revision": first.get("git_revision") or "unknown",
         "yade_version": str(first.get("yade_version")),

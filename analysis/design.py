@@ -70,21 +70,21 @@ def design_rows(
     ``geometry`` holds the reference design (``diameter, width, mass`` for a
     wheel; ``pitch, r_inner, r_outer, length, mass`` for a screw).
     """
-    spec = KINDS[kind].law
+    law = KINDS[kind].law
     rows = []
     for scalar_set in (ScalarSet("1", 1.0, 1.0, 1.0), *sets):
         scalars = dict(
-            zip(spec.scalar_names, (scalar_set.length, scalar_set.mass, scalar_set.gravity), strict=True)
+            zip(law.scalar_names, (scalar_set.length, scalar_set.mass, scalar_set.gravity), strict=True)
         )
         scaled = [
-            spec.scale(**geometry, omega=gsl.rpm_to_rad_per_s(w), gravity=gravity, **scalars) for w in rpm
+            law.scale(**geometry, omega=gsl.rpm_to_rad_per_s(w), gravity=gravity, **scalars) for w in rpm
         ]
-        p_ratio, v_ratio = spec.predict(power=1.0, velocity=1.0, **scalars)
+        p_ratio, v_ratio = law.predict(power=1.0, velocity=1.0, **scalars)
         rows.append(
             {
                 "set": scalar_set.name,
                 **scalars,
-                **{key: scaled[0][key] for key in spec.geometry_keys},
+                **{key: scaled[0][key] for key in law.geometry_keys},
                 "gravity": scaled[0]["gravity"],
                 "rpm": [gsl.rad_per_s_to_rpm(x["omega"]) for x in scaled],
                 "power_ratio": p_ratio,
@@ -119,8 +119,8 @@ def format_table(rows: Sequence[dict]) -> str:
 
 def config_fragment(kind: str, args: argparse.Namespace, rows: Sequence[dict]) -> object:
     """The part of a campaign config this design defines, with the derived table."""
-    spec = KINDS[kind].law
-    scalar_names, geometry_keys = spec.scalar_names, spec.geometry_keys
+    law = KINDS[kind].law
+    scalar_names, geometry_keys = law.scalar_names, law.geometry_keys
     vehicle: dict = {"kind": kind, **{k: getattr(args, k) for k in geometry_keys}}
     vehicle["sets"] = [{"name": row["set"], **{k: row[k] for k in scalar_names}} for row in rows]
     fragment = {"gravity": args.gravity, "rpm": list(args.rpm), "vehicle": vehicle, "design": rows}

@@ -36,7 +36,7 @@ def seed_spread(summary: xr.Dataset, name: str) -> xr.DataArray:
 
 def vehicle_law(summary: xr.Dataset) -> gsl.Law:
     """The law parameterisation of the campaign behind ``summary``."""
-    return kinds.KINDS[summary.attrs.get("vehicle_kind", "wheel")].law
+    return kinds.KINDS[summary.attrs["vehicle_kind"]].law
 
 
 def reference_set(summary: xr.Dataset) -> str:

@@ -41,7 +41,10 @@ def reason_of(error: BaseException, log_tail: list[str]) -> str:
         return f"killed by signal {signal.Signals(-error.returncode).name}"
     if isinstance(error, subprocess.CalledProcessError) and error.returncode in STOPPED_EXITS:
         name = STOPPED_EXITS[error.returncode]
-        return f"stopped by {name}: wrote its last safe point as a checkpoint, resumes from it"
+        saved = any(f"{name}: wrote the last safe point" in line for line in log_tail)
+        if saved:
+            return f"stopped by {name}: wrote its last safe point as a checkpoint, resumes from it"
+        return f"stopped by {name} before its first safe point: starts over"
     for line in reversed(log_tail):
         text = line.strip()
         if text.startswith(REASON_PREFIXES):

@@ -182,7 +182,7 @@ def run_series(timeseries: xr.Dataset, run_id: str, summary: xr.Dataset):
     axes[-1].set_xlabel("time since drive start [s]")
     axes[0].set_title(
         f"run {run_id}: ended by {stats['termination'].values}, "
-        f"n_eff P {float(stats['power_n_eff']):.0f}, V {float(stats['velocity_n_eff']):.0f}"
+        "n_eff " + ", ".join(f"{q.symbol} {float(stats[f'{q.name}_n_eff']):.0f}" for q in quantities.COMPARED)
     )
     fig.tight_layout()
     return fig

@@ -260,6 +260,15 @@ def time_from_dimensionless(*, tau: float, gravity: float, length: float) -> flo
     return tau * math.sqrt(length / gravity)
 
 
+def tau_of_turns(*, turns: float, omega: float, gravity: float, length: float) -> float:
+    """Dimensionless time ``t sqrt(g/L)`` of ``turns`` revolutions at ``omega``: ``2 pi turns sqrt(Fr)``.
+
+    Sets compared at one speed index share the Froude number ``g/(L omega^2)``, so
+    equal turns are equal ``tau`` in every set: a window in turns is the law's same window.
+    """
+    return 2.0 * math.pi * turns * math.sqrt(froude_number(omega=omega, gravity=gravity, length=length))
+
+
 def wheel_groups(
     *,
     diameter: float,

@@ -35,7 +35,7 @@ class VehicleKind:
     wheel outline (whose lengths :mod:`analysis.outlines` declares);
     ``footprint(geometry, shape)`` gives the bed a set needs from its scaled
     geometry and shape; ``check(vehicle)`` returns a config error (key, message)
-    or None.
+    or None, the message naming any other key by its last part.
     """
 
     name: str
@@ -47,11 +47,6 @@ class VehicleKind:
     geometry_long_names: dict[str, str]
     scalar_long_names: dict[str, str]
     check: Callable[[dict], tuple[str, str] | None] = field(default=lambda vehicle: None)
-
-    @property
-    def shape_keys(self) -> tuple[str, ...]:
-        """Keys of a run's ``vehicle`` parameters beyond the law's geometry."""
-        return (*self.shape_lengths, *(("outline",) if self.outline else ()))
 
     @property
     def length_params(self) -> tuple[str, ...]:
@@ -78,7 +73,7 @@ def _screw_footprint(geometry: dict, shape: dict) -> Footprint:
 
 def _screw_check(vehicle: dict) -> tuple[str, str] | None:
     if vehicle["r_inner"] >= vehicle["r_outer"]:
-        return "vehicle.r_inner", "must be smaller than vehicle.r_outer"
+        return "vehicle.r_inner", "must be smaller than r_outer"
     return None
 
 

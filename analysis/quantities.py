@@ -23,7 +23,7 @@ class Quantity:
     ``compared``: the scaling law predicts it and the reports compare it (its
     effective samples go into the summary too, since the early-stop rule needs
     them); ``judges_steadiness``: a window is steady only if this series does
-    not drift in it; ``symbol``: how the reports write it.
+    not drift in it; ``symbol``: how the reports write a compared one.
     """
 
     name: str
@@ -65,7 +65,6 @@ SERIES: tuple[Quantity, ...] = (
         "sinkage of the rim bottom below the bed's own surface",
         averaged=True,
         judges_steadiness=True,
-        symbol="z",
     ),
     Quantity("vertical_velocity", "m s-1", "vertical velocity of the vehicle centre"),
     Quantity("torque", "N m", "driving torque about the axle", averaged=True),

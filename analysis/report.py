@@ -116,7 +116,7 @@ def write_report(
     attrs = summary.attrs
     provenance = [
         ("campaign", attrs.get("campaign")),
-        ("vehicle", attrs.get("vehicle_kind", "wheel")),
+        ("vehicle", attrs.get("vehicle_kind")),
         ("reference set", reference_set(summary)),
         ("material", attrs.get("material")),
         ("YADE", attrs.get("yade_version")),

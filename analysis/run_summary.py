@@ -17,7 +17,7 @@ COLUMN = {name: i for i, name in enumerate(quantities.SERIES_NAMES)}
 
 WINDOW_METHODS = {
     "fixed": "fixed dimensionless window tau >= {start}",
-    "mser5": "MSER-5 truncation of power, velocity and sinkage, tau >= {start}",
+    "mser5": f"MSER-5 truncation of {', '.join(steady.STEADY_SERIES)}, tau >= {{start}}",
 }
 
 

@@ -28,6 +28,7 @@ import yaml
 
 from analysis import cost, kinds
 from analysis.campaign import load
+from analysis.config import load_config
 from analysis.resources import Resources
 from workflows.yade_launch import run_yade
 
@@ -65,7 +66,7 @@ def planning_config(base: dict) -> dict:
     config["rpm"] = [10 + 0.5 * i for i in range(50)]
     config["seeds"] = 10
     config["bed"].update(length=0.6, width=0.2)
-    kind = config["vehicle"].get("kind", "wheel")
+    kind = config["vehicle"]["kind"]
     length, mass, gravity = kinds.KINDS[kind].law.scalar_names
     config["vehicle"]["sets"] = [
         {"name": f"s{i}", length: 1, mass: 1 + 0.02 * i, gravity: 1 if i % 2 == 0 else 0.5} for i in range(20)
@@ -75,7 +76,7 @@ def planning_config(base: dict) -> dict:
 
 def planning_dry_run(configfile: str) -> tuple[int, float]:
     """Seconds a Snakemake dry run of the 10,000-run campaign takes here, and the runs it planned."""
-    base = yaml.safe_load(Path(configfile).read_text())
+    base = load_config(configfile)
     with tempfile.TemporaryDirectory() as tmp:
         config = Path(tmp) / "planning.yaml"
         config.write_text(yaml.safe_dump(planning_config(base)))

@@ -39,10 +39,12 @@ vehicle:
 simulation:
   timestep_safety: 0.5
   threads: 1
-  drive_tau: 7.0                # the longest drive; runs stop earlier once converged
-  steady_start_tau: 2.5
+  # In t sqrt(g/l), not in turns (the schema's default): 7 tau is 0.12-0.24 of a turn
+  # here, all this bed's 0.36 m leaves room for; windows of turns need a longer bed.
+  drive: {tau: 7.0}             # the longest drive; runs stop earlier once converged
+  steady_start: {tau: 2.5}
   # Coarse grains make noisy signals: stop a run once its mean power and velocity
   # are known to 10 % (the schema default, 2 %, is for fine beds) on 20 effective
   # samples. Within 7 tau these runs' velocities reach only 3-7 effective samples, so
   # they run to the maximum: the report says so run by run (README, default campaign).
-  early_stop: {tolerance: 0.1, min_window_tau: 3.0}
+  early_stop: {tolerance: 0.1, min_window: {tau: 3.0}, check_every: {tau: 0.5}}

@@ -24,7 +24,7 @@ bed:
   length: 1.0
   width: 0.3
   depth: 0.12
-  max_settle_time: 5.0
+  max_settle_tau: 45.0
 vehicle:
   kind: wheel
   diameter: 0.2
@@ -40,5 +40,7 @@ vehicle:
 simulation:
   timestep_safety: 0.5
   threads: 4
-  drive_tau: 15.0
-  steady_start_tau: 5.0
+  # 10 tau of window is 0.12-0.6 of a turn: on this 1 m fixed bed, 2-turn windows of the
+  # 0.3 m wheel would need some 2 m of travel (what the treadmill bed of issue 13 is for).
+  drive: {tau: 15.0}
+  steady_start: {tau: 5.0}

@@ -25,7 +25,7 @@ TINY_CONFIG = {
         "grain": {"density": 3150, "young": 7.3e6, "poisson": 0.25},
         "clumps": {"bisphere_size": 0.014, "tetrasphere_size": 0.017},
     },
-    "bed": {"length": 0.24, "width": 0.1, "depth": 0.047, "max_settle_time": 2.0},
+    "bed": {"length": 0.24, "width": 0.1, "depth": 0.047, "max_settle_tau": 30.0},
     "vehicle": {
         "diameter": 0.07,
         "width": 0.025,
@@ -35,12 +35,12 @@ TINY_CONFIG = {
         "sets": [{"name": "1", "r": 1, "s": 1}, {"name": "heavy", "r": 1, "s": 1.4}],
     },
     "simulation": {
-        "drive_tau": 3.0,
-        "steady_start_tau": 1.0,
+        "drive": {"tau": 3.0},
+        "steady_start": {"tau": 1.0},
         "lower_tau_max": 2.0,
         # Loose, so that the rule is exercised on tiny runs' noisy signals; whether they
         # stop is replayed and checked in tests/test_workflow.py.
-        "early_stop": {"tolerance": 0.3, "min_window_tau": 0.5, "check_every_tau": 0.25},
+        "early_stop": {"tolerance": 0.3, "min_window": {"tau": 0.5}, "check_every": {"tau": 0.25}},
     },
 }
 
@@ -121,7 +121,7 @@ TINY_SCREW_CONFIG = {
     **copy.deepcopy(TINY_CONFIG),
     "campaign": "tiny-screw",
     "rpm": [60],
-    "bed": {"length": 0.27, "width": 0.15, "depth": 0.047, "max_settle_time": 2.0},
+    "bed": {"length": 0.27, "width": 0.15, "depth": 0.047, "max_settle_tau": 30.0},
     "vehicle": {
         "kind": "screw",
         "pitch": 0.025,

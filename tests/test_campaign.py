@@ -288,8 +288,51 @@ def test_cluster_requests_grow_with_work_and_attempt(tiny_config):
     assert first >= 1 and second == pytest.approx(2 * first, abs=1)
     assert resources.run_memory_mb(run_id, 2) == pytest.approx(2 * resources.run_memory_mb(run_id, 1), abs=1)
     longer = copy.deepcopy(tiny_config)
-    longer["simulation"]["drive_tau"] = 30.0
+    longer["simulation"]["drive"] = {"tau": 30.0}
     assert Resources(expand(config_module.validate(longer))).run_runtime_minutes(run_id, 1) > first
     slower = copy.deepcopy(tiny_config)
     slower["cluster"] = {"sphere_steps_per_second": 1.0e5}
     assert Resources(expand(config_module.validate(slower))).run_runtime_minutes(run_id, 1) > first
+
+
+def test_windows_in_turns_are_one_dimensionless_window_for_every_set(tiny_config):
+    tiny_config["rpm"] = [20, 40]
+    tiny_config["vehicle"]["sets"].append({"name": "big-moon", "r": 1.5, "s": 3.375, "q": 1 / 6})
+    tiny_config["bed"].update(length=0.5, width=0.2)
+    tiny_config["simulation"].update(drive={"turns": 3.0}, steady_start={"turns": 1.0})
+    tiny_config["simulation"]["early_stop"].update(min_window={"turns": 1.5}, check_every={"turns": 0.1})
+    c = expand(config_module.validate(tiny_config))
+    for speed in (1, 2):
+        runs = [r for r in c.runs.values() if r["speed"] == speed]
+        for run in runs:
+            drive, vehicle = run["drive"], run["vehicle"]
+            seconds_per_turn = 2 * math.pi / vehicle["omega"]
+            turns = (
+                gsl.time_from_dimensionless(
+                    tau=drive["drive_tau"], gravity=run["gravity"], length=vehicle["diameter"]
+                )
+                / seconds_per_turn
+            )
+            assert turns == pytest.approx(3.0, rel=1e-12)
+            for key in ("drive_tau", "steady_start_tau"):
+                assert drive[key] == pytest.approx(runs[0]["drive"][key], rel=1e-12), key
+            for key in ("min_window_tau", "check_every_tau"):
+                assert drive["early_stop"][key] == pytest.approx(
+                    runs[0]["drive"]["early_stop"][key], rel=1e-12
+                )
+    slow, fast = (c.runs[f"set1_speed{k}_seed1"]["drive"]["drive_tau"] for k in (1, 2))
+    assert slow == pytest.approx(2 * fast, rel=1e-12)  # a turn at half the speed is twice the time
+
+
+def test_durations_in_tau_are_passed_as_given(tiny_config):
+    c = expand(config_module.validate(tiny_config))
+    drive = c.runs["set1_speed1_seed1"]["drive"]
+    assert (drive["drive_tau"], drive["steady_start_tau"]) == (3.0, 1.0)
+    assert drive["early_stop"]["min_window_tau"] == 0.5 and drive["early_stop"]["check_every_tau"] == 0.25
+
+
+@pytest.mark.parametrize("duration", [{"turns": 1.0, "tau": 2.0}, {}, {"seconds": 1.0}, {"turns": -1.0}])
+def test_a_duration_takes_exactly_one_unit(tiny_config, duration):
+    tiny_config["simulation"]["drive"] = duration
+    with pytest.raises(config_module.ConfigError, match=r"config key simulation\.drive"):
+        config_module.validate(tiny_config)

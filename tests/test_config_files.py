@@ -88,6 +88,21 @@ def test_keys_a_campaign_leaves_out_get_the_schema_defaults_in_the_runs_it_runs(
         params = json.loads((tmp_path / "results" / "tiny" / "runs" / run_id / "params.json").read_text())
         assert params["vehicle"]["outline"] == schema["vehicle"]["properties"]["outline"]["default"]
         assert params["material"]["source"] == schema["material"]["properties"]["source"]["default"]
+        assert (
+            params["drive"]["lower_damping"] == schema["simulation"]["properties"]["lower_damping"]["default"]
+        )
         # The fully resolved campaign, defaults included, travels with every run.
         assert params["campaign_config"] == resolved
         assert params["config_hash"] == config_module.config_hash(resolved)
+
+
+def test_overrides_and_empty_files_are_refused_before_anything_runs(tmp_path):
+    config = write_config(tmp_path / "tiny.yaml", copy.deepcopy(TINY_CONFIG))
+    overridden = snakemake(tmp_path, config, "--config", "seeds=2", "--dry-run")
+    assert overridden.returncode != 0 and "--config seeds=..." in overridden.stdout + overridden.stderr
+    empty = tmp_path / "empty.yaml"
+    empty.write_text("")
+    refused = snakemake(tmp_path, empty, "--dry-run")
+    # Snakemake itself refuses it, as the tools do: an empty campaign is no campaign.
+    assert refused.returncode != 0 and "config file" in (refused.stdout + refused.stderr).lower()
+    assert module("workflows.describe", "check", str(empty)).returncode == 2

@@ -250,37 +250,49 @@ def earlier_attempts(job_dir: Path) -> list[dict]:
 def test_jobs_stopped_by_sigterm_resume_until_the_campaign_completes(tmp_path, tiny_campaign):
     """What a cluster's time limit does to a job: each retry continues from the checkpoint it saved.
 
-    Every attempt of the bed is stopped at its first safe point 12,000 DEM steps in or later,
-    every attempt of a run 6,000 steps in (an injected SIGTERM, through the same handler as a
-    real one; safe points come every 4,000 steps), so the stops fall on the same steps on any
-    machine: the bed (33,450 steps) is stopped twice, each run (11,687 steps) once. No checkpoint
-    file is due (every 60 minutes): each one is the job's own last safe point, written when it
-    was told to stop.
+    Every attempt of the bed is stopped at its first safe point 60 % of the bed's DEM steps in
+    (as the uninterrupted campaign settled it), every attempt of a run at half its steps (an
+    injected SIGTERM, through the same handler as a real one), so the stops fall on the same
+    steps on any machine: the bed and each run are stopped once, then resume and complete.
+    No checkpoint file is due (every 60 minutes): each one is the job's own last safe point,
+    written when it was told to stop.
     """
     config_dict = copy.deepcopy(TINY_CONFIG)
     config_dict["simulation"]["checkpoint"] = {"minutes": 60}
     config = write_config(tmp_path / "tiny.yaml", config_dict)
     results = tmp_path / "results" / "tiny"
     runs = ("set1_speed1_seed1", "setheavy_speed1_seed1")
-    faults = {"g9.81_seed1": {"stop_after_steps": 12000}, **{r: {"stop_after_steps": 6000} for r in runs}}
-    assert campaign_rounds(config, tmp_path, faults, most=6) == 4
+    reference = json.loads((tiny_campaign[2] / "beds" / "g9.81_seed1" / "bed.json").read_text())
+    run_steps = {
+        r: json.loads((tiny_campaign[2] / "runs" / r / "summary.json").read_text())["total_steps"]
+        - reference["iterations"]
+        for r in runs
+    }
+    stops = {"g9.81_seed1": int(0.6 * reference["iterations"])}
+    stops.update({r: run_steps[r] // 2 + 1 for r in runs})
+    totals = {"g9.81_seed1": reference["iterations"], **run_steps}
+    # A stop lands on the first safe point at or past its step count: at most a safe-point
+    # interval (4,000 steps) and one chunk of the job's loop later (a bed relaxes in chunks of
+    # about 1,400 steps, a run samples every few dozen). With these margins each job is
+    # stopped exactly once, and its second attempt ends it.
+    overshoot = {"g9.81_seed1": 4000 + 1500, **{r: 4000 + 200 for r in runs}}
+    for job, stop in stops.items():
+        assert 2 * stop > totals[job] and stop + overshoot[job] < totals[job], job
+    faults = {job: {"stop_after_steps": stop} for job, stop in stops.items()}
+    assert campaign_rounds(config, tmp_path, faults, most=6) == 3
     bed = json.loads((results / "beds" / "g9.81_seed1" / "bed.json").read_text())
-    first, second = (r["iteration"] for r in bed["resumes"])
-    assert 12000 <= first < 16000 and 12000 <= second - first < 16000
+    ((resumed_at),) = [r["iteration"] for r in bed["resumes"]]
+    assert stops["g9.81_seed1"] <= resumed_at < totals["g9.81_seed1"]
     stopped = earlier_attempts(results / "beds" / "g9.81_seed1")
-    assert [r["reason"].startswith("stopped by SIGTERM") for r in stopped] == [True, True]
+    assert [r["reason"].startswith("stopped by SIGTERM") for r in stopped] == [True]
     assert all("SIGTERM: wrote the last safe point" in "\n".join(r["log_tail"]) for r in stopped)
     for run_id in runs:
         summary = json.loads((results / "runs" / run_id / "summary.json").read_text())
         ((resumed_at),) = [r["iteration"] - bed["iterations"] for r in summary["resumes"]]
-        assert 8000 <= resumed_at < 12000  # the second safe point, the first past 6,000 steps
+        assert stops[run_id] <= resumed_at < totals[run_id]
         reasons = [r["reason"] for r in earlier_attempts(results / "runs" / run_id)]
-        # Twice not started while its bed was stopped, then stopped itself.
-        assert [r.split(":")[0] for r in reasons] == [
-            "bed g9.81_seed1 failed",
-            "bed g9.81_seed1 failed",
-            "stopped by SIGTERM",
-        ]
+        # Not started while its bed was stopped, then stopped itself.
+        assert [r.split(":")[0] for r in reasons] == ["bed g9.81_seed1 failed", "stopped by SIGTERM"]
     assert not list(results.glob("*/*/checkpoint*")), (
         "checkpoints are removed once a job's outputs are written"
     )
@@ -308,6 +320,9 @@ def test_a_job_past_its_wall_limit_is_told_to_stop_saves_and_resumes(tmp_path, t
         env={"GSL_TEST_FAULTS": json.dumps({r: {"wait_after_steps": 1} for r in runs})},
     )
     assert first.returncode == 0, first.stderr[-3000:]
+    # The retry without a limit (not part of a run's parameters: its checkpoint still fits).
+    config_dict["simulation"]["max_wall_minutes"] = 0
+    config = write_config(tmp_path / "tiny.yaml", config_dict)
     assert campaign_rounds(config, tmp_path, {}, most=1) == 1
     bed = json.loads((results / "beds" / "g9.81_seed1" / "bed.json").read_text())
     for run_id in runs:
@@ -316,7 +331,9 @@ def test_a_job_past_its_wall_limit_is_told_to_stop_saves_and_resumes(tmp_path, t
         assert "SIGTERM: wrote the last safe point" in "\n".join(timed_out["log_tail"])
         summary = json.loads((results / "runs" / run_id / "summary.json").read_text())
         ((resumed_at),) = [r["iteration"] - bed["iterations"] for r in summary["resumes"]]
-        assert 0 < resumed_at < 4000  # its first safe point, after the first block of its lowering
+        # Its first safe point: a run takes one right after the first block of its lowering
+        # (its safe-point count starts before the bed is loaded), then every 4,000 steps.
+        assert 0 < resumed_at < 4000
     assert_equal_to_uninterrupted(results, tiny_campaign[2])
 
 

@@ -70,7 +70,7 @@ def test_a_campaign_through_the_slurm_executor_runs_every_yade_job_as_a_slurm_jo
 def test_a_run_killed_at_its_slurm_time_limit_is_resubmitted_and_resumes(tmp_path, cluster):
     config_dict = copy.deepcopy(TINY_CONFIG)
     config_dict["rpm"] = [8]  # slow enough that the wheel stays on the bed for the whole drive
-    config_dict["simulation"].update(drive_tau=25.0, checkpoint={"minutes": 0})
+    config_dict["simulation"].update(drive={"tau": 25.0}, checkpoint={"minutes": 0})
     config_dict["simulation"]["early_stop"]["enabled"] = False
     config = write_config(tmp_path / "long.yaml", config_dict)
     result = submit(

@@ -51,9 +51,8 @@ def leave_failure_record(job_id: str, record: dict, *, data: str, record_path: s
     write_json_atomic(record_path, record)
 
 
-def run(job, script: str, *, data: str, record_path: str) -> None:
-    """Run ``yade_scripts/<script>`` for the job; on failure leave its failure record instead."""
-    params_path = write_params(job)
+def run(job, script: str, params_path: Path, *, data: str, record_path: str) -> None:
+    """Run ``yade_scripts/<script>`` on the job's ``params_path``; on failure leave its failure record."""
     job_id = params_path.parent.name
     with open(job.log[0], "a") as log:  # a resumed job's log says where it resumed
         log.write(f"=== attempt started {utc_now()} ===\n")

@@ -36,6 +36,7 @@ import time
 import yade
 from yade import O
 
+from analysis import quantities
 from yade_scripts.common import log, save_scene_atomic
 
 KEY_TAG, STATE_TAG = "gsl_checkpoint_key", "gsl_state"
@@ -44,9 +45,12 @@ NOT_IN_KEY = ("outputs", "git_revision", "checkpoint", "config_hash", "campaign_
 
 
 def job_key(params: dict) -> str:
-    """Hash of everything that determines the job's trajectory: parameters, input metadata, YADE."""
+    """Hash of everything that determines the job's trajectory and state: parameters, inputs, YADE."""
     parts = {k: v for k, v in params.items() if k not in NOT_IN_KEY}
     parts["yade_version"] = str(yade.config.version)
+    # The layout of the samples a run's state holds: a checkpoint written with other columns
+    # would be resumed with rows of two layouts.
+    parts["series_columns"] = list(quantities.SERIES_NAMES)
     meta = params.get("inputs", {}).get("meta")
     if meta:
         with open(meta, "rb") as handle:

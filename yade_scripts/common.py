@@ -85,7 +85,7 @@ def load_params(argv: list[str]) -> dict:
     return params
 
 
-def test_stop(params: dict):
+def injected_stop(params: dict):
     """The injected stop of ``params["test_fault"]``, as a function to call right after each safe point.
 
     Counts DEM steps from the start of this attempt, so that a test stops a job at the

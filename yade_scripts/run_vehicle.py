@@ -34,6 +34,7 @@ from yade_scripts.common import (
     contact_description,
     contact_functor,
     critical_timestep,
+    injected_stop,
     load_params,
     log,
     material_ids,
@@ -41,7 +42,6 @@ from yade_scripts.common import (
     require_positive,
     spent,
     sphere_count,
-    test_stop,
     wheel_material,
     write_json_atomic,
 )
@@ -140,7 +140,7 @@ def main() -> None:
         state["resumes"].append({"iteration": O.iter, "time": O.time, "phase": state["phase"]})
     earlier = dict(state["spent"])
     drive_wall_start = time.time()
-    stop_for_test = test_stop(params)
+    stop_for_test = injected_stop(params)
 
     def safe_point() -> None:
         state["spent"] = {

@@ -16,6 +16,7 @@ import numpy as np
 from yade import O, Sphere, utils
 from yade.minieigenHP import Quaternion, Vector3
 
+from analysis import gsl
 from analysis.clumps import clump_members, generated_clump_counts
 from yade_scripts.checkpoint import Checkpointer
 from yade_scripts.common import (
@@ -25,6 +26,7 @@ from yade_scripts.common import (
     build_engines,
     contact_functor,
     critical_timestep,
+    injected_stop,
     load_params,
     log,
     provenance,
@@ -32,7 +34,6 @@ from yade_scripts.common import (
     save_scene_atomic,
     spent,
     sphere_count,
-    test_stop,
     write_json_atomic,
 )
 
@@ -102,26 +103,41 @@ def grain_tops() -> tuple[np.ndarray, np.ndarray]:
     return ids, np.array([top[i] for i in ids])
 
 
-def run_until_settled(tolerance: float, max_time: float, label: str, state: dict, safe_point) -> dict:
-    """Run in chunks until the unbalanced force ratio is below ``tolerance``.
+def bed_time(bed: dict, gravity: float, tau: float) -> float:
+    """Seconds of ``tau`` in the bed's own time scale ``sqrt(depth/g)``.
 
-    ``state[label]`` holds the loop's start (resumable); ``safe_point()`` runs between chunks.
+    Every timer of the settling is set in it, so that beds at different gravities are
+    settled alike (and a bed at ``q g`` with stiffness times ``q`` is the same problem).
     """
+    return gsl.time_from_dimensionless(tau=tau, gravity=gravity, length=bed["depth"])
+
+
+def run_until_settled(bed: dict, gravity: float, label: str, state: dict, safe_point) -> dict:
+    """Run in chunks of ``bed.settle_check_tau`` until the unbalanced force ratio is below tolerance.
+
+    At least 20 chunks, at most ``bed.max_settle_tau``; ``state[label]`` holds the loop's
+    start (resumable); ``safe_point()`` runs between chunks.
+    """
+    tolerance, max_time = bed["settle_tolerance"], bed_time(bed, gravity, bed["max_settle_tau"])
     progress = Progress(label, max_time)
     start = state[label]["start"]
-    chunk = max(200, int(0.005 / O.dt))
+    chunk = max(1, int(bed_time(bed, gravity, bed["settle_check_tau"]) / O.dt))
     unbalanced = math.nan
     while O.time - start < max_time:
         advance(chunk)
         state["sphere_steps"] += chunk * sphere_count()
         unbalanced = utils.unbalancedForce()
         progress(extra=f"unbalanced force {unbalanced:.3g}")
-        if math.isfinite(unbalanced) and unbalanced < tolerance and O.time - start > 20 * chunk * O.dt:
+        if (
+            math.isfinite(unbalanced)
+            and unbalanced < tolerance
+            and O.iter - state[label]["iter"] > 20 * chunk
+        ):
             break
         safe_point()
     else:
         raise SystemExit(
-            f"{label}: not settled after {max_time} s simulated "
+            f"{label}: not settled after {max_time:.4g} s simulated (bed.max_settle_tau) "
             f"(unbalanced force {unbalanced:.3g} > bed.settle_tolerance {tolerance})"
         )
     progress(force=True)
@@ -133,16 +149,17 @@ def kinetic_ratio(potential_scale: float) -> float:
     return float(utils.kineticEnergy()) / potential_scale
 
 
-def relax_undamped(bed: dict, state: dict, safe_point) -> dict:
+def relax_undamped(bed: dict, gravity: float, state: dict, safe_point) -> dict:
     """Run without local damping until the bed is at rest under the wheel run's own law.
 
-    In chunks of ``bed.relax_time`` until the kinetic energy is below
+    In chunks of ``bed.relax_tau`` until the kinetic energy is below
     ``bed.kinetic_tolerance`` of ``M g h`` at the end of two chunks running (one
     low reading can be a node of an oscillation), failing after
-    ``bed.max_settle_time``.
+    ``bed.max_settle_tau``.
     """
-    progress = Progress("relaxing", bed["max_settle_time"])
-    steps = max(1, int(bed["relax_time"] / O.dt))
+    max_time = bed_time(bed, gravity, bed["max_settle_tau"])
+    progress = Progress("relaxing", max_time)
+    steps = max(1, int(bed_time(bed, gravity, bed["relax_tau"]) / O.dt))
     start, potential_scale = state["relaxing"]["start"], state["potential_scale"]
     while True:
         advance(steps)
@@ -154,7 +171,7 @@ def relax_undamped(bed: dict, state: dict, safe_point) -> dict:
         )
         if state["relaxing"]["quiet"] >= 2:
             break
-        if O.time - start >= bed["max_settle_time"]:
+        if O.time - start >= max_time:
             raise SystemExit(
                 f"relaxing: kinetic energy {ratio:.3g} of M g h after {O.time - start:.3f} s without damping "
                 f"is above bed.kinetic_tolerance {bed['kinetic_tolerance']}"
@@ -181,7 +198,7 @@ def start_bed(params: dict) -> dict:
     O.dt = params["timestep_safety"] * critical_timestep()
     return {
         "phase": "settling",
-        "settling": {"start": O.time},
+        "settling": {"start": O.time, "iter": O.iter},
         "counts": counts,
         "sphere_steps": 0,
         "resumes": [],
@@ -217,7 +234,7 @@ def main() -> None:
     else:
         state["resumes"].append({"iteration": O.iter, "time": O.time, "phase": state["phase"]})
     earlier = dict(state["spent"])
-    stop_for_test = test_stop(params)
+    stop_for_test = injected_stop(params)
 
     def safe_point() -> None:
         state["spent"] = spent(started, earlier)
@@ -227,19 +244,15 @@ def main() -> None:
     counts = state["counts"]
     log(f"bed: {counts['clumps']} clumps, {sphere_count()} spheres, dt = {O.dt:.3e} s, g = {gravity} m/s2")
     if state["phase"] == "settling":
-        state["fall"] = run_until_settled(
-            bed["settle_tolerance"], bed["max_settle_time"], "settling", state, safe_point
-        )
+        state["fall"] = run_until_settled(bed, gravity, "settling", state, safe_point)
         state["removed"] = trim_above(bed["depth"])
         log(f"bed: removed {state['removed']} clumps above the nominal surface z = {bed['depth']} m")
-        state.update(phase="resettling", resettling={"start": O.time})
+        state.update(phase="resettling", resettling={"start": O.time, "iter": O.iter})
     if state["phase"] == "resettling":
         # Removing the excess unloads the top layer: settle it again, then relax
         # under the wheel run's own settings (no local damping), so the run starts
         # from a bed at rest under the law it will be driven with.
-        state["refill"] = run_until_settled(
-            bed["settle_tolerance"], bed["max_settle_time"], "resettling", state, safe_point
-        )
+        state["refill"] = run_until_settled(bed, gravity, "resettling", state, safe_point)
         O.engines[-1].damping = 0.0
         _, tops = grain_tops()
         state.update(
@@ -248,7 +261,7 @@ def main() -> None:
             potential_scale=clump_mass() * gravity * float(tops.max()),
         )
     while True:
-        relax = relax_undamped(bed, state, safe_point)
+        relax = relax_undamped(bed, gravity, state, safe_point)
         # Resettling can lift a grain by microns: trim it and relax again, so that
         # no grain of the delivered bed stands above the nominal depth.
         late = trim_above(bed["depth"])

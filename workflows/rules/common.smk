@@ -8,12 +8,16 @@ from analysis import config as config_module
 from analysis import figures as figures_module
 from analysis import resources as resources_module
 
-# A campaign is its own config file plus the schema's defaults; the default campaign
-# only when none is given. `config` is filled in place so that the jobs' scripts see it.
+# A campaign is its own config file plus the schema's defaults; the default campaign only
+# when none is given. The file is read by the same reader as the tools', not Snakemake's
+# (which would also merge `--config` overrides the tools never see), and put in `config`
+# in place, so that the jobs' scripts are given it.
 try:
-    _given = config_module.campaign_config(config)
+    _file = config_module.campaign_file(
+        workflow.overwrite_configfiles, overrides=workflow.config_settings.config
+    )
     config.clear()
-    config.update(_given)
+    config.update(config_module.read_config_file(_file))
     CAMPAIGN = campaign_module.expand(config_module.validate(config))
 except config_module.ConfigError as error:
     raise WorkflowError(f"Invalid campaign config: {error}") from None

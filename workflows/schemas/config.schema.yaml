@@ -19,6 +19,18 @@ $defs:
       density: {$ref: "#/$defs/positive", description: "kg/m^3"}
       young: {$ref: "#/$defs/positive", description: "Young's modulus, Pa"}
       poisson: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.5}
+  duration:
+    description: >
+      a time of the driving phase in one unit: `turns` of the vehicle (revolutions of the
+      wheel or screw; sets compared at one speed index share the Froude number, so equal
+      turns are equal dimensionless time, as the law wants) or `tau` = t sqrt(g/l)
+    type: object
+    additionalProperties: false
+    minProperties: 1
+    maxProperties: 1
+    properties:
+      turns: {type: number, minimum: 0}
+      tau: {type: number, minimum: 0}
   pair:
     type: object
     additionalProperties: false
@@ -86,9 +98,10 @@ properties:
       width: {$ref: "#/$defs/positive", default: 0.12, description: "m, along the axle"}
       depth: {$ref: "#/$defs/positive", default: 0.05, description: "nominal settled depth, m"}
       settle_tolerance: {$ref: "#/$defs/positive", default: 0.02, description: "unbalanced-force ratio that ends settling"}
-      max_settle_time: {$ref: "#/$defs/positive", default: 3.0, description: "simulated s before settling is declared failed"}
+      max_settle_tau: {$ref: "#/$defs/positive", default: 45.0, description: "simulated time of each settling phase before it is declared failed, in t sqrt(g/depth) (beds at every gravity settle alike)"}
       settle_damping: {type: number, minimum: 0, maximum: 0.9, default: 0.3, description: "local damping while settling only"}
-      relax_time: {$ref: "#/$defs/positive", default: 0.05, description: "undamped relaxation after settling (at least, and per check), s"}
+      relax_tau: {$ref: "#/$defs/positive", default: 0.75, description: "undamped relaxation after settling (at least, and per check), t sqrt(g/depth)"}
+      settle_check_tau: {$ref: "#/$defs/positive", default: 0.075, description: "how often settling checks the unbalanced force, t sqrt(g/depth)"}
       kinetic_tolerance: {$ref: "#/$defs/positive", default: 1.0e-4, description: "a settled bed's kinetic energy over M g h must be below this"}
       overfill: {type: number, minimum: 1, default: 1.15, description: "generated material / nominal depth"}
       expected_porosity: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.6}
@@ -179,11 +192,14 @@ properties:
       lower_damping: {type: number, minimum: 0, maximum: 2, default: 1.0, description: "damping ratio of the viscous damper on the wheel while it is lowered"}
       lower_still_velocity: {$ref: "#/$defs/positive", default: 0.01, description: "lowering ends when |vz| / sqrt(g l) stays below this"}
       lower_weight_tolerance: {$ref: "#/$defs/positive", default: 0.05, description: "... and the carried weight is within this fraction of m g"}
-      drive_tau: {$ref: "#/$defs/positive", default: 8.0, description: "longest driving phase, t sqrt(g/l) (runs may stop earlier, see early_stop)"}
+      drive:
+        $ref: "#/$defs/duration"
+        default: {turns: 4.0}
+        description: "longest driving phase, {turns: n} or {tau: t sqrt(g/l)} (runs may stop earlier, see early_stop)"
       steady_method:
         enum: [fixed, mser5]
         default: fixed
-        description: "averaging window: 'fixed' = tau >= steady_start_tau (the published practice, the same window for every set); 'mser5' = MSER-5 truncation of power, velocity and sinkage, never before steady_start_tau"
+        description: "averaging window: 'fixed' = from steady_start on (the published practice, the same window for every set); 'mser5' = MSER-5 truncation of power, velocity and sinkage, never before steady_start"
       early_stop:
         type: object
         additionalProperties: false
@@ -191,10 +207,13 @@ properties:
         properties:
           enabled: {type: boolean, default: true}
           tolerance: {$ref: "#/$defs/positive", default: 0.02, description: "stop once the relative standard errors of mean power and velocity are below this"}
-          check_every_tau: {$ref: "#/$defs/positive", default: 0.5, description: "how often the run checks, t sqrt(g/l)"}
-          min_window_tau: {$ref: "#/$defs/positive", default: 2.0, description: "shortest averaging window before a stop, t sqrt(g/l)"}
+          check_every: {$ref: "#/$defs/duration", default: {turns: 0.1}, description: "how often the run checks, {turns: n} or {tau: t}"}
+          min_window: {$ref: "#/$defs/duration", default: {turns: 2.0}, description: "shortest averaging window before a stop, {turns: n} or {tau: t}"}
           min_effective_samples: {$ref: "#/$defs/positive", default: 20, description: "fewest effective (independent) samples, n / tau_int, of power and velocity in the window before a stop: below it the standard error is itself too uncertain to stop on"}
-      steady_start_tau: {type: number, minimum: 0, default: 3.0, description: "start of the averaging window, t sqrt(g/l) after drive start"}
+      steady_start:
+        $ref: "#/$defs/duration"
+        default: {turns: 1.0}
+        description: "start of the averaging window after the drive starts, {turns: n} or {tau: t}: the transient left out"
       max_wall_minutes: {type: number, minimum: 0, default: 0, description: "a YADE job still running after this many wall minutes is stopped and recorded as failed (0: no limit); the retry resumes from its checkpoint; changing it re-runs nothing"}
       checkpoint:
         type: object

@@ -7,4 +7,5 @@ start(snakemake)  # noqa: F821 - stderr to the log before anything can fail
 from workflows import yade_job  # noqa: E402
 
 job = snakemake  # noqa: F821
-yade_job.run(job, "settle_bed.py", data=job.output.bed, record_path=job.output.meta)
+params_path = yade_job.write_params(job)
+yade_job.run(job, "settle_bed.py", params_path, data=job.output.bed, record_path=job.output.meta)

@@ -16,6 +16,7 @@ from workflows import yade_job  # noqa: E402
 
 job = snakemake  # noqa: F821
 outputs = {"data": job.output.series, "record_path": job.output.summary}
+params_path = yade_job.write_params(job)  # a run that never starts still says what it was to run
 bed_record = json.loads(Path(job.input.meta).read_text())
 if failures.is_failed(bed_record):
     run_id = Path(job.output.summary).parent.name
@@ -23,4 +24,4 @@ if failures.is_failed(bed_record):
     record = failures.bed_failure(run_id, bed_id, bed_record)
     yade_job.leave_failure_record(run_id, record, **outputs, what="not started")
     sys.exit(0)
-yade_job.run(job, "run_vehicle.py", **outputs)
+yade_job.run(job, "run_vehicle.py", params_path, **outputs)
