@@ -111,6 +111,11 @@ def derive_sets(config: dict) -> list[dict]:
     return sets
 
 
+def _settled_box(bed: dict) -> dict:
+    """The box a bed job settles: the bed itself, or for a treadmill one tile of it."""
+    return {**bed, "length": bed["tile_length"]} if bed["mode"] == "treadmill" else bed
+
+
 def duration_tau(duration: dict, *, omega: float, gravity: float, length: float) -> float:
     """A config duration (``{turns: n}`` or ``{tau: t}``) as ``t sqrt(g/l)`` for a run at ``omega``."""
     ((unit, value),) = duration.items()
@@ -173,7 +178,8 @@ def expand(config: dict) -> Campaign:
     campaign = Campaign(config=config, name=config["campaign"], sets=sets)
     bed_common = {
         "material": material,
-        "bed": config["bed"],
+        "bed": _settled_box(config["bed"]),
+        **({"periodic_x": True} if config["bed"]["mode"] == "treadmill" else {}),
         "timestep_safety": sim["timestep_safety"],
         "rolling_radius": smallest_member_radius(material["clumps"]),
         "safe_point_steps": sim["checkpoint"]["safe_point_steps"],

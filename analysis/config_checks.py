@@ -120,6 +120,18 @@ def check_box(config: dict, sets: list[dict], grain: float) -> None:
                 f"config key bed.length: {bed['length']} m leaves no room to drive set {s['name']} "
                 f"(vehicle.sets[{i}], {footprint.length:.4g} m long); use at least 3 vehicle lengths"
             )
+    if bed["mode"] == "treadmill":
+        tiles = bed["length"] / bed["tile_length"]
+        if abs(tiles - round(tiles)) > 1e-9 * tiles or round(tiles) < 3:
+            raise ConfigError(
+                f"config key bed.tile_length: {bed['tile_length']} m must divide bed.length "
+                f"({bed['length']} m) into a whole number of tiles, at least 3"
+            )
+        if bed["tile_length"] < 3 * grain:
+            raise ConfigError(
+                f"config key bed.tile_length: {bed['tile_length']} m is under three grain sizes "
+                f"({grain:.3g} m)"
+            )
     if bed["depth"] < 3 * grain:
         raise ConfigError(
             f"config key bed.depth: {bed['depth']} m is under three grain sizes ({grain:.3g} m)"

@@ -336,3 +336,23 @@ def test_a_duration_takes_exactly_one_unit(tiny_config, duration):
     tiny_config["simulation"]["drive"] = duration
     with pytest.raises(config_module.ConfigError, match=r"config key simulation\.drive"):
         config_module.validate(tiny_config)
+
+
+def test_a_treadmill_bed_settles_one_periodic_tile_and_runs_drive_the_window(tiny_config):
+    tiny_config["bed"].update(mode="treadmill", tile_length=0.06, length=0.24)
+    c = expand(config_module.validate(tiny_config))
+    (bed,) = c.beds.values()
+    assert bed["periodic_x"] and bed["bed"]["length"] == 0.06 and bed["bed"]["mode"] == "treadmill"
+    run = c.runs["set1_speed1_seed1"]
+    assert run["bed"]["length"] == 0.24 and run["bed"]["tile_length"] == 0.06
+    fixed = expand(config_module.validate({**tiny_config, "bed": {**tiny_config["bed"], "mode": "fixed"}}))
+    assert "periodic_x" not in next(iter(fixed.beds.values()))
+
+
+@pytest.mark.parametrize(
+    ("tile_length", "length"), [(0.07, 0.24), (0.13, 0.26), (0.03, 0.24)], ids=["not whole", "two", "short"]
+)
+def test_a_treadmill_window_is_three_or_more_whole_tiles_of_three_grains(tiny_config, tile_length, length):
+    tiny_config["bed"].update(mode="treadmill", tile_length=tile_length, length=length)
+    with pytest.raises(config_module.ConfigError, match=r"config key bed\.tile_length"):
+        expand(config_module.validate(tiny_config))

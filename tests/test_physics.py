@@ -76,7 +76,7 @@ def bed_check(tmp_path, tiny_campaign, check: str, **extra) -> tuple[dict, dict]
     _, _, results = tiny_campaign
     spec = campaign.expand(config_module.validate(TINY_CONFIG)).runs["set1_speed1_seed1"]
     bed = results / "beds" / spec["bed_id"]
-    keys = ("material", "timestep_safety", "rolling_radius", "gravity", "drive")
+    keys = ("material", "timestep_safety", "rolling_radius", "gravity", "drive", "bed")
     inputs = {"bed": str(bed / "bed.yade.gz"), "meta": str(bed / "bed.json")}
     return run_check(tmp_path, check, **{k: spec[k] for k in keys}, inputs=inputs, **extra), spec
 

@@ -27,9 +27,11 @@ from yade import O
 from yade.minieigenHP import Vector3
 
 from analysis import gsl, kinds, run_summary, series_io
+from yade_scripts import treadmill
 from yade_scripts.checkpoint import Checkpointer
 from yade_scripts.common import (
     Progress,
+    add_materials,
     build_engines,
     contact_description,
     contact_functor,
@@ -53,12 +55,23 @@ from yade_scripts.vehicles import attach_vehicle, build_vehicle, vehicle_class
 def load_bed_scene(params: dict) -> tuple[dict[str, int], float, dict]:
     """Load the settled bed, add the wheel material, set the run's engines and time step.
 
-    Returns the material ids, the critical time step and the bed's metadata.
+    A treadmill bed is built from its tile instead (``treadmill.build_window``), its
+    state left in ``params["treadmill"]``. Returns the material ids, the critical time
+    step and the bed's metadata.
     """
-    O.load(params["inputs"]["bed"])
+    bed = params["bed"]
     bed_meta = read_bed_meta(params)
-    ids = material_ids()
-    ids["wheel"] = wheel_material(params["material"])
+    if bed["mode"] == "treadmill":
+        grains = treadmill.read_tile(params["inputs"]["bed"])
+        ids = add_materials(params["material"])
+        tiles = int(round(bed["length"] / bed["tile_length"]))
+        params["treadmill"] = treadmill.build_window(
+            grains, tile_length=bed["tile_length"], tiles=tiles, width=bed["width"], material_id=ids["grain"]
+        )
+    else:
+        O.load(params["inputs"]["bed"])
+        ids = material_ids()
+        ids["wheel"] = wheel_material(params["material"])
     physics = contact_functor(params["material"], ids, params["rolling_radius"])
     O.engines = build_engines(gravity=params["gravity"], damping=0.0, physics=physics, extra=[])
     critical = critical_timestep()
@@ -82,7 +95,8 @@ def start_run(params: dict, vehicle_class):
     grain_size = params["grain_size"]
     reach = vehicle_class.reach_of(spec)
     xs, surface = surface_profile(vehicle_class.footprint_half_width(spec), grain_size, bed["length"])
-    x0 = reach + 2 * grain_size
+    # Behind the vehicle: two grains of bed (a treadmill's held rear tile besides).
+    x0 = reach + 2 * grain_size + (bed["tile_length"] if "treadmill" in params else 0.0)
     under = np.abs(xs - x0) <= reach
     z0 = float(np.nanmax(surface[under])) + vehicle_class.depth_of(spec) + 0.25 * grain_size
     vehicle = build_vehicle(
@@ -94,6 +108,8 @@ def start_run(params: dict, vehicle_class):
         "vehicle": vehicle.ids(),
         "critical_timestep": critical,
         "surface": {"x": xs.tolist(), "z": surface.tolist()},
+        "start_x": x0,
+        "treadmill": params.get("treadmill"),
         "iter_before_vehicle": O.iter,
         "lowering": fresh_lowering(),
         "resumes": [],
@@ -174,10 +190,21 @@ def main() -> None:
             phase="driving", landing=landing, driving={"t_start": O.time, "iter_start": O.iter, "rows": []}
         )
     landing = state["landing"]
-    surface = (np.asarray(state["surface"]["x"]), np.asarray(state["surface"]["z"], dtype=float))
+    xs, zs = np.asarray(state["surface"]["x"]), np.asarray(state["surface"]["z"], dtype=float)
+    moving = state.get("treadmill")
+    if moving:
+        grain_id = material_ids()["grain"]
+
+        def surface_at(x: float) -> float:
+            return treadmill.periodic_surface(x, xs, zs, moving["tile_length"])
+    else:
+
+        def surface_at(x: float) -> float:
+            return float(np.interp(x, xs, zs))
+
     t_drive = gsl.time_from_dimensionless(tau=drive["drive_tau"], gravity=gravity, length=vehicle.length)
     interval = max(1, int(round(drive["sample_interval"] / O.dt)))
-    x_stop = bed["length"] - vehicle_type.reach_of(spec) - 2 * grain_size
+    x_stop = math.inf if moving else bed["length"] - vehicle_type.reach_of(spec) - 2 * grain_size
     stop_rule = drive["early_stop"]
     check_every = max(1, int(round(stop_rule["check_every_tau"] / drive["sample_interval_tau"])))
     rows: list[list[float]] = state["driving"]["rows"]
@@ -190,13 +217,18 @@ def main() -> None:
         if nan_after is not None and O.iter - iter_start >= nan_after:
             vehicle.bodies[0].state.vel = Vector3(math.nan, 0.0, math.nan)
         t = O.time - t_start
-        reading = read_vehicle(vehicle, time=t, gravity=gravity, omega=omega, surface=surface)
+        reading = read_vehicle(vehicle, time=t, gravity=gravity, omega=omega, surface_at=surface_at)
         rows.append(sample_row(reading))
         if not all(math.isfinite(value) for value in rows[-1]):
             raise SystemExit(f"run: non-finite sample at t = {t:.4f} s: {rows[-1]}")
         x, z = reading.position[0], reading.position[2]
         if z < 0 or z > bed["depth"] + 10 * vehicle.reach:
             raise SystemExit(f"run: vehicle left the bed (z = {z:.4f} m at t = {t:.4f} s)")
+        if moving and treadmill.follow(moving, x, state["start_x"], grain_id):
+            log(
+                f"treadmill: window moved to x = {moving['x_rear']:.3f} m "
+                f"({moving['shifts']} tiles), {sphere_count()} spheres"
+            )
         progress(extra=f"x = {x:.3f} m, P = {reading.drive_torque * omega:.3g} W")
         if x >= x_stop:
             reason = "end_of_bed"
@@ -241,6 +273,8 @@ def main() -> None:
             "bed_porosity": bed_meta["porosity"],
             "bed_surface_z": bed_meta["surface_z"],
             "resumes": state["resumes"],
+            "bed_mode": bed["mode"],
+            "treadmill_tiles_moved": moving["shifts"] if moving else 0,
             **contact,
             **provenance(params, started, earlier),
         }

@@ -63,8 +63,8 @@ def sample_row(reading: Reading) -> list[float]:
     return [float(SAMPLERS[name](reading)) for name in quantities.SERIES_NAMES]
 
 
-def read_vehicle(vehicle, *, time: float, gravity: float, omega: float, surface: tuple) -> Reading:
-    """A :class:`Reading` of ``vehicle`` now; ``surface`` is the bed's (x, z) profile under its track."""
+def read_vehicle(vehicle, *, time: float, gravity: float, omega: float, surface_at: Callable) -> Reading:
+    """A :class:`Reading` of ``vehicle`` now; ``surface_at(x)`` is the bed's surface under its track."""
     force, drive_torque = vehicle.force_and_drive_torque()
     position = vehicle.position()
     return Reading(
@@ -77,7 +77,7 @@ def read_vehicle(vehicle, *, time: float, gravity: float, omega: float, surface:
         gravity=gravity,
         length=vehicle.length,
         no_slip_speed=vehicle.no_slip_speed(omega),
-        surface_under=float(np.interp(position[0], surface[0], surface[1])),
+        surface_under=surface_at(position[0]),
         bottom_offset=vehicle.bottom_offset,
     )
 

@@ -90,6 +90,44 @@ def add_box(bed: dict, material_id: int) -> None:
         O.bodies.append(utils.wall(position, axis, material=material_id))
 
 
+def lattice_height(bed: dict, clumps: dict) -> float:
+    """Height of the loose lattice :func:`generate` stacks the clumps in."""
+    cell = max(clumps["bisphere_size"], clumps["tetrasphere_size"]) * 1.02
+    per_layer = int(bed["length"] // cell) * int(bed["width"] // cell)
+    layers = -(-generated_clump_counts(bed, clumps)["clumps"] // per_layer)
+    return layers * cell
+
+
+def _plane(corner, u, v, pieces_u: int, pieces_v: int, material_id: int) -> None:
+    """A rectangle ``corner + a u + b v`` (a, b in [0, 1]) as fixed facets, cut into pieces."""
+    corner, u, v = (np.asarray(x, dtype=float) for x in (corner, u, v))
+    for i in range(pieces_u):
+        for j in range(pieces_v):
+            a = corner + i / pieces_u * u + j / pieces_v * v
+            b, c, d = a + u / pieces_u, a + u / pieces_u + v / pieces_v, a + v / pieces_v
+            for tri in ((a, b, c), (a, c, d)):
+                O.bodies.append(utils.facet([Vector3(*p) for p in tri], material=material_id, fixed=True))
+
+
+def add_periodic_box(bed: dict, clumps: dict, material_id: int) -> None:
+    """A tile: periodic along x (no end walls), a bottom and two side walls of facets.
+
+    YADE's periodic cell is periodic along all three axes, and no body's bounds may
+    span half of it: the cell is made three bed widths wide and twice the loose
+    column high, and the walls are cut into pieces of at most a quarter of the cell.
+    Erasing bodies from a periodic scene stalls this build's collider unless body
+    id redirection is off (checked here: the trim above the surface needs it).
+    """
+    height = lattice_height(bed, clumps) + bed["depth"]
+    length, width = bed["length"], bed["width"]
+    O.periodic = True
+    O.bodies.enableRedirection = False
+    O.cell.setBox(length, 3 * width, 2 * height)
+    _plane((0, -width / 2, 0), (length, 0, 0), (0, width, 0), 4, 2, material_id)
+    for side in (-1, 1):
+        _plane((0, side * width / 2, 0), (length, 0, 0), (0, 0, height), 4, 2, material_id)
+
+
 def grain_tops() -> tuple[np.ndarray, np.ndarray]:
     """Clump ids and the highest point of each clump's members."""
     top: dict[int, float] = {}
@@ -188,7 +226,10 @@ def start_bed(params: dict) -> dict:
     """A fresh bed: materials, box, loose clumps, engines, time step; returns the resumable state."""
     material, bed = params["material"], params["bed"]
     ids = add_materials(material)
-    add_box(bed, ids["grain"])
+    if params.get("periodic_x"):
+        add_periodic_box(bed, material["clumps"], ids["grain"])
+    else:
+        add_box(bed, ids["grain"])
     counts = generate(params, ids["grain"])
     # The runs' own rolling-stiffness radius: contacts made while settling and while driving agree.
     physics = contact_functor(material, ids, params["rolling_radius"])
@@ -233,6 +274,8 @@ def main() -> None:
         state = start_bed(params)
     else:
         state["resumes"].append({"iteration": O.iter, "time": O.time, "phase": state["phase"]})
+    if params.get("periodic_x"):
+        O.bodies.enableRedirection = False  # a reloaded periodic scene too (see add_periodic_box)
     earlier = dict(state["spent"])
     stop_for_test = injected_stop(params)
 

@@ -256,6 +256,23 @@ def surface(params: dict) -> dict:
     return {"x": xs.tolist(), "surface": heights.tolist()}
 
 
+def tile_joins(params: dict) -> dict:
+    """A settled tile: periodic, at rest, and two copies of it laid end to end join without a seam."""
+    from yade_scripts.tiles import join_overlaps, tile_grains
+
+    O.load(params["inputs"]["bed"])
+    length = float(O.cell.size[0])
+    grains = tile_grains()
+    xs = [centre[0] for members in grains for centre, _ in members]
+    return {
+        "periodic": bool(O.periodic),
+        "cell_length": length,
+        "x_range": [min(xs), max(xs)],
+        "clumps": len(grains),
+        **join_overlaps(grains, length, params["reach"]),
+    }
+
+
 def registries(params: dict) -> dict:
     """What the YADE side registers: its vehicle classes by kind and its samplers by quantity."""
     from yade_scripts.sampling import SAMPLERS
@@ -266,6 +283,7 @@ def registries(params: dict) -> dict:
 
 CHECKS = {
     "registries": registries,
+    "tile_joins": tile_joins,
     "free_fall": free_fall,
     "rolling": rolling,
     "bed_torque": bed_torque,

@@ -94,7 +94,12 @@ properties:
     additionalProperties: false
     default: {}
     properties:
-      length: {$ref: "#/$defs/positive", default: 0.4, description: "m, along travel"}
+      mode:
+        enum: [fixed, treadmill]
+        default: fixed
+        description: "fixed: one settled box the vehicle drives across; treadmill: a window of bed.length made of tiles settled periodic along x, moving with the vehicle (grains behind it removed, fresh tiles joined on ahead), so a drive is not limited by the bed's length"
+      tile_length: {$ref: "#/$defs/positive", default: 0.1, description: "treadmill: length of the periodic tile the window is made of, m; bed.length must be a whole number (3 or more) of tiles"}
+      length: {$ref: "#/$defs/positive", default: 0.4, description: "m, along travel (treadmill: the window's length)"}
       width: {$ref: "#/$defs/positive", default: 0.12, description: "m, along the axle"}
       depth: {$ref: "#/$defs/positive", default: 0.05, description: "nominal settled depth, m"}
       settle_tolerance: {$ref: "#/$defs/positive", default: 0.02, description: "unbalanced-force ratio that ends settling"}

@@ -1,0 +1,63 @@
+"""Bed tiles: a bed settled periodic along x, whose copies laid end to end join without a seam.
+
+A tile's grains, each clump's members with its centre wrapped into ``[0, L)``,
+placed at ``x + k L`` for ``k = 0, 1, ...``, give a bed in which every join is
+the tile's own periodic boundary: the grains across it are the ones that
+touched across it while the tile settled. This is what a treadmill bed joins on
+ahead of the vehicle (issue 13). Runs inside YADE.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from yade import O, Sphere
+
+
+def tile_grains() -> list[list[tuple[np.ndarray, float]]]:
+    """The clumps of the (periodic) scene: each a list of (member centre, radius), wrapped into the cell."""
+    length = O.cell.size[0]
+    clumps: dict[int, list[tuple[np.ndarray, float]]] = {}
+    for b in O.bodies:
+        if b is None or not isinstance(b.shape, Sphere):
+            continue
+        clumps.setdefault(b.clumpId if b.isClumpMember else b.id, []).append(
+            (np.array(b.state.pos), float(b.shape.radius))
+        )
+    wrapped = []
+    for clump_id, members in clumps.items():
+        shift = math.floor(float(O.bodies[clump_id].state.pos[0]) / length) * length
+        wrapped.append([(centre - np.array([shift, 0.0, 0.0]), radius) for centre, radius in members])
+    return wrapped
+
+
+def join_overlaps(grains: list[list[tuple[np.ndarray, float]]], length: float, reach: float) -> dict:
+    """Overlaps between the spheres of two copies of a tile laid end to end, against those inside one.
+
+    Only spheres within ``reach`` of the join are compared (numpy, all pairs). Returns
+    the largest overlap across the join and the largest between clumps inside the tile.
+    """
+    centres, radii, owner = [], [], []
+    for k, members in enumerate(grains):
+        for centre, radius in members:
+            centres.append(centre)
+            radii.append(radius)
+            owner.append(k)
+    centres, radii, owner = np.array(centres), np.array(radii), np.array(owner)
+
+    def largest(a: np.ndarray, b: np.ndarray, shift: float, same_tile: bool) -> float:
+        d = np.linalg.norm(centres[a][:, None, :] + [shift, 0, 0] - centres[b][None, :, :], axis=2)
+        overlap = radii[a][:, None] + radii[b][None, :] - d
+        if same_tile:
+            overlap[owner[a][:, None] == owner[b][None, :]] = -np.inf  # members of one clump
+        return float(overlap.max()) if overlap.size else -math.inf
+
+    near_end = np.flatnonzero(centres[:, 0] > length - reach)
+    near_start = np.flatnonzero(centres[:, 0] < reach)
+    inside = np.flatnonzero(np.abs(centres[:, 0] - length / 2) < reach)
+    return {
+        "across_join": largest(near_start, near_end, length, same_tile=False),
+        "inside": largest(inside, inside, 0.0, same_tile=True),
+        "spheres_at_join": int(near_start.size + near_end.size),
+    }
