@@ -10,7 +10,7 @@ SNAKEMAKE := $(VENV)/bin/snakemake
 SNAKEMAKE_FLAGS := --configfile $(CONFIG) --cores $(CORES) --rerun-incomplete --keep-going --printshellcmds
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: campaign campaign-slurm status test lint bench setup yade venv dry-run clean-results
+.PHONY: campaign campaign-slurm status test lint bench bench-treadmill setup yade venv dry-run clean-results
 
 setup: yade venv
 
@@ -65,3 +65,7 @@ lint: setup
 
 bench: setup
 	$(VENV)/bin/python -m bench.campaign --configfile $(CONFIG) --cores 2
+
+# The treadmill bed's cost per turn and its DEM throughput against distance driven.
+bench-treadmill: setup
+	$(VENV)/bin/python -m bench.treadmill --configfile $(CONFIG)

@@ -225,6 +225,8 @@ def main() -> None:
         if z < 0 or z > bed["depth"] + 10 * vehicle.reach:
             raise SystemExit(f"run: vehicle left the bed (z = {z:.4f} m at t = {t:.4f} s)")
         if moving and treadmill.follow(moving, x, state["start_x"], grain_id):
+            # Where and when: the benchmark's DEM steps per second against distance driven.
+            moving.setdefault("moves", []).append([int(O.iter), spent(started, earlier)["wall"], float(x)])
             log(
                 f"treadmill: window moved to x = {moving['x_rear']:.3f} m "
                 f"({moving['shifts']} tiles), {sphere_count()} spheres"
@@ -275,6 +277,7 @@ def main() -> None:
             "resumes": state["resumes"],
             "bed_mode": bed["mode"],
             "treadmill_tiles_moved": moving["shifts"] if moving else 0,
+            "treadmill_moves": moving.get("moves", []) if moving else [],
             **contact,
             **provenance(params, started, earlier),
         }
