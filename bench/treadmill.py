@@ -1,6 +1,6 @@
 """``make bench-treadmill``: what a treadmill bed costs per turn against a fixed bed, and that it stays flat.
 
-Runs the default campaign's reference wheel at its lowest speed on a treadmill
+Runs the default campaign's first two sets at its lowest speed on a treadmill
 bed (windows of tiles, ``bed.mode: treadmill``) for ``--turns`` turns, in
 ``bench/out-treadmill/``, and prints: the window's sphere count (constant), the
 DEM steps per second between successive tile moves (they must not fall with
@@ -34,12 +34,12 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def treadmill_config(base: dict, *, tile_grains: float, tiles: int, turns: float) -> dict:
-    """The reference set of ``base`` at its lowest speed on a treadmill of ``tiles`` tiles."""
+    """The first two sets of ``base`` at its lowest speed on a treadmill of ``tiles`` tiles."""
     config = copy.deepcopy(base)
     grain = mean_grain_size(config["material"]["clumps"])
     tile = round(tile_grains * grain, 4)
     config.update(campaign="bench-treadmill", rpm=[min(config["rpm"])], seeds=1)
-    config["vehicle"]["sets"] = config["vehicle"]["sets"][:1]
+    config["vehicle"]["sets"] = config["vehicle"]["sets"][:2]  # a campaign has a scaled set too
     config["bed"].update(mode="treadmill", tile_length=tile, length=tiles * tile)
     config["simulation"].update(drive={"turns": turns}, steady_start={"turns": min(0.5, turns / 2)})
     config["simulation"]["early_stop"]["enabled"] = False
@@ -71,7 +71,7 @@ def main(argv: list[str] | None = None) -> int:
     )
     wall = time.time() - started
     campaign = expand(config)
-    (run_id,) = campaign.runs
+    run_id = next(iter(campaign.runs))  # the reference set's
     results = workdir / campaign.results
     summary = json.loads((results / "runs" / run_id / "summary.json").read_text())
     rss = float(pd.read_csv(results / "benchmarks" / "runs" / f"{run_id}.tsv", sep="\t")["max_rss"].max())
