@@ -56,7 +56,9 @@ def run(job, script: str, params_path: Path, *, data: str, record_path: str) -> 
     job_id = params_path.parent.name
     with open(job.log[0], "a") as log:  # a resumed job's log says where it resumed
         log.write(f"=== attempt started {utc_now()} ===\n")
-    timeout = 60 * validate(job.config)["simulation"]["max_wall_minutes"] or None
+    # The limit as the job's resolved config states it (written by write_params).
+    simulation = json.loads(params_path.read_text())["campaign_config"]["simulation"]
+    timeout = 60 * simulation["max_wall_minutes"] or None
     try:
         run_yade(script, params_path, threads=job.threads, log_path=job.log[0], timeout=timeout)
     except (subprocess.CalledProcessError, subprocess.TimeoutExpired) as error:

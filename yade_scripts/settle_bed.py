@@ -54,8 +54,7 @@ def generate(params: dict, material_id: int) -> dict:
     total, n_bi = counts["clumps"], counts["bispheres"]
     order = np.array(["bisphere"] * n_bi + ["tetrasphere"] * (total - n_bi))
     rng.shuffle(order)
-    cell = max(kinds.values()) * 1.02
-    nx, ny = int(bed["length"] // cell), int(bed["width"] // cell)
+    cell, nx, ny = lattice(bed, clumps)
     if nx < 1 or ny < 1:
         raise SystemExit("bed: box smaller than one clump")
     for index, kind in enumerate(order):
@@ -90,12 +89,16 @@ def add_box(bed: dict, material_id: int) -> None:
         O.bodies.append(utils.wall(position, axis, material=material_id))
 
 
-def lattice_height(bed: dict, clumps: dict) -> float:
-    """Height of the loose lattice :func:`generate` stacks the clumps in."""
+def lattice(bed: dict, clumps: dict) -> tuple[float, int, int]:
+    """The loose lattice :func:`generate` stacks the clumps in: its cell and cells along x and y."""
     cell = max(clumps["bisphere_size"], clumps["tetrasphere_size"]) * 1.02
-    per_layer = int(bed["length"] // cell) * int(bed["width"] // cell)
-    layers = -(-generated_clump_counts(bed, clumps)["clumps"] // per_layer)
-    return layers * cell
+    return cell, int(bed["length"] // cell), int(bed["width"] // cell)
+
+
+def lattice_height(bed: dict, clumps: dict) -> float:
+    """Height of the loose lattice of a bed's generated clumps."""
+    cell, nx, ny = lattice(bed, clumps)
+    return -(-generated_clump_counts(bed, clumps)["clumps"] // (nx * ny)) * cell
 
 
 def _plane(corner, u, v, pieces_u: int, pieces_v: int, material_id: int) -> None:
