@@ -10,7 +10,7 @@ SNAKEMAKE := $(VENV)/bin/snakemake
 SNAKEMAKE_FLAGS := --configfile $(CONFIG) --cores $(CORES) --rerun-incomplete --keep-going --printshellcmds
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: campaign campaign-slurm status test lint bench bench-treadmill setup yade venv dry-run clean-results
+.PHONY: campaign campaign-slurm status test lint bench bench-treadmill bench-modes setup yade venv dry-run clean-results
 
 setup: yade venv
 
@@ -69,3 +69,6 @@ bench: setup
 # The treadmill bed's cost per turn and its DEM throughput against distance driven.
 bench-treadmill: setup
 	$(VENV)/bin/python -m bench.treadmill --configfile $(CONFIG)
+
+bench-modes: setup
+	$(VENV)/bin/python -m bench.modes --configfile $(CONFIG)

@@ -9,12 +9,13 @@ it asks of a cluster is :mod:`analysis.resources`.
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import json
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from analysis import config_checks, gsl
+from analysis import clearance, config_checks, gsl, lateral
 from analysis.clumps import mean_grain_size, smallest_member_radius
 from analysis.config import load_config
 
@@ -70,13 +71,15 @@ def seeds_of(config: dict) -> list[int]:
 def bed_seed(config: dict, replicate: int) -> int:
     """The random seed of a replicate's bed packing, derived from the config.
 
-    A hash of the material, the bed box and the replicate number, so two
+    A hash of the material, the bed box (its clearances aside) and the replicate number, so two
     campaigns of the same material and box share their packings and any change
     of either gives new ones. Gravity is left out on purpose: the sets compared
     at different gravities settle the same generated packing (common random
     numbers), so their difference is not blurred by packing-to-packing noise.
     """
-    parts = {"material": config["material"], "bed": config["bed"], "replicate": replicate}
+    # Clearances say where vehicles drive, not how the bed packs.
+    box = {key: value for key, value in config["bed"].items() if key != "clearance"}
+    parts = {"material": config["material"], "bed": box, "replicate": replicate}
     digest = hashlib.sha256(json.dumps(parts, sort_keys=True).encode()).hexdigest()
     return int(digest[:8], 16)
 
@@ -214,8 +217,11 @@ def expand(config: dict) -> Campaign:
                         **s["shape"],
                         "omega": omega,
                         "segments": vehicle["segments"],
+                        "lateral": config["bed"]["lateral"],
+                        "section_fraction": lateral.section_fraction(config["bed"], s["footprint"].width),
                     },
                     "drive": _drive(sim, omega=omega, gravity=s["gravity"], length=s[law.length_key]),
+                    "track": dataclasses.asdict(clearance.track(config["bed"], s["footprint"])),
                 }
     return campaign
 

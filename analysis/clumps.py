@@ -11,6 +11,8 @@ import math
 
 import numpy as np
 
+from analysis import lateral
+
 # Tetrasphere: four equal spheres touching pairwise on a regular tetrahedron;
 # circumradius of the centres = sqrt(3/2) sphere radii.
 TETRA_CENTRE_RATIO = math.sqrt(1.5)
@@ -51,7 +53,13 @@ def generated_clump_counts(bed: dict, clumps: dict) -> dict[str, int]:
     mean_volume = sum(
         clumps[f"{kind}_fraction"] * clump_volume(kind, clumps[f"{kind}_size"]) for kind in CLUMP_KINDS
     )
-    solid = bed["length"] * bed["width"] * bed["depth"] * bed["overfill"] * (1 - bed["expected_porosity"])
+    solid = (
+        bed["length"]
+        * lateral.simulated_width(bed)
+        * bed["depth"]
+        * bed["overfill"]
+        * (1 - bed["expected_porosity"])
+    )
     total = int(math.ceil(solid / mean_volume))
     n_bi = int(round(total * clumps["bisphere_fraction"]))
     return {"clumps": total, "bispheres": n_bi, "tetraspheres": total - n_bi}

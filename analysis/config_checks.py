@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 
-from analysis import kinds
+from analysis import clearance, kinds, lateral
 from analysis.config import ConfigError
 
 REL_TOL = 1e-6
@@ -105,21 +105,9 @@ def check_design(config: dict, sets: list[dict]) -> None:
 
 
 def check_box(config: dict, sets: list[dict], grain: float) -> None:
-    """The bed box is wide, long and deep enough for every set."""
+    """The bed box is wide, long and deep enough for every set (``analysis.clearance``)."""
     bed = config["bed"]
-    for i, s in enumerate(sets):
-        footprint = s["footprint"]
-        if bed["width"] < footprint.width + 4 * grain:
-            raise ConfigError(
-                f"config key bed.width: {bed['width']} m is too narrow for set {s['name']} "
-                f"(vehicle.sets[{i}]): the vehicle is {footprint.width:.4g} m wide and needs two grain "
-                f"sizes ({grain:.3g} m) of clearance to each side wall"
-            )
-        if bed["length"] < 3 * footprint.length:
-            raise ConfigError(
-                f"config key bed.length: {bed['length']} m leaves no room to drive set {s['name']} "
-                f"(vehicle.sets[{i}], {footprint.length:.4g} m long); use at least 3 vehicle lengths"
-            )
+    check_lateral(config, grain)
     if bed["mode"] == "treadmill":
         tiles = bed["length"] / bed["tile_length"]
         if abs(tiles - round(tiles)) > 1e-9 * tiles or round(tiles) < 3:
@@ -132,7 +120,38 @@ def check_box(config: dict, sets: list[dict], grain: float) -> None:
                 f"config key bed.tile_length: {bed['tile_length']} m is under three grain sizes "
                 f"({grain:.3g} m)"
             )
+    for i, s in enumerate(sets):
+        footprint = s["footprint"]
+        if bed["lateral"] != "periodic" and bed["width"] < footprint.width + 4 * grain:
+            raise ConfigError(
+                f"config key bed.width: {bed['width']} m is too narrow for set {s['name']} "
+                f"(vehicle.sets[{i}]): the vehicle is {footprint.width:.4g} m wide and needs two grain "
+                f"sizes ({grain:.3g} m) of clearance to each side wall"
+            )
+        clearance.check(bed, footprint, s["name"], i, grain)
     if bed["depth"] < 3 * grain:
         raise ConfigError(
             f"config key bed.depth: {bed['depth']} m is under three grain sizes ({grain:.3g} m)"
+        )
+
+
+def check_lateral(config: dict, grain: float) -> None:
+    """A plane-strain slab carries a wheel whose rim is the same across the axle, over a few grains."""
+    bed, vehicle = config["bed"], config["vehicle"]
+    if bed["lateral"] != "periodic":
+        return
+    if vehicle["kind"] != "wheel":
+        raise ConfigError(
+            f"config key bed.lateral: a plane-strain slab (periodic) takes a wheel, not a {vehicle['kind']} "
+            "(a screw pair: lateral symmetry)"
+        )
+    if vehicle["outline"]["type"] not in lateral.SLAB_OUTLINES:
+        raise ConfigError(
+            f"config key vehicle.outline.type: a plane-strain slab (bed.lateral: periodic) takes a rim the "
+            f"same across the axle ({', '.join(lateral.SLAB_OUTLINES)}), not {vehicle['outline']['type']}"
+        )
+    if bed["width"] < 3 * grain:
+        raise ConfigError(
+            f"config key bed.width: the slab's period {bed['width']} m is under three grain sizes "
+            f"({grain:.3g} m)"
         )

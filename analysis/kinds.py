@@ -20,10 +20,20 @@ from analysis.outlines import outline_of
 
 @dataclass(frozen=True)
 class Footprint:
-    """What a set's vehicle covers of the bed: across the track and along it."""
+    """What a set's vehicle covers of the bed, and the lengths its clearances are counted in.
+
+    ``width`` across the whole vehicle, ``length`` along the track (the vehicle
+    length of the end clearances), ``reach`` from the centre to the outline's
+    furthest point ahead or behind, ``track`` the width of one running gear (a
+    wheel's width, a pontoon's diameter: the side clearance's unit) and
+    ``diameter`` the one the bed's depth is counted in (a wheel's rim, a flight's tips).
+    """
 
     width: float
     length: float
+    reach: float
+    track: float
+    diameter: float
 
 
 @dataclass(frozen=True)
@@ -64,11 +74,25 @@ class VehicleKind:
 def _wheel_footprint(geometry: dict, shape: dict) -> Footprint:
     outline = shape["outline"]
     height = float(outline["height"]) if "height" in outline_of(outline).keys else 0.0
-    return Footprint(width=geometry["width"], length=geometry["diameter"] + 2 * height)
+    length = geometry["diameter"] + 2 * height
+    return Footprint(
+        width=geometry["width"],
+        length=length,
+        reach=length / 2,
+        track=geometry["width"],
+        diameter=geometry["diameter"],
+    )
 
 
 def _screw_footprint(geometry: dict, shape: dict) -> Footprint:
-    return Footprint(width=shape["separation"] + 2 * geometry["r_outer"], length=geometry["length"])
+    tips = 2 * geometry["r_outer"]
+    return Footprint(
+        width=shape["separation"] + tips,
+        length=geometry["length"],
+        reach=max(geometry["length"], tips) / 2,
+        track=tips,
+        diameter=tips,
+    )
 
 
 def _screw_check(vehicle: dict) -> tuple[str, str] | None:

@@ -24,10 +24,10 @@ from pathlib import Path
 import pandas as pd
 import yaml
 
-from analysis.campaign import expand
+from analysis import clearance
+from analysis.campaign import derive_sets, expand
 from analysis.clumps import generated_sphere_count, mean_grain_size
 from analysis.config import DEFAULT_CONFIG_PATH, load_config, validate
-from analysis.outlines import outer_radius
 from analysis.series_io import read_series
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -52,7 +52,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--configfile", default=str(DEFAULT_CONFIG_PATH))
     parser.add_argument("--turns", type=float, default=1.0)
     parser.add_argument("--tile-grains", type=float, default=6.5, help="tile length in mean grain sizes")
-    parser.add_argument("--tiles", type=int, default=4)
+    parser.add_argument("--tiles", type=int, default=5, help="window length in tiles (its clearances)")
     args = parser.parse_args(argv)
     config = treadmill_config(
         load_config(args.configfile), tile_grains=args.tile_grains, tiles=args.tiles, turns=args.turns
@@ -77,13 +77,14 @@ def main(argv: list[str] | None = None) -> int:
     rss = float(pd.read_csv(results / "benchmarks" / "runs" / f"{run_id}.tsv", sep="\t")["max_rss"].max())
     moves = summary["treadmill_moves"]
     rates = [(b[0] - a[0]) / (b[1] - a[1]) for a, b in zip(moves[:-1], moves[1:], strict=True) if b[1] > a[1]]
-    vehicle, bed = config["vehicle"], config["bed"]
-    grain = mean_grain_size(config["material"]["clumps"])
+    bed = config["bed"]
     series = read_series(results / "runs" / run_id / "timeseries.csv")
     turns = campaign.runs[run_id]["vehicle"]["omega"] * summary["drive_time"] / (2 * math.pi)
     per_turn = float(series["x"].iloc[-1] - series["x"].iloc[0]) / turns
-    reach = outer_radius(diameter=vehicle["diameter"], outline=vehicle["outline"])
-    fixed_length = 3 * per_turn + 2 * (reach + 2 * grain)
+    # The fixed bed with the same clearances: its drive between them after a 1-turn transient.
+    footprint = derive_sets(config)[0]["footprint"]
+    start = clearance.track({**bed, "mode": "fixed"}, footprint).start_x
+    fixed_length = 3 * per_turn + 2 * start
     fixed_bed = {**bed, "mode": "fixed", "length": fixed_length}
     clumps = config["material"]["clumps"]
     fixed_spheres = generated_sphere_count(fixed_bed, clumps) / bed["overfill"]

@@ -22,10 +22,16 @@ material:
     tetrasphere_fraction: 0.5
     bisphere_size: 0.014
     tetrasphere_size: 0.017
+# Every set starts and stops a vehicle length from the end walls (the schema's
+# bed.clearance.ends); to stay a few minutes' work the side walls (0.65 of the heavy
+# wheel's width away) and the bottom (0.6 diameters down) are closer than the schema's
+# clearances, so they are part of what is measured. A symmetry bed would halve the
+# spheres, but half of this wheel is 1.3 grains wide (bed.clearance.section).
 bed:
-  length: 0.36
+  length: 0.5
   width: 0.115
-  depth: 0.047
+  depth: 0.06
+  clearance: {sides: 0.65, depth: 0.6}
 vehicle:
   kind: wheel
   diameter: 0.10
@@ -40,7 +46,8 @@ simulation:
   timestep_safety: 0.5
   threads: 1
   # In t sqrt(g/l), not in turns (the schema's default): 7 tau is 0.12-0.24 of a turn
-  # here, all this bed's 0.36 m leaves room for; windows of turns need a longer bed.
+  # here, all this bed's 0.5 m leaves room for between its clearances; windows of turns
+  # need a longer bed or a treadmill (bed.mode).
   drive: {tau: 7.0}             # the longest drive; runs stop earlier once converged
   steady_start: {tau: 2.5}
   # Coarse grains make noisy signals: stop a run once its mean power and velocity

@@ -2,7 +2,7 @@
 # simulant with the published DEM clump sizes (3 mm bispheres, 3.75 mm tetraspheres)
 # and material values, a helically grousered (bihelix) reference wheel in Earth gravity predicting a
 # larger wheel and both wheels in lunar gravity, five speeds, three bed replicates.
-# Roughly 10^5-10^6 particles per bed: run it with `make campaign-slurm` (see README)
+# Some 9 million spheres a window: run it with `make campaign-slurm` (see README)
 # or on a workstation with many cores.
 campaign: paper-gsl
 gravity: 9.81
@@ -20,10 +20,17 @@ material:
     tetrasphere_fraction: 0.5
     bisphere_size: 0.003
     tetrasphere_size: 0.00375
+# A treadmill window of 13 tiles (bed.mode) on half the bed against a symmetry plane
+# (bed.lateral): set 2's 0.32 m wheel starts and stays a vehicle length clear of the
+# window's held end tiles, a wheel width (0.133 m) from the side wall, on 0.75 of its
+# diameter of bed (bed.clearance); the window moves with it however far it drives.
 bed:
-  length: 1.0
-  width: 0.3
-  depth: 0.12
+  mode: treadmill
+  lateral: symmetry
+  tile_length: 0.1
+  length: 1.3
+  width: 0.4
+  depth: 0.225
   max_settle_tau: 45.0
 vehicle:
   kind: wheel
@@ -40,7 +47,7 @@ vehicle:
 simulation:
   timestep_safety: 0.5
   threads: 4
-  # 10 tau of window is 0.12-0.6 of a turn: on this 1 m fixed bed, 2-turn windows of the
-  # 0.3 m wheel would need some 2 m of travel (what the treadmill bed of issue 13 is for).
-  drive: {tau: 15.0}
-  steady_start: {tau: 5.0}
+  # A 1-turn transient and windows of 2 turns at every speed (one dimensionless window
+  # for all sets at a speed index: they share its Froude number).
+  drive: {turns: 3}
+  steady_start: {turns: 1}

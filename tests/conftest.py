@@ -25,7 +25,15 @@ TINY_CONFIG = {
         "grain": {"density": 3150, "young": 7.3e6, "poisson": 0.25},
         "clumps": {"bisphere_size": 0.014, "tetrasphere_size": 0.017},
     },
-    "bed": {"length": 0.24, "width": 0.1, "depth": 0.047, "max_settle_tau": 30.0},
+    # Beds of a few grains that test the machinery, not the physics: the walls are part
+    # of what they measure, so they ask for smaller clearances than the schema's.
+    "bed": {
+        "length": 0.24,
+        "width": 0.1,
+        "depth": 0.047,
+        "max_settle_tau": 30.0,
+        "clearance": {"ends": 0.25, "sides": 0.5, "depth": 0.5, "section": 0.5},
+    },
     "vehicle": {
         "diameter": 0.07,
         "width": 0.025,
@@ -121,7 +129,7 @@ TINY_SCREW_CONFIG = {
     **copy.deepcopy(TINY_CONFIG),
     "campaign": "tiny-screw",
     "rpm": [60],
-    "bed": {"length": 0.27, "width": 0.15, "depth": 0.047, "max_settle_tau": 30.0},
+    "bed": {**copy.deepcopy(TINY_CONFIG["bed"]), "length": 0.27, "width": 0.15},
     "vehicle": {
         "kind": "screw",
         "pitch": 0.025,

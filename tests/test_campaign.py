@@ -154,7 +154,8 @@ def test_bed_seeds_are_derived_from_material_box_and_replicate_only(tiny_config)
     moved = expand(config_module.validate(tiny_config))
     assert {v["seed"] for v in moved.beds.values()}.isdisjoint({v["seed"] for v in c.beds.values()})
     tiny_config["bed"]["length"] = 0.24
-    tiny_config["rpm"] = [20]  # run parameters do not touch the packing
+    tiny_config["rpm"] = [20]  # run parameters and clearances do not touch the packing
+    tiny_config["bed"]["clearance"]["ends"] = 0.2
     assert {v["seed"] for v in expand(config_module.validate(tiny_config)).beds.values()} == {
         v["seed"] for v in c.beds.values()
     }
@@ -298,7 +299,7 @@ def test_cluster_requests_grow_with_work_and_attempt(tiny_config):
 def test_windows_in_turns_are_one_dimensionless_window_for_every_set(tiny_config):
     tiny_config["rpm"] = [20, 40]
     tiny_config["vehicle"]["sets"].append({"name": "big-moon", "r": 1.5, "s": 3.375, "q": 1 / 6})
-    tiny_config["bed"].update(length=0.5, width=0.2)
+    tiny_config["bed"].update(length=0.5, width=0.2, depth=0.06)
     tiny_config["simulation"].update(drive={"turns": 3.0}, steady_start={"turns": 1.0})
     tiny_config["simulation"]["early_stop"].update(min_window={"turns": 1.5}, check_every={"turns": 0.1})
     c = expand(config_module.validate(tiny_config))
@@ -339,12 +340,12 @@ def test_a_duration_takes_exactly_one_unit(tiny_config, duration):
 
 
 def test_a_treadmill_bed_settles_one_periodic_tile_and_runs_drive_the_window(tiny_config):
-    tiny_config["bed"].update(mode="treadmill", tile_length=0.06, length=0.24)
+    tiny_config["bed"].update(mode="treadmill", tile_length=0.06, length=0.3)
     c = expand(config_module.validate(tiny_config))
     (bed,) = c.beds.values()
     assert bed["periodic_x"] and bed["bed"]["length"] == 0.06 and bed["bed"]["mode"] == "treadmill"
     run = c.runs["set1_speed1_seed1"]
-    assert run["bed"]["length"] == 0.24 and run["bed"]["tile_length"] == 0.06
+    assert run["bed"]["length"] == 0.3 and run["bed"]["tile_length"] == 0.06
     fixed = expand(config_module.validate({**tiny_config, "bed": {**tiny_config["bed"], "mode": "fixed"}}))
     assert "periodic_x" not in next(iter(fixed.beds.values()))
 

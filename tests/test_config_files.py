@@ -37,15 +37,14 @@ def test_the_documented_bihelix_wheel_passes_a_dry_run(tmp_path):
 
 
 def test_the_tools_and_snakemake_see_the_same_campaign(tmp_path):
-    # No material and no bed: the schema's 3 mm grains and 0.4 x 0.12 m box fit this 0.1 m wide
-    # wheel. The default campaign's 15 mm grains would not (its bed is refused as too narrow),
-    # so a workflow that filled gaps from config/config.yaml would disagree with the tools.
+    # No material and no bed: the schema's 3 mm grains and 0.4 x 0.12 x 0.05 m box, which fit
+    # this wheel with the schema's clearances; the tools and Snakemake list the same runs.
     config_dict = {
         "campaign": "own-keys",
         "rpm": [20, 30],
         "vehicle": {
-            "diameter": 0.1,
-            "width": 0.1,
+            "diameter": 0.06,
+            "width": 0.03,
             "mass": 3.0,
             "sets": [{"name": "1", "r": 1, "s": 1}, {"name": "moon", "r": 1, "s": 1, "q": 0.5}],
         },

@@ -161,7 +161,7 @@ def test_screw_mesh_has_the_configured_pitch_radii_and_length():
     assert open_edges and all(math.hypot(p[1], p[2]) < 0.02 for e in open_edges for p in e)
 
 
-def test_screw_pair_is_mirrored():
+def test_screw_pair_is_its_own_mirror_image_about_the_vertical_plane_between_them():
     right = geometry.screw_mesh(
         pitch=0.05, r_inner=0.02, r_outer=0.035, length=0.2, flight_thickness=0.003, handedness=1, segments=24
     )
@@ -174,5 +174,9 @@ def test_screw_pair_is_mirrored():
         handedness=-1,
         segments=24,
     )
-    mirrored = {tuple(v) for v in np.round((left * [1, 1, -1]).reshape(-1, 3), 12)}
+    # Reflected in y (the pair sits at +-y): a symmetry bed simulates one screw of the pair.
+    mirrored = {tuple(v) for v in np.round((left * [1, -1, 1]).reshape(-1, 3), 12)}
     assert mirrored == {tuple(v) for v in np.round(right.reshape(-1, 3), 12)}
+    # Not the reflection in z: that pair's inner flights would be half a pitch out of phase.
+    flipped = {tuple(v) for v in np.round((left * [1, 1, -1]).reshape(-1, 3), 12)}
+    assert flipped != {tuple(v) for v in np.round(right.reshape(-1, 3), 12)}

@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 import json
+import math
 
 import pytest
 
 from analysis import campaign
 from analysis import config as config_module
+from analysis.lateral import section_fraction
 from tests.conftest import TINY_CONFIG, yade_available
 from workflows.yade_launch import ROOT, run_yade
 
@@ -40,8 +42,16 @@ SCREW = {
 }
 
 
-def run_check(tmp_path, check: str, outline: str = "smooth", **extra) -> dict:
-    """Run one check of tests/yade_checks/vehicle_checks.py on a 0.1 m wheel (or the screw pair)."""
+def fraction(lateral: str) -> float:
+    """The part of a vehicle a bed of this lateral mode simulates (walls or symmetry)."""
+    return section_fraction({"lateral": lateral, "width": math.nan}, math.nan)
+
+
+def run_check(tmp_path, check: str, outline: str = "smooth", lateral: str = "walls", **extra) -> dict:
+    """Run one check of tests/yade_checks/vehicle_checks.py on a 0.1 m wheel (or the screw pair).
+
+    ``lateral``: the bed's lateral mode the vehicle is built for (``symmetry``: its half).
+    """
     config = config_module.validate(TINY_CONFIG)
     wheel = {
         "kind": "wheel",
@@ -51,12 +61,16 @@ def run_check(tmp_path, check: str, outline: str = "smooth", **extra) -> dict:
         "omega": 2.0,
         "segments": 36,
         "outline": OUTLINES.get(outline),
+        "lateral": lateral,
+        "section_fraction": fraction(lateral),
     }
     params = {
         "check": check,
         "gravity": 9.81,
         "material": config["material"],
-        "vehicle": SCREW if outline == "screw" else wheel,
+        "vehicle": {**SCREW, "lateral": lateral, "section_fraction": fraction(lateral)}
+        if outline == "screw"
+        else wheel,
         "outputs": {"result": str(tmp_path / "result.json")},
         **extra,
     }
@@ -90,20 +104,32 @@ def test_the_yade_side_registers_every_kind_and_quantity(tmp_path):
 
 
 @pytest.mark.parametrize(
-    ("outline", "damping"), [("smooth", 0.0), ("straight", 0.2), ("bihelix", 0.2), ("screw", 0.2)]
+    ("outline", "damping", "lateral"),
+    [
+        ("smooth", 0.0, "walls"),
+        ("straight", 0.2, "walls"),
+        ("bihelix", 0.2, "walls"),
+        ("screw", 0.2, "walls"),
+        ("bihelix", 0.2, "symmetry"),
+        ("screw", 0.2, "symmetry"),
+    ],
 )
-def test_free_fall_of_each_vehicle_is_g_and_spin_is_held(tmp_path, outline, damping):
+def test_free_fall_of_each_vehicle_is_g_and_spin_is_held(tmp_path, outline, damping, lateral):
     # Global damping must not touch the vehicle: it is marked not damped.
-    result = run_check(tmp_path, "free_fall", outline=outline, damping=damping)
+    result = run_check(tmp_path, "free_fall", outline=outline, damping=damping, lateral=lateral)
     assert result["acceleration"] == pytest.approx(9.81, rel=1e-3)
-    assert result["spins"] == pytest.approx([2.0] * (2 if outline == "screw" else 1), rel=1e-12)
-    assert result["mass"] == pytest.approx(3.0, rel=1e-12)  # the config's mass, not the mesh's
+    bodies = 2 if outline == "screw" and lateral == "walls" else 1  # one pontoon against the plane
+    assert result["spins"] == pytest.approx([2.0] * bodies, rel=1e-12)
+    # The config's mass, not the mesh's; a symmetry bed's half vehicle carries half of it.
+    assert result["mass"] == pytest.approx(3.0 * fraction(lateral), rel=1e-12)
 
 
-def test_smooth_wheel_rolls_on_a_rigid_floor(tmp_path):
+@pytest.mark.parametrize("lateral", ["walls", "symmetry"])
+def test_smooth_wheel_rolls_on_a_rigid_floor(tmp_path, lateral):
     result = run_check(
         tmp_path,
         "rolling",
+        lateral=lateral,
         floor_sphere_radius=0.004,
         floor_length=0.5,
         timestep=2e-5,
@@ -112,7 +138,12 @@ def test_smooth_wheel_rolls_on_a_rigid_floor(tmp_path):
     )
     rolling_speed = result["omega_r"] * result["polygon_factor"]  # a 36-gon rolls on its mean radius
     assert result["speed"] == pytest.approx(rolling_speed, rel=0.01)
-    assert result["mean_normal_force"] == pytest.approx(result["weight"], rel=0.01)
+    # The simulated section carries its share of the weight; what a run reports is the whole wheel's.
+    share = fraction(lateral)
+    assert result["mean_normal_force"] == pytest.approx(share * result["weight"], rel=0.01)
+    assert result["mean_reported_normal_force"] == pytest.approx(result["weight"], rel=0.01)
+    low, high = result["facet_y_range"]
+    assert (low > -1e-12 and high > 0.015) if lateral == "symmetry" else (low < -0.015 and high > 0.015)
     assert abs(result["mean_driving_torque"]) < 0.01 * result["torque_scale"]
     # Free rolling carries almost no torque: compare the contact sum on the m g R scale.
     assert result["max_torque_mismatch"] < 1e-3 * result["torque_scale"]

@@ -40,7 +40,7 @@ def treadmill_config(tile_length: float, tiles: int) -> dict:
 
 
 def test_a_tile_settles_periodic_and_its_copies_join_without_a_seam(tmp_path):
-    spec = settle(tmp_path, treadmill_config(0.1, 3))  # a tile some seven grains long
+    spec = settle(tmp_path, treadmill_config(0.1, 5))  # a tile some seven grains long
     assert spec["periodic_x"] and spec["bed"]["length"] == 0.1
     meta = json.loads((tmp_path / "tile.json").read_text())
     assert meta["kinetic_over_potential"] < meta["kinetic_tolerance"]  # at rest, trimmed, as a bed is
@@ -58,9 +58,8 @@ def test_a_tile_settles_periodic_and_its_copies_join_without_a_seam(tmp_path):
     assert result["across_join"] <= 1.5 * result["inside"]
 
 
-def test_a_treadmill_run_drives_past_its_window_with_a_constant_number_of_spheres(tmp_path):
-    config = treadmill_config(0.06, 4)
-    config["simulation"]["drive"] = {"tau": 15.0}
+def drive(tmp_path, config: dict) -> tuple[dict, dict]:
+    """Settle ``config``'s bed and drive its reference run at its first speed: (run spec, summary)."""
     config["simulation"]["early_stop"]["enabled"] = False
     settle(tmp_path, config)
     run = campaign.expand(config_module.validate(config)).runs["set1_speed1_seed1"]
@@ -73,11 +72,17 @@ def test_a_treadmill_run_drives_past_its_window_with_a_constant_number_of_sphere
     }
     (tmp_path / "params.json").write_text(json.dumps(params))
     run_yade("run_vehicle.py", tmp_path / "params.json", threads=1, log_path=tmp_path / "run.log")
-    summary = json.loads((tmp_path / "summary.json").read_text())
+    return run, json.loads((tmp_path / "summary.json").read_text())
+
+
+def test_a_treadmill_run_drives_past_its_window_with_a_constant_number_of_spheres(tmp_path):
+    config = treadmill_config(0.06, 5)
+    config["simulation"]["drive"] = {"tau": 20.0}
+    run, summary = drive(tmp_path, config)
     tile = json.loads((tmp_path / "tile.json").read_text())
     assert summary["bed_mode"] == "treadmill" and summary["termination"] == "duration"
     assert summary["treadmill_tiles_moved"] >= 2
-    assert summary["spheres"] == 4 * tile["spheres"]
+    assert summary["spheres"] == 5 * tile["spheres"]
     moved = re.findall(
         r"treadmill: window moved to x = \S+ m \((\d+) tiles\), (\d+) spheres",
         (tmp_path / "run.log").read_text(),
@@ -85,8 +90,50 @@ def test_a_treadmill_run_drives_past_its_window_with_a_constant_number_of_sphere
     assert [int(n) for n, _ in moved] == list(range(1, summary["treadmill_tiles_moved"] + 1))
     assert {int(spheres) for _, spheres in moved} == {summary["spheres"]}
     series = read_series(tmp_path / "timeseries.csv")
-    # Further than a fixed bed of the window's length lets a vehicle drive.
-    reach = run["vehicle"]["diameter"] / 2 + run["vehicle"]["outline"]["height"]
-    assert series["x"].iloc[-1] > run["bed"]["length"] - reach
+    # Further than a fixed bed of the window's length lets a vehicle drive between its clearances.
+    fixed = campaign.expand(config_module.validate({**config, "bed": {**config["bed"], "mode": "fixed"}}))
+    assert series["x"].iloc[-1] > fixed.runs["set1_speed1_seed1"]["track"]["stop_x"]
     assert summary["power_mean"] > 0 and summary["velocity_mean"] > 0
     assert series.notna().all().all()
+    # Each move's released tile is watched (all but a move too near the drive's end).
+    joins = summary["treadmill_join_kinetic_ratios"]
+    assert len(joins) >= summary["treadmill_tiles_moved"] - 1 and joins and min(joins) >= 0
+
+
+@pytest.mark.parametrize("lateral", ["walls", "periodic"])
+def test_a_fresh_tile_joins_on_without_setting_the_window_moving(tmp_path, lateral):
+    config = treadmill_config(0.06, 5)
+    config["bed"].update(lateral=lateral, width=0.06 if lateral == "periodic" else config["bed"]["width"])
+    settle(tmp_path, config)
+    run = campaign.expand(config_module.validate(config)).runs["set1_speed1_seed1"]
+    tile = json.loads((tmp_path / "tile.json").read_text())
+    inputs = {"bed": str(tmp_path / "tile.yade.gz"), "meta": str(tmp_path / "tile.json")}
+    keys = ("material", "timestep_safety", "rolling_radius", "gravity", "bed")
+    result = run_check(
+        tmp_path, "treadmill_join", **{k: run[k] for k in keys}, inputs=inputs, samples=20, sample_every=50
+    )
+    assert result["moved"] == 1 and result["tiles"] == 5
+    # The window of copies rests about as its tile did (1.3e-4 of M g h against the tile's
+    # 1.0e-4 here: the window stands on walls, the tile settled on facets), and the tile
+    # released against a fresh copy gains less than the bed's at-rest tolerance: no spike.
+    tolerance = tile["kinetic_tolerance"]
+    assert tile["kinetic_over_potential"] < tolerance and result["before"] < 2 * tolerance, result
+    assert result["after"] - result["before"] < tolerance, result
+
+
+def test_a_plane_strain_slab_is_periodic_across_and_its_wheel_carries_its_share(tmp_path):
+    config = copy.deepcopy(TINY_CONFIG)
+    config["bed"].update(lateral="periodic", width=0.06)
+    config["simulation"]["drive"] = {"tau": 2.0}
+    run, summary = drive(tmp_path, config)
+    grain = mean_grain_size(run["material"]["clumps"])
+    result = run_check(tmp_path, "tile_joins", inputs={"bed": str(tmp_path / "tile.yade.gz")}, reach=grain)
+    # A periodic cell across the track, the slab's period wide, walls at the ends only.
+    assert result["periodic"] and result["cell_width"] == pytest.approx(0.06)
+    assert result["x_range"][0] > 0 and result["x_range"][1] < run["bed"]["length"]
+    assert summary["bed_lateral"] == "periodic" and summary["termination"] == "duration"
+    # The slab's wheel section, 0.06 / 0.025 of the wheel, carries that share of its weight
+    # and reports the whole wheel's: the lowering ends with the weight carried.
+    assert run["vehicle"]["section_fraction"] == pytest.approx(2.4)
+    assert 0.85 < summary["lowering_weight_ratio"] < 1.15
+    assert summary["power_mean"] > 0 and summary["velocity_mean"] > 0

@@ -170,8 +170,9 @@ def test_a_tiny_run_stops_early_by_the_rule(tiny_campaign, tmp_path):
     from workflows.yade_launch import run_yade
 
     params = json.loads((tiny_campaign[2] / "runs" / "set1_speed1_seed1" / "params.json").read_text())
-    # A rule loose enough for a tiny bed's noisy signals to meet it well before the maximum.
-    params["drive"]["drive_tau"] = 8.0
+    # A rule loose enough for a tiny bed's noisy signals to meet it well before the maximum
+    # (this packing's power is steady and known to 35 % after about 9 tau).
+    params["drive"]["drive_tau"] = 14.0
     params["drive"]["early_stop"].update(tolerance=0.35, min_effective_samples=3, min_window_tau=1.0)
     params["outputs"] = {
         "series": str(tmp_path / "timeseries.csv"),

@@ -1,8 +1,9 @@
-"""``python -m workflows.describe name|check|runs CONFIG``: what a campaign config is, before it runs.
+"""``python -m workflows.describe name|check|runs|cost CONFIG``: what a campaign config is, before it runs.
 
 ``name`` prints the campaign name (its results go to ``results/<name>/``),
 ``check`` validates and expands it and prints how many beds and runs it has,
-``runs`` lists its run ids: the same config reading and expansion as the
+``runs`` lists its run ids, ``cost`` what it would cost (the cost model's upper
+bounds, :mod:`analysis.cost`): the same config reading and expansion as the
 workflow's, so the two always agree.
 """
 
@@ -10,15 +11,33 @@ from __future__ import annotations
 
 import sys
 
-from analysis.campaign import load
+from analysis import cost
+from analysis.campaign import Campaign, load
 from analysis.config import ConfigError
+
+COMMANDS = ("name", "check", "runs", "cost")
+
+
+def cost_lines(campaign: Campaign) -> list[str]:
+    """Spheres, sphere-steps and core-hours of a campaign's beds and runs, at its cluster throughput."""
+    rate = campaign.config["cluster"]["sphere_steps_per_second"]
+    runs = [cost.run_sphere_steps(run) for run in campaign.runs.values()]
+    beds = [cost.bed_sphere_steps(bed) for bed in campaign.beds.values()]
+    spheres = max(cost.run_spheres(run) for run in campaign.runs.values())
+    hours = (sum(runs) + sum(beds)) / rate / 3600
+    return [
+        f"runs        {len(runs)}, up to {spheres:.3g} spheres, {sum(runs):.3g} sphere-steps at most",
+        f"beds        {len(beds)}, {sum(beds):.3g} sphere-steps at most",
+        f"core-hours  {hours:.3g} at most, at {rate:.3g} sphere-steps/s a core "
+        "(cluster.sphere_steps_per_second)",
+    ]
 
 
 def main(argv: list[str] | None = None) -> int:
     """Print what was asked of the config; exit 2 naming the key on a bad one."""
     argv = sys.argv[1:] if argv is None else argv
-    if len(argv) != 2 or argv[0] not in ("name", "check", "runs"):
-        print("usage: python -m workflows.describe name|check|runs CONFIG", file=sys.stderr)
+    if len(argv) != 2 or argv[0] not in COMMANDS:
+        print(f"usage: python -m workflows.describe {'|'.join(COMMANDS)} CONFIG", file=sys.stderr)
         return 2
     try:
         campaign = load(argv[1])
@@ -29,6 +48,8 @@ def main(argv: list[str] | None = None) -> int:
         print(campaign.name)
     elif argv[0] == "check":
         print(f"{argv[1]}: campaign {campaign.name}: {len(campaign.beds)} beds, {len(campaign.runs)} runs")
+    elif argv[0] == "cost":
+        print("\n".join(cost_lines(campaign)))
     else:
         for run_id in campaign.runs:
             print(run_id)

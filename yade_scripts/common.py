@@ -42,8 +42,11 @@ from yade import (
     O,
     utils,
 )
+from yade.minieigenHP import Vector3
 
+from analysis import lateral
 from analysis.atomic import write_json_atomic  # noqa: F401 - the YADE scripts' writer too
+from analysis.lateral import SYMMETRY_MATERIAL
 
 # Rolling stiffness as a fraction of E R^3 (N m/rad): stiff enough to carry the
 # rolling moment within a few degrees of relative rotation, soft enough that the
@@ -162,9 +165,21 @@ def provenance(params: dict, started: float, earlier: dict | None = None) -> dic
     }
 
 
-def add_materials(material: dict) -> dict[str, int]:
-    """Append the grain and wheel materials; returns their ids by role."""
-    return {"grain": _append_material(material, "grain", "grain_grain"), "wheel": wheel_material(material)}
+def add_materials(material: dict, lateral_mode: str) -> dict[str, int]:
+    """Append the grain and wheel materials (and a symmetry bed's plane); returns their ids by role."""
+    ids = {"grain": _append_material(material, "grain", "grain_grain"), "wheel": wheel_material(material)}
+    if lateral_mode == "symmetry":
+        grain = material["grain"]
+        ids[SYMMETRY_MATERIAL] = O.materials.append(
+            FrictMat(
+                young=grain["young"],
+                poisson=grain["poisson"],
+                density=grain["density"],
+                frictionAngle=0.0,
+                label=SYMMETRY_MATERIAL,
+            )
+        )
+    return ids
 
 
 def wheel_material(material: dict) -> int:
@@ -186,9 +201,30 @@ def _append_material(material: dict, role: str, pair: str) -> int:
     )
 
 
+def facet_rectangle(corner, u, v, pieces_u: int, pieces_v: int, material_id: int) -> None:
+    """A rectangle ``corner + a u + b v`` (a, b in [0, 1]) as fixed facets, cut into pieces.
+
+    A periodic cell's walls: no body's bounds may span half of the cell.
+    """
+    corner, u, v = (np.asarray(x, dtype=float) for x in (corner, u, v))
+    for i in range(pieces_u):
+        for j in range(pieces_v):
+            a = corner + i / pieces_u * u + j / pieces_v * v
+            b, c, d = a + u / pieces_u, a + u / pieces_u + v / pieces_v, a + v / pieces_v
+            for tri in ((a, b, c), (a, c, d)):
+                O.bodies.append(utils.facet([Vector3(*p) for p in tri], material=material_id, fixed=True))
+
+
+def side_walls(bed: dict, ids: dict[str, int]) -> list[tuple[float, int]]:
+    """The bed's two side walls: their ``y`` and material id (a symmetry bed's plane at ``y = 0``)."""
+    low, high = lateral.span(bed)
+    near = ids[SYMMETRY_MATERIAL] if bed["lateral"] == "symmetry" else ids["grain"]
+    return [(low, near), (high, ids["grain"])]
+
+
 def material_ids() -> dict[str, int]:
     """Ids of the materials of a loaded scene, by label."""
-    return {m.label: m.id for m in O.materials if m.label in ("grain", "wheel")}
+    return {m.label: m.id for m in O.materials if m.label in ("grain", "wheel", SYMMETRY_MATERIAL)}
 
 
 def contact_functor(
@@ -198,21 +234,26 @@ def contact_functor(
 
     Rolling resistance: this Ip2 takes one coefficient for all pairs; it gets the
     grain-grain value, and the vehicle sets its own contacts to the grain-wheel
-    value (``vehicles._Vehicle.correct_rolling_limits``).
+    value (``vehicles._Vehicle.correct_rolling_limits``). A symmetry bed's plane
+    (``analysis.lateral``) meets grains without friction and with their own restitution.
     """
     g, w = ids["grain"], ids["wheel"]
     gg, gw = material["grain_grain"], material["grain_wheel"]
+    plane = ids.get(SYMMETRY_MATERIAL)
 
-    def pairs(key: str, transform=float) -> MatchMaker:
-        return MatchMaker(
-            matches=((g, g, transform(gg[key])), (g, w, transform(gw[key]))), algo="val", val=math.nan
-        )
+    def pairs(key: str, transform=float, at_plane=None) -> MatchMaker:
+        matches = [(g, g, transform(gg[key])), (g, w, transform(gw[key]))]
+        if plane is not None:
+            matches.append((g, plane, transform(gg[key]) if at_plane is None else at_plane))
+        return MatchMaker(matches=matches, algo="val", val=math.nan)
 
     return Ip2_FrictMat_FrictMat_MindlinPhys(
         en=pairs("restitution"),
         es=pairs("restitution"),
-        frictAngle=pairs("friction", math.atan),
+        frictAngle=pairs("friction", math.atan, at_plane=0.0),
         eta=float(gg["rolling_friction"]),
+        # No twisting stiffness (ktwist left at 0): a symmetry plane's mirror forbids a twisting
+        # moment, so a twisting law would have to leave the plane's contacts out.
         krot=contact_description(material, grain_radius)["contact_rolling_stiffness"],
     )
 

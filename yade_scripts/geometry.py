@@ -24,23 +24,33 @@ def _ring(radius: float, y: float, segments: int, phase: float = 0.0) -> np.ndar
     return np.stack([radius * np.cos(angles), np.full(segments, y), radius * np.sin(angles)], axis=1)
 
 
-def rim(*, radius: float, width: float, segments: int) -> Triangles:
-    """Closed cylinder (rim band plus two side disks) of ``segments`` facets around."""
-    left = _ring(radius, -width / 2, segments)
-    right = _ring(radius, width / 2, segments)
+def rim(
+    *, radius: float, width: float, segments: int, centre_y: float = 0.0, disks: bool = True, pieces: int = 1
+) -> Triangles:
+    """Cylinder of ``segments`` facets around, centred at ``centre_y``: a rim band and two side disks.
+
+    ``disks=False`` leaves the band open (a plane-strain slab's wheel spans its period);
+    ``pieces`` cuts the band into that many strips along the axle (a periodic cell wants
+    every facet under half of it).
+    """
+    edges = np.linspace(centre_y - width / 2, centre_y + width / 2, pieces + 1)
     nxt = np.roll(np.arange(segments), -1)
-    band = np.concatenate(
-        [
+    parts = []
+    for y0, y1 in zip(edges[:-1], edges[1:], strict=True):
+        left, right = _ring(radius, y0, segments), _ring(radius, y1, segments)
+        parts += [
             np.stack([left, right, right[nxt]], axis=1),
             np.stack([left, right[nxt], left[nxt]], axis=1),
         ]
-    )
-    centre_l = np.tile([0.0, -width / 2, 0.0], (segments, 1))
-    centre_r = np.tile([0.0, width / 2, 0.0], (segments, 1))
-    disks = np.concatenate(
-        [np.stack([centre_l, left[nxt], left], axis=1), np.stack([centre_r, right, right[nxt]], axis=1)]
-    )
-    return np.concatenate([band, disks])
+    if disks:
+        left, right = _ring(radius, edges[0], segments), _ring(radius, edges[-1], segments)
+        centre_l = np.tile([0.0, edges[0], 0.0], (segments, 1))
+        centre_r = np.tile([0.0, edges[-1], 0.0], (segments, 1))
+        parts += [
+            np.stack([centre_l, left[nxt], left], axis=1),
+            np.stack([centre_r, right, right[nxt]], axis=1),
+        ]
+    return np.concatenate(parts)
 
 
 def _station(angle: float, y: float, r_in: float, r_out: float, half_thickness: float) -> np.ndarray:
@@ -82,16 +92,28 @@ def _plate_radii(radius: float, height: float, thickness: float, segments: int) 
 
 
 def straight_grousers(
-    *, radius: float, width: float, count: int, height: float, thickness: float, segments: int = 64
+    *,
+    radius: float,
+    width: float,
+    count: int,
+    height: float,
+    thickness: float,
+    segments: int = 64,
+    section: str = "whole",
+    pieces: int = 1,
 ) -> Triangles:
-    """``count`` flat plates along the axle, from inside the rim out to ``radius + height``."""
+    """``count`` flat plates along the axle, from inside the rim out to ``radius + height``.
+
+    ``section``: ``whole``; ``half``, their part at ``y >= 0`` (a symmetry bed's half
+    wheel); ``slab``, across ``width`` in ``pieces`` (a plane-strain slab's wheel).
+    """
     r_in, r_out = _plate_radii(radius, height, thickness, segments)
+    low = 0.0 if section == "half" else -width / 2
+    stations = np.linspace(low, width / 2, (pieces if section == "slab" else 1) + 1)
     plates = []
     for k in range(count):
         angle = 2.0 * math.pi * k / count
-        plates += _swept_plate(
-            [_station(angle, y, r_in, r_out, thickness / 2) for y in (-width / 2, width / 2)]
-        )
+        plates += _swept_plate([_station(angle, y, r_in, r_out, thickness / 2) for y in stations])
     return np.asarray(plates, dtype=float)
 
 
@@ -106,6 +128,8 @@ def bihelix_grousers(
     band: float,
     segments: int = 64,
     steps: int = 8,
+    section: str = "whole",
+    pieces: int = 1,
 ) -> Triangles:
     """Helical grousers in two mirrored halves, with a bare band of ``band`` x width in the middle.
 
@@ -113,13 +137,19 @@ def bihelix_grousers(
     side, turning by ``sweep`` rad; its inner end leads in the rotation of forward
     driving (omega_y > 0 turns angles downward), so grains are pushed outward.
     Angles do not change with scaling, so the mesh scales exactly: x, z by r, y by s/r^2.
+    ``section``: ``whole``, or ``half``, the half at ``y >= 0`` (a symmetry bed's half wheel);
+    a helix across a plane-strain slab's period is no wheel's (``slab`` is refused).
     """
+    if section == "slab":
+        raise ValueError(
+            "vehicle.outline: a bihelix wheel has no plane-strain section (bed.lateral: periodic)"
+        )
     r_in, r_out = _plate_radii(radius, height, thickness, segments)
     inner, outer = band * width / 2, width / 2
     plates = []
     for k in range(windings):
         start = 2.0 * math.pi * k / windings
-        for side in (-1.0, 1.0):
+        for side in (1.0,) if section == "half" else (-1.0, 1.0):
             stations = []
             for j in range(steps + 1):
                 f = j / steps
@@ -147,14 +177,32 @@ def _grousers(outline: dict, **common) -> Triangles:
 MESHES = {"smooth": None, "straight_grousers": _grousers, "bihelix": _grousers}
 
 
-def wheel_mesh(*, diameter: float, width: float, outline: dict, segments: int) -> Triangles:
+# The sections of a wheel a bed's lateral mode simulates (analysis.lateral), and what the
+# mesh builders make of each: the whole wheel, its half at y >= 0 closed at y = 0, or an
+# open slab across the period cut into strips.
+SECTIONS = {"walls": "whole", "symmetry": "half", "periodic": "slab"}
+SLAB_PIECES = 4
+
+
+def wheel_mesh(
+    *, diameter: float, width: float, outline: dict, segments: int, section: str = "whole"
+) -> Triangles:
     """Triangles of a wheel of ``diameter`` and ``width`` with the given outline.
 
     ``outline`` is the config's outline mapping, lengths already scaled to this set
-    (see ``analysis/outlines.py`` for the types and their keys).
+    (see ``analysis/outlines.py`` for the types and their keys). ``section``: ``whole``;
+    ``half``, the wheel's half at ``y >= 0`` closed by a side disk at ``y = 0`` (a
+    symmetry bed's); ``slab``, an open band ``width`` wide (the plane-strain slab's period)
+    cut into :data:`SLAB_PIECES` strips along the axle.
     """
     radius = diameter / 2
-    parts = [rim(radius=radius, width=width, segments=segments)]
+    if section == "half":
+        band = rim(radius=radius, width=width / 2, segments=segments, centre_y=width / 4)
+    elif section == "slab":
+        band = rim(radius=radius, width=width, segments=segments, disks=False, pieces=SLAB_PIECES)
+    else:
+        band = rim(radius=radius, width=width, segments=segments)
+    parts = [band]
     kind = outline["type"]
     if kind not in MESHES:
         raise ValueError(f"vehicle.outline.type: unknown outline {kind!r}")
@@ -165,6 +213,8 @@ def wheel_mesh(*, diameter: float, width: float, outline: dict, segments: int) -
             "height": float(outline["height"]),
             "thickness": float(outline["thickness"]),
             "segments": segments,
+            "section": section,
+            "pieces": SLAB_PIECES,
         }
         parts.append(MESHES[kind](outline, **common))
     return np.concatenate(parts)
@@ -197,7 +247,10 @@ def screw_mesh(
     stations = []
     for j in range(count):
         x = x_start + (x_end - x_start) * j / (count - 1)
-        angle = handedness * 2.0 * math.pi * (x - x_start) / pitch
+        # The left-handed screw is the right-handed one reflected in y (angle pi - theta), so
+        # that a pair at +y and -y is its own mirror image about y = 0 (bed.lateral symmetry).
+        theta = 2.0 * math.pi * (x - x_start) / pitch
+        angle = theta if handedness > 0 else math.pi - theta
         radial = np.array([0.0, math.cos(angle), math.sin(angle)])
         axial = np.array([1.0, 0.0, 0.0])
         stations.append(

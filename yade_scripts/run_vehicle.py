@@ -26,7 +26,7 @@ import numpy as np
 from yade import O
 from yade.minieigenHP import Vector3
 
-from analysis import gsl, kinds, run_summary, series_io
+from analysis import gsl, kinds, lateral, run_summary, series_io
 from yade_scripts import treadmill
 from yade_scripts.checkpoint import Checkpointer
 from yade_scripts.common import (
@@ -62,12 +62,9 @@ def load_bed_scene(params: dict) -> tuple[dict[str, int], float, dict]:
     bed = params["bed"]
     bed_meta = read_bed_meta(params)
     if bed["mode"] == "treadmill":
-        grains = treadmill.read_tile(params["inputs"]["bed"])
-        ids = add_materials(params["material"])
-        tiles = int(round(bed["length"] / bed["tile_length"]))
-        params["treadmill"] = treadmill.build_window(
-            grains, tile_length=bed["tile_length"], tiles=tiles, width=bed["width"], material_id=ids["grain"]
-        )
+        grains, cell_height = treadmill.read_tile(params["inputs"]["bed"])
+        ids = add_materials(params["material"], bed["lateral"])
+        params["treadmill"] = treadmill.build_window(grains, bed=bed, ids=ids, cell_height=cell_height)
     else:
         O.load(params["inputs"]["bed"])
         ids = material_ids()
@@ -94,11 +91,20 @@ def start_run(params: dict, vehicle_class):
     ids, critical, _ = load_bed_scene(params)
     grain_size = params["grain_size"]
     reach = vehicle_class.reach_of(spec)
-    xs, surface = surface_profile(vehicle_class.footprint_half_width(spec), grain_size, bed["length"])
-    # Behind the vehicle: two grains of bed (a treadmill's held rear tile besides).
-    x0 = reach + 2 * grain_size + (bed["tile_length"] if "treadmill" in params else 0.0)
+    half = vehicle_class.footprint_half_width(spec)
+    if lateral.is_periodic_across(bed):  # the slab's whole period is the track
+        track, period = lateral.span(bed), bed["width"]
+    else:
+        track, period = (0.0 if bed["lateral"] == "symmetry" else -half, half), None
+    xs, surface = surface_profile(track, grain_size, bed["length"], period=period)
+    x0 = params["track"]["start_x"]  # clear of the rear wall or window edge (analysis.clearance)
     under = np.abs(xs - x0) <= reach
     z0 = float(np.nanmax(surface[under])) + vehicle_class.depth_of(spec) + 0.25 * grain_size
+    if O.periodic and z0 + 2 * reach > O.cell.size[2] - reach:
+        raise SystemExit(
+            f"run: the periodic cell ({O.cell.size[2]:.3g} m high) is too low for the vehicle at "
+            f"z = {z0:.3g} m (a deeper bed: bed.depth)"
+        )
     vehicle = build_vehicle(
         spec, ids["wheel"], np.array([x0, 0.0, z0]), params["material"]["grain_wheel"]["rolling_friction"]
     )
@@ -204,7 +210,7 @@ def main() -> None:
 
     t_drive = gsl.time_from_dimensionless(tau=drive["drive_tau"], gravity=gravity, length=vehicle.length)
     interval = max(1, int(round(drive["sample_interval"] / O.dt)))
-    x_stop = math.inf if moving else bed["length"] - vehicle_type.reach_of(spec) - 2 * grain_size
+    x_stop = math.inf if moving else params["track"]["stop_x"]
     stop_rule = drive["early_stop"]
     check_every = max(1, int(round(stop_rule["check_every_tau"] / drive["sample_interval_tau"])))
     rows: list[list[float]] = state["driving"]["rows"]
@@ -224,6 +230,10 @@ def main() -> None:
         x, z = reading.position[0], reading.position[2]
         if z < 0 or z > bed["depth"] + 10 * vehicle.reach:
             raise SystemExit(f"run: vehicle left the bed (z = {z:.4f} m at t = {t:.4f} s)")
+        if moving:
+            join = treadmill.watch_join(moving, gravity=gravity, depth=bed["depth"])
+            if join is not None:
+                log(f"treadmill: released tile's kinetic energy after the join at most {join:.2g} of M g h")
         if moving and treadmill.follow(moving, x, state["start_x"], grain_id):
             # Where and when: the benchmark's DEM steps per second against distance driven.
             moving.setdefault("moves", []).append([int(O.iter), spent(started, earlier)["wall"], float(x)])
@@ -276,8 +286,11 @@ def main() -> None:
             "bed_surface_z": bed_meta["surface_z"],
             "resumes": state["resumes"],
             "bed_mode": bed["mode"],
+            "bed_lateral": bed["lateral"],
             "treadmill_tiles_moved": moving["shifts"] if moving else 0,
             "treadmill_moves": moving.get("moves", []) if moving else [],
+            # Each move's released tile: its largest kinetic energy over M g h after the join.
+            "treadmill_join_kinetic_ratios": moving.get("join_kinetic_ratios", []) if moving else [],
             **contact,
             **provenance(params, started, earlier),
         }

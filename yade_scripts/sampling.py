@@ -82,25 +82,31 @@ def read_vehicle(vehicle, *, time: float, gravity: float, omega: float, surface_
     )
 
 
-def surface_profile(band_half_width: float, cell: float, length: float) -> tuple[np.ndarray, np.ndarray]:
-    """Bed surface height along x under the vehicle's track, from the bed's own grains.
+def surface_profile(
+    track: tuple[float, float], cell: float, length: float, period: float | None = None
+) -> tuple[np.ndarray, np.ndarray]:
+    """Bed surface height along x under the vehicle's track ``(y_min, y_max)``, from the bed's own grains.
 
     The track is cut into square cells of one grain size; a cell's height is
     its highest grain top, and the surface at x is the mean over the cells
-    across the track.
+    across the track. A symmetry bed's track is the half at ``y >= 0``, so that
+    no cell straddles the plane half empty. ``period``: a scene periodic across
+    the track of that width (positions are not wrapped into the cell; they are here).
     """
+    low, high = track
     pos, top = [], []
     for b in O.bodies:
         if b is None or not isinstance(b.shape, Sphere):
             continue
         p = b.state.pos
-        if abs(p[1]) <= band_half_width:
-            pos.append((p[0], p[1]))
+        y = p[1] if period is None else (p[1] + period / 2) % period - period / 2
+        if low <= y <= high:
+            pos.append((p[0], y))
             top.append(p[2] + b.shape.radius)
     pos_a, top_a = np.asarray(pos), np.asarray(top)
-    nx, ny = max(1, int(length / cell)), max(1, int(2 * band_half_width / cell))
+    nx, ny = max(1, int(length / cell)), max(1, int((high - low) / cell))
     ix = np.clip((pos_a[:, 0] / length * nx).astype(int), 0, nx - 1)
-    iy = np.clip(((pos_a[:, 1] + band_half_width) / (2 * band_half_width) * ny).astype(int), 0, ny - 1)
+    iy = np.clip(((pos_a[:, 1] - low) / (high - low) * ny).astype(int), 0, ny - 1)
     grid = np.full((nx, ny), np.nan)
     for i, j, z in zip(ix, iy, top_a, strict=True):
         if not z <= grid[i, j]:

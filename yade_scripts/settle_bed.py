@@ -16,7 +16,7 @@ import numpy as np
 from yade import O, Sphere, utils
 from yade.minieigenHP import Quaternion, Vector3
 
-from analysis import gsl
+from analysis import gsl, lateral
 from analysis.clumps import clump_members, generated_clump_counts
 from yade_scripts.checkpoint import Checkpointer
 from yade_scripts.common import (
@@ -26,12 +26,14 @@ from yade_scripts.common import (
     build_engines,
     contact_functor,
     critical_timestep,
+    facet_rectangle,
     injected_stop,
     load_params,
     log,
     provenance,
     require_positive,
     save_scene_atomic,
+    side_walls,
     spent,
     sphere_count,
     write_json_atomic,
@@ -57,13 +59,14 @@ def generate(params: dict, material_id: int) -> dict:
     cell, nx, ny = lattice(bed, clumps)
     if nx < 1 or ny < 1:
         raise SystemExit("bed: box smaller than one clump")
+    y_mid = sum(lateral.span(bed)) / 2
     for index, kind in enumerate(order):
         layer, rest = divmod(index, nx * ny)
         i, j = divmod(rest, ny)
         centre = np.array(
             [
                 (i + 0.5) * cell + (bed["length"] - nx * cell) / 2,
-                (j + 0.5) * cell - ny * cell / 2,
+                y_mid + (j + 0.5) * cell - ny * cell / 2,
                 (layer + 0.5) * cell,
             ]
         )
@@ -76,23 +79,21 @@ def generate(params: dict, material_id: int) -> dict:
     return counts
 
 
-def add_box(bed: dict, material_id: int) -> None:
-    """Bottom and four side walls (infinite planes, frictional like the grains)."""
-    half = bed["width"] / 2
-    for position, axis in (
-        ((0, 0, 0), 2),
-        ((0, 0, 0), 0),
-        ((bed["length"], 0, 0), 0),
-        ((0, -half, 0), 1),
-        ((0, half, 0), 1),
-    ):
-        O.bodies.append(utils.wall(position, axis, material=material_id))
+def add_box(bed: dict, ids: dict[str, int]) -> None:
+    """Bottom, end and side walls (infinite planes, frictional like the grains).
+
+    On a symmetry bed the side wall at ``y = 0`` is the frictionless plane (``analysis.lateral``).
+    """
+    for position, axis in (((0, 0, 0), 2), ((0, 0, 0), 0), ((bed["length"], 0, 0), 0)):
+        O.bodies.append(utils.wall(position, axis, material=ids["grain"]))
+    for y, material in side_walls(bed, ids):
+        O.bodies.append(utils.wall((0, y, 0), 1, material=material))
 
 
 def lattice(bed: dict, clumps: dict) -> tuple[float, int, int]:
     """The loose lattice :func:`generate` stacks the clumps in: its cell and cells along x and y."""
     cell = max(clumps["bisphere_size"], clumps["tetrasphere_size"]) * 1.02
-    return cell, int(bed["length"] // cell), int(bed["width"] // cell)
+    return cell, int(bed["length"] // cell), int(lateral.simulated_width(bed) // cell)
 
 
 def lattice_height(bed: dict, clumps: dict) -> float:
@@ -101,34 +102,38 @@ def lattice_height(bed: dict, clumps: dict) -> float:
     return -(-generated_clump_counts(bed, clumps)["clumps"] // (nx * ny)) * cell
 
 
-def _plane(corner, u, v, pieces_u: int, pieces_v: int, material_id: int) -> None:
-    """A rectangle ``corner + a u + b v`` (a, b in [0, 1]) as fixed facets, cut into pieces."""
-    corner, u, v = (np.asarray(x, dtype=float) for x in (corner, u, v))
-    for i in range(pieces_u):
-        for j in range(pieces_v):
-            a = corner + i / pieces_u * u + j / pieces_v * v
-            b, c, d = a + u / pieces_u, a + u / pieces_u + v / pieces_v, a + v / pieces_v
-            for tri in ((a, b, c), (a, c, d)):
-                O.bodies.append(utils.facet([Vector3(*p) for p in tri], material=material_id, fixed=True))
+def add_periodic_box(bed: dict, clumps: dict, ids: dict[str, int], *, periodic_x: bool) -> None:
+    """A bed in a periodic cell: a tile (periodic along x, no end walls) or a plane-strain slab.
 
-
-def add_periodic_box(bed: dict, clumps: dict, material_id: int) -> None:
-    """A tile: periodic along x (no end walls), a bottom and two side walls of facets.
-
-    YADE's periodic cell is periodic along all three axes, and no body's bounds may
-    span half of it: the cell is made three bed widths wide and twice the loose
-    column high, and the walls are cut into pieces of at most a quarter of the cell.
-    Erasing bodies from a periodic scene stalls this build's collider unless body
-    id redirection is off (checked here: the trim above the surface needs it).
+    A plane-strain slab (``bed.lateral: periodic``) is periodic across the track too and
+    has no side walls; a slab that is no tile has end walls. YADE's periodic cell is
+    periodic along all three axes, and no body's bounds may span half of it: the cell
+    is three bed widths wide where the bed has side walls, a quarter longer than the
+    bed where it has end walls, twice the loose column high, and the walls are facets
+    cut into pieces of at most a quarter of it. Erasing bodies from a periodic scene
+    stalls this build's collider unless body id redirection is off (checked here: the
+    trim above the surface needs it).
     """
     height = lattice_height(bed, clumps) + bed["depth"]
-    length, width = bed["length"], bed["width"]
+    length, width = bed["length"], lateral.simulated_width(bed)
+    low, _ = lateral.span(bed)
+    across = lateral.is_periodic_across(bed)
     O.periodic = True
     O.bodies.enableRedirection = False
-    O.cell.setBox(length, 3 * width, 2 * height)
-    _plane((0, -width / 2, 0), (length, 0, 0), (0, width, 0), 4, 2, material_id)
-    for side in (-1, 1):
-        _plane((0, side * width / 2, 0), (length, 0, 0), (0, 0, height), 4, 2, material_id)
+    O.cell.setBox(length if periodic_x else 1.25 * length, width if across else 3 * width, 2 * height)
+    y_pieces = 4 if across else 2
+    facet_rectangle((0, low, 0), (length, 0, 0), (0, width, 0), 4, y_pieces, ids["grain"])
+    if not across:
+        for y, material in side_walls(bed, ids):
+            facet_rectangle((0, y, 0), (length, 0, 0), (0, 0, height), 4, 2, material)
+    if not periodic_x:
+        for x in (0.0, length):
+            facet_rectangle((x, low, 0), (0, width, 0), (0, 0, height), y_pieces, 2, ids["grain"])
+
+
+def periodic_scene(params: dict) -> bool:
+    """Whether a bed job settles in a periodic cell: a treadmill's tile or a plane-strain slab."""
+    return bool(params.get("periodic_x")) or lateral.is_periodic_across(params["bed"])
 
 
 def grain_tops() -> tuple[np.ndarray, np.ndarray]:
@@ -228,11 +233,11 @@ def relax_undamped(bed: dict, gravity: float, state: dict, safe_point) -> dict:
 def start_bed(params: dict) -> dict:
     """A fresh bed: materials, box, loose clumps, engines, time step; returns the resumable state."""
     material, bed = params["material"], params["bed"]
-    ids = add_materials(material)
-    if params.get("periodic_x"):
-        add_periodic_box(bed, material["clumps"], ids["grain"])
+    ids = add_materials(material, bed["lateral"])
+    if periodic_scene(params):
+        add_periodic_box(bed, material["clumps"], ids, periodic_x=bool(params.get("periodic_x")))
     else:
-        add_box(bed, ids["grain"])
+        add_box(bed, ids)
     counts = generate(params, ids["grain"])
     # The runs' own rolling-stiffness radius: contacts made while settling and while driving agree.
     physics = contact_functor(material, ids, params["rolling_radius"])
@@ -277,7 +282,7 @@ def main() -> None:
         state = start_bed(params)
     else:
         state["resumes"].append({"iteration": O.iter, "time": O.time, "phase": state["phase"]})
-    if params.get("periodic_x"):
+    if periodic_scene(params):
         O.bodies.enableRedirection = False  # a reloaded periodic scene too (see add_periodic_box)
     earlier = dict(state["spent"])
     stop_for_test = injected_stop(params)
@@ -323,7 +328,7 @@ def main() -> None:
     ids_top, tops = grain_tops()
     solid_volume = clump_mass() / material["grain"]["density"]
     surface = float(np.mean(np.sort(tops)[-max(1, tops.size // 10) :]))
-    porosity = 1.0 - solid_volume / (bed["length"] * bed["width"] * surface)
+    porosity = 1.0 - solid_volume / (bed["length"] * lateral.simulated_width(bed) * surface)
     kinetic = float(utils.kineticEnergy())
     meta = {
         "clumps": int(ids_top.size),

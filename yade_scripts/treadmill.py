@@ -20,17 +20,23 @@ import numpy as np
 from yade import O, utils
 from yade.minieigenHP import Vector3
 
+from analysis import lateral
+from yade_scripts.common import facet_rectangle, side_walls
 from yade_scripts.tiles import tile_grains
 
 HELD = "xyzXYZ"
 
 
-def read_tile(path: str) -> list[list[list[float]]]:
-    """The grains of a settled tile file, as JSON-able ``[x, y, z, r]`` members per clump (clears ``O``)."""
+def read_tile(path: str) -> tuple[list[list[list[float]]], float]:
+    """The grains of a settled tile file, as JSON-able ``[x, y, z, r]`` members per clump (clears ``O``).
+
+    Also returns the height of the periodic cell the tile settled in.
+    """
     O.load(path)
     grains = [[[*map(float, centre), radius] for centre, radius in clump] for clump in tile_grains()]
+    height = float(O.cell.size[2])
     O.reset()
-    return grains
+    return grains, height
 
 
 def append_tile(grains: list, offset: float, material_id: int) -> list[int]:
@@ -53,11 +59,26 @@ def _hold(clump_ids: list[int], held: bool) -> None:
             state.vel, state.angVel = Vector3(0, 0, 0), Vector3(0, 0, 0)
 
 
-def build_window(grains: list, *, tile_length: float, tiles: int, width: float, material_id: int) -> dict:
-    """The window's walls and ``tiles`` copies of the tile from x = 0; returns the treadmill's state."""
-    half = width / 2
-    for position, axis in (((0, 0, 0), 2), ((0, -half, 0), 1), ((0, half, 0), 1)):
-        O.bodies.append(utils.wall(position, axis, material=material_id))
+def build_window(grains: list, *, bed: dict, ids: dict[str, int], cell_height: float) -> dict:
+    """The window's walls and its tiles from x = 0 (``bed.length`` over ``bed.tile_length``).
+
+    On a plane-strain slab (``bed.lateral: periodic``) the scene is a periodic cell as
+    the tile's was, ``cell_height`` high, the slab's period wide and twice the window
+    long: its floor, facets in pieces under half the cell, is under the window wherever
+    the window has moved to, and no side walls. Returns the treadmill's state.
+    """
+    material_id, tile_length = ids["grain"], bed["tile_length"]
+    if lateral.is_periodic_across(bed):
+        O.periodic = True
+        O.bodies.enableRedirection = False  # the window erases its rear tiles (see settle_bed)
+        O.cell.setBox(2 * bed["length"], bed["width"], cell_height)
+        low, _ = lateral.span(bed)
+        facet_rectangle((0, low, 0), (2 * bed["length"], 0, 0), (0, bed["width"], 0), 8, 4, material_id)
+    else:
+        O.bodies.append(utils.wall((0, 0, 0), 2, material=material_id))
+        for y, material in side_walls(bed, ids):
+            O.bodies.append(utils.wall((0, y, 0), 1, material=material))
+    tiles = int(round(bed["length"] / tile_length))
     window = [append_tile(grains, k * tile_length, material_id) for k in range(tiles)]
     _hold(window[0], True)
     _hold(window[-1], True)
@@ -81,8 +102,48 @@ def follow(state: dict, vehicle_x: float, behind: float, material_id: int) -> in
         window.append(append_tile(state["grains"], front, material_id))
         _hold(window[-1], True)
         state["shifts"] += 1
+        if state.get("watch"):  # a move before the last one's watch ended: keep what it saw
+            state.setdefault("join_kinetic_ratios", []).append(state["watch"]["max_ratio"])
+        state["watch"] = {"clumps": list(window[-2]), "samples": 0, "max_ratio": 0.0}
         moved += 1
     return moved
+
+
+# Samples after a move over which the released tile's kinetic energy is watched.
+JOIN_WATCH_SAMPLES = 20
+
+
+def watch_join(state: dict, *, gravity: float, depth: float) -> float | None:
+    """After a move, the largest kinetic energy of the tile just released, over its ``M g depth``.
+
+    The released tile now touches the fresh one across their join; a gap or an
+    overlap there would set it moving (so would the vehicle's bow wave, if it
+    reaches that far). Called once a sample; once :data:`JOIN_WATCH_SAMPLES`
+    samples are seen, appends that largest ratio to ``state["join_kinetic_ratios"]``
+    and returns it (None before and after).
+    """
+    watch = state.get("watch")
+    if not watch:
+        return None
+    watch["max_ratio"] = max(watch["max_ratio"], clump_kinetic_ratio(watch["clumps"], gravity, depth))
+    watch["samples"] += 1
+    if watch["samples"] < JOIN_WATCH_SAMPLES:
+        return None
+    state["watch"] = None
+    state.setdefault("join_kinetic_ratios", []).append(watch["max_ratio"])
+    return watch["max_ratio"]
+
+
+def clump_kinetic_ratio(clump_ids: list[int], gravity: float, height: float) -> float:
+    """Kinetic energy of the clumps (translation and rotation) over their ``M g height``."""
+    kinetic = mass = 0.0
+    for clump_id in clump_ids:
+        state = O.bodies[clump_id].state
+        spin = state.ori.conjugate() * state.angVel  # in the principal frame of the inertia
+        kinetic += 0.5 * state.mass * state.vel.squaredNorm()
+        kinetic += 0.5 * sum(state.inertia[i] * spin[i] ** 2 for i in range(3))
+        mass += state.mass
+    return kinetic / (mass * gravity * height)
 
 
 def periodic_surface(x: float, xs: np.ndarray, zs: np.ndarray, tile_length: float) -> float:

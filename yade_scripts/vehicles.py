@@ -16,11 +16,23 @@ from yade import O, utils
 from yade.minieigenHP import Vector3
 
 from analysis.outlines import outer_radius
-from yade_scripts.geometry import screw_mesh, wheel_mesh
+from yade_scripts.geometry import SECTIONS, screw_mesh, wheel_mesh
 
 
-def _clump(triangles: np.ndarray, material_id: int, centre: np.ndarray, mass: float, inertia: Vector3):
-    """Append ``triangles`` (vehicle frame) at ``centre`` as one clump of the given mass and inertia."""
+def _clump(
+    triangles: np.ndarray,
+    material_id: int,
+    centre: np.ndarray,
+    mass: float,
+    inertia: Vector3,
+    axle: int | None = None,
+):
+    """Append ``triangles`` (vehicle frame) at ``centre`` as one clump of the given mass and inertia.
+
+    The clump is placed with its reference point at ``centre``, except along the
+    ``axle`` axis (if given), where it keeps its members' own centroid: a half wheel's
+    facets lie off its mid-plane, and moving its reference point there would move them.
+    """
     facets = []
     for tri in triangles:
         facet = utils.facet([Vector3(*(v + centre)) for v in tri], material=material_id, fixed=False)
@@ -30,7 +42,10 @@ def _clump(triangles: np.ndarray, material_id: int, centre: np.ndarray, mass: fl
     body = O.bodies[clump_id]
     body.state.mass = mass
     body.state.inertia = inertia
-    body.state.pos = Vector3(*centre)
+    placed = [float(c) for c in centre]
+    if axle is not None:
+        placed[axle] = float(body.state.pos[axle])
+    body.state.pos = Vector3(*placed)
     body.state.isDamped = False
     return body, list(member_ids)
 
@@ -44,11 +59,15 @@ class _Vehicle:
     """What every vehicle shares: its bodies by id, and the per-pair rolling resistance of its contacts.
 
     A vehicle is built on the scene (``build``) or attached to bodies a loaded
-    checkpoint already holds (the constructor, from :meth:`ids`).
+    checkpoint already holds (the constructor, from :meth:`ids`). On a symmetry bed
+    the bodies are the simulated section of the vehicle (``analysis.lateral``), with
+    its share of the mass; forces and torques are read and applied in the whole
+    vehicle's units.
     """
 
     def __init__(self, spec: dict, body_ids: list[int], members: list[int], rolling_friction=None) -> None:
         self.spec = spec
+        self.fraction = spec["section_fraction"]
         self.body_ids, self.members = list(body_ids), list(members)
         self.rolling_friction = rolling_friction
         self.facet_count = len(self.members)
@@ -98,18 +117,21 @@ class Wheel(_Vehicle):
     @classmethod
     def build(cls, vehicle: dict, material_id: int, centre: np.ndarray, rolling_friction=None) -> Wheel:
         """A new wheel on the scene, its centre at ``centre``."""
-        mass, width = vehicle["mass"], vehicle["width"]
+        fraction, section = vehicle["section_fraction"], SECTIONS[vehicle["lateral"]]
+        mass, width = vehicle["mass"] * fraction, vehicle["width"] * fraction
         triangles = wheel_mesh(
             diameter=vehicle["diameter"],
-            width=width,
+            # The half wheel's mesh is cut from the whole one; a slab's spans its period.
+            width=width if section == "slab" else vehicle["width"],
             outline=vehicle["outline"],
             segments=vehicle["segments"],
+            section=section,
         )
         r = vehicle["diameter"] / 2
         inertia = Vector3(
             mass * (3 * r**2 + width**2) / 12, 0.5 * mass * r**2, mass * (3 * r**2 + width**2) / 12
         )
-        body, members = _clump(triangles, material_id, centre, mass, inertia)
+        body, members = _clump(triangles, material_id, centre, mass, inertia, axle=1)
         return cls(vehicle, [body.id], members, rolling_friction)
 
     @staticmethod
@@ -159,11 +181,11 @@ class Wheel(_Vehicle):
     def force_and_drive_torque(self) -> tuple[np.ndarray, float]:
         """Contact force on the vehicle and the driving torque (minus the contact torque about the axle)."""
         force, torque = _force_and_torque(self.body)
-        return force, -torque[1]
+        return force / self.fraction, -torque[1] / self.fraction
 
     def set_vertical_force(self, force: float) -> None:
         """An extra (permanent) vertical force on the vehicle, e.g. the lowering damper."""
-        O.forces.setPermF(self.body.id, Vector3(0, 0, force))
+        O.forces.setPermF(self.body.id, Vector3(0, 0, force * self.fraction))
 
 
 class ScrewPair(_Vehicle):
@@ -174,16 +196,21 @@ class ScrewPair(_Vehicle):
     and position, which conserves momentum), so they move as one rigid body
     while each spins at its prescribed rate: +omega for the right-handed screw
     at +y, -omega for its mirror image at -y, both driving the vehicle to +x.
+    On a symmetry bed only the screw at +y is simulated.
     """
 
     kind = "screw"
-    HANDEDNESS = (1, -1)  # right-handed screw at +y, its mirror image at -y
 
     def __init__(self, spec: dict, body_ids: list[int], members: list[int], rolling_friction=None) -> None:
         super().__init__(spec, body_ids, members, rolling_friction)
         self.length = spec["pitch"]  # the law's characteristic length
         self.reach = spec["r_outer"]
-        self.handedness = list(self.HANDEDNESS)
+        self.handedness = self.sides(spec)
+
+    @staticmethod
+    def sides(vehicle: dict) -> list[int]:
+        """Handedness of the simulated screws: right-handed at +y, its mirror at -y (not on symmetry beds)."""
+        return [1] if vehicle["lateral"] == "symmetry" else [1, -1]
 
     @classmethod
     def build(cls, vehicle: dict, material_id: int, centre: np.ndarray, rolling_friction=None) -> ScrewPair:
@@ -196,7 +223,7 @@ class ScrewPair(_Vehicle):
             half_mass * (3 * r**2 + length**2) / 12,
         )
         body_ids, all_members = [], []
-        for side in cls.HANDEDNESS:
+        for side in cls.sides(vehicle):
             triangles = screw_mesh(
                 pitch=vehicle["pitch"],
                 r_inner=vehicle["r_inner"],
@@ -269,11 +296,11 @@ class ScrewPair(_Vehicle):
             f, t = _force_and_torque(body)
             force += f
             torque += -side * t[0]
-        return force, torque
+        return force / self.fraction, torque / self.fraction
 
     def set_vertical_force(self, force: float) -> None:
         for body in self.bodies:
-            O.forces.setPermF(body.id, Vector3(0, 0, force / len(self.bodies)))
+            O.forces.setPermF(body.id, Vector3(0, 0, force * self.fraction / len(self.bodies)))
 
 
 # The YADE side of analysis.kinds: one class per registered kind (a test holds them equal).

@@ -28,7 +28,7 @@ from yade_scripts.vehicles import _force_and_torque, build_vehicle
 
 def free_fall(params: dict) -> dict:
     """The vehicle alone under gravity, with the drive's blocked DOFs and the run's engines."""
-    ids = add_materials(params["material"])
+    ids = add_materials(params["material"], params["vehicle"]["lateral"])
     O.engines = build_engines(
         gravity=params["gravity"],
         damping=params["damping"],
@@ -59,7 +59,7 @@ def _floor(ids: dict, radius: float, length: float, width: float) -> None:
 
 def rolling(params: dict) -> dict:
     """A smooth wheel driven across a rigid floor of fixed spheres; also sums contact torques."""
-    ids = {**add_materials(params["material"])}
+    ids = {**add_materials(params["material"], params["vehicle"]["lateral"])}
     radius = params["floor_sphere_radius"]
     _floor(ids, radius, params["floor_length"], params["vehicle"]["width"] + 4 * radius)
     O.engines = build_engines(
@@ -84,11 +84,12 @@ def rolling(params: dict) -> dict:
     body.state.angVel = Vector3(0, omega, 0)
     advance(int(0.2 / O.dt))  # reach steady rolling
     x0, t0 = body.state.pos[0], O.time
-    normal, torque, mismatch = [], [], []
+    normal, reported, torque, mismatch = [], [], [], []
     for _ in range(params["samples"]):
         advance(params["sample_every"])
         force, tq = _force_and_torque(body)
         normal.append(force[2])
+        reported.append(wheel.force_and_drive_torque()[0][2])
         torque.append(-tq[1])
         mismatch.append(contact_torque_mismatch(body, set(members), tq))
     speed = (body.state.pos[0] - x0) / (O.time - t0)
@@ -96,6 +97,11 @@ def rolling(params: dict) -> dict:
         "speed": speed,
         "omega_r": omega * rim,
         "mean_normal_force": float(np.mean(normal)),
+        "mean_reported_normal_force": float(np.mean(reported)),
+        "facet_y_range": [
+            min(float(O.bodies[m].state.pos[1]) for m in members),
+            max(float(O.bodies[m].state.pos[1]) for m in members),
+        ],
         "weight": params["vehicle"]["mass"] * params["gravity"],
         "mean_driving_torque": float(np.mean(torque)),
         "torque_scale": params["vehicle"]["mass"] * params["gravity"] * rim,
@@ -241,7 +247,7 @@ def surface(params: dict) -> dict:
     """Sinkage reference: the surface profile read from grains placed at known heights."""
     from yade_scripts.sampling import surface_profile
 
-    ids = add_materials(params["material"])
+    ids = add_materials(params["material"], params["vehicle"]["lateral"])
     radius = params["radius"]
     for x, top in params["columns"]:
         for y in np.arange(-params["half_width"] + radius, params["half_width"], 2 * radius):
@@ -252,7 +258,8 @@ def surface(params: dict) -> dict:
     O.bodies.append(
         utils.sphere((params["columns"][0][0], 3 * params["half_width"], 1.0), radius, fixed=True)
     )
-    xs, heights = surface_profile(params["half_width"], params["cell"], params["length"])
+    half = params["half_width"]
+    xs, heights = surface_profile((-half, half), params["cell"], params["length"])
     return {"x": xs.tolist(), "surface": heights.tolist()}
 
 
@@ -267,10 +274,40 @@ def tile_joins(params: dict) -> dict:
     return {
         "periodic": bool(O.periodic),
         "cell_length": length,
+        "cell_width": float(O.cell.size[1]) if O.periodic else None,
         "x_range": [min(xs), max(xs)],
         "clumps": len(grains),
         **join_overlaps(grains, length, params["reach"]),
     }
+
+
+def treadmill_join(params: dict) -> dict:
+    """A treadmill window with no vehicle, moved on one tile: does the join set the released tile moving?
+
+    The window is built and run as a run builds it (``load_bed_scene``); its free
+    tiles' kinetic energy over ``M g depth`` is sampled before the move (the
+    window's own rest) and the released tile's after it.
+    """
+    from yade_scripts import treadmill
+    from yade_scripts.common import material_ids
+
+    load_bed_scene(params)
+    state, bed = params["treadmill"], params["bed"]
+    gravity, depth = params["gravity"], bed["depth"]
+
+    def largest(clumps: list[int], samples: int) -> float:
+        ratios = []
+        for _ in range(samples):
+            advance(params["sample_every"])
+            ratios.append(treadmill.clump_kinetic_ratio(clumps, gravity, depth))
+        return max(ratios)
+
+    free = [clump for tile in state["tiles"][1:-1] for clump in tile]
+    before = largest(free, params["samples"])
+    behind = 0.0
+    moved = treadmill.follow(state, behind + state["tile_length"], behind, material_ids()["grain"])
+    after = largest(state["tiles"][-2], params["samples"])
+    return {"moved": moved, "before": before, "after": after, "tiles": len(state["tiles"])}
 
 
 def registries(params: dict) -> dict:
@@ -284,6 +321,7 @@ def registries(params: dict) -> dict:
 CHECKS = {
     "registries": registries,
     "tile_joins": tile_joins,
+    "treadmill_join": treadmill_join,
     "free_fall": free_fall,
     "rolling": rolling,
     "bed_torque": bed_torque,

@@ -98,9 +98,23 @@ properties:
         enum: [fixed, treadmill]
         default: fixed
         description: "fixed: one settled box the vehicle drives across; treadmill: a window of bed.length made of tiles settled periodic along x, moving with the vehicle (grains behind it removed, fresh tiles joined on ahead), so a drive is not limited by the bed's length"
+      lateral:
+        enum: [walls, symmetry, periodic]
+        default: walls
+        description: "walls: the whole bed between side walls and the whole vehicle; symmetry: the half at y >= 0 of both against a frictionless plane at the vehicle's mid-width (a wheel's half, one screw of the pair), half the spheres; periodic: a plane-strain slab periodic across its width bed.width, spanned by a wheel without side disks (smooth or straight grousers); reported forces, torques and powers are the whole vehicle's"
       tile_length: {$ref: "#/$defs/positive", default: 0.1, description: "treadmill: length of the periodic tile the window is made of, m; bed.length must be a whole number (3 or more) of tiles"}
+      clearance:
+        type: object
+        additionalProperties: false
+        default: {}
+        description: "how far every set's vehicle stays from the bed's boundaries, checked per set before anything runs; lower them only knowing that the walls are then part of what is measured"
+        properties:
+          ends: {type: number, minimum: 0, default: 1.0, description: "vehicle lengths from an end wall or a treadmill window's edge to the vehicle, at the start and the end of its drive"}
+          sides: {type: number, minimum: 0, default: 1.0, description: "walls: running-gear widths (a wheel's width, a pontoon's diameter) from the vehicle to each side wall"}
+          depth: {type: number, minimum: 0, default: 0.75, description: "bed depth over the vehicle's diameter (a wheel's rim, a screw's flight tips), at least"}
+          section: {type: number, minimum: 0, default: 3.0, description: "symmetry: mean grain sizes across the half of the vehicle's track that is simulated, at least (a grain layer against a flat plane is not the bulk)"}
       length: {$ref: "#/$defs/positive", default: 0.4, description: "m, along travel (treadmill: the window's length)"}
-      width: {$ref: "#/$defs/positive", default: 0.12, description: "m, along the axle"}
+      width: {$ref: "#/$defs/positive", default: 0.12, description: "m, along the axle (the whole bed's; lateral periodic: the slab's period)"}
       depth: {$ref: "#/$defs/positive", default: 0.05, description: "nominal settled depth, m"}
       settle_tolerance: {$ref: "#/$defs/positive", default: 0.02, description: "unbalanced-force ratio that ends settling"}
       max_settle_tau: {$ref: "#/$defs/positive", default: 45.0, description: "simulated time of each settling phase before it is declared failed, in t sqrt(g/depth) (beds at every gravity settle alike)"}

@@ -1,0 +1,92 @@
+"""Where a vehicle drives on its bed, and how far it must stay from the bed's boundaries (``bed.clearance``).
+
+End walls, a treadmill window's edges, side walls and the bottom all reach
+into what a run measures if the vehicle comes close: the rut's end, the bow
+wave and the stress bulb under the vehicle must not meet them. The clearances
+are counted in the set's own lengths (:class:`analysis.kinds.Footprint`), so
+that scaled sets keep the same proportions, and every set is checked before
+anything runs.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from analysis.config import ConfigError
+from analysis.kinds import Footprint
+
+
+@dataclass(frozen=True)
+class Track:
+    """Where a run's vehicle centre starts, and where a fixed bed's drive must end (None on a treadmill)."""
+
+    start_x: float
+    stop_x: float | None
+
+
+def track(bed: dict, footprint: Footprint) -> Track:
+    """The start and stop of a set's vehicle on the bed (window) from x = 0.
+
+    Fixed bed: ``bed.clearance.ends`` vehicle lengths from each end wall to the
+    vehicle's outline. Treadmill: the same from the window's held rear tile, which
+    is as rigid a boundary as a wall; the window moves on, so there is no stop.
+    """
+    behind = bed["clearance"]["ends"] * footprint.length
+    if bed["mode"] == "treadmill":
+        return Track(start_x=bed["tile_length"] + behind + footprint.reach, stop_x=None)
+    return Track(start_x=behind + footprint.reach, stop_x=bed["length"] - behind - footprint.reach)
+
+
+def front_gap(bed: dict, footprint: Footprint) -> float:
+    """The least distance from a treadmill vehicle's outline to its window's held front tile, m.
+
+    The window moves on a tile once the vehicle is a tile past its start, so the
+    vehicle comes a tile closer to the front than where it started; the front tile
+    is held still, a boundary like a wall.
+    """
+    start = track(bed, footprint).start_x
+    return bed["length"] - bed["tile_length"] - start - bed["tile_length"] - footprint.reach
+
+
+def check(bed: dict, footprint: Footprint, set_name: str, index: int, grain: float) -> None:
+    """Refuse a set whose vehicle would come closer to a boundary than ``bed.clearance`` allows.
+
+    ``grain``: the mean grain size, the unit of a symmetry bed's half track.
+    """
+    clearance = bed["clearance"]
+    where = f"set {set_name} (vehicle.sets[{index}])"
+    if bed["lateral"] == "symmetry" and footprint.width / 2 < clearance["section"] * grain - 1e-12:
+        raise ConfigError(
+            f"config key bed.lateral: the half of {where} against the symmetry plane is "
+            f"{footprint.width / 2 / grain:.2g} grain sizes wide, under bed.clearance.section = "
+            f"{clearance['section']}: the plane's wall layer would be most of what it rolls on"
+        )
+    ends = clearance["ends"] * footprint.length
+    if bed["mode"] == "treadmill":
+        gap = front_gap(bed, footprint)
+        if gap < ends - 1e-12:
+            raise ConfigError(
+                f"config key bed.length: a window of {bed['length']} m leaves {set_name!r}'s vehicle only "
+                f"{gap:.4g} m from its held front tile, under bed.clearance.ends = {clearance['ends']} "
+                f"vehicle lengths ({ends:.4g} m) of {where}; lengthen the window"
+            )
+    else:
+        course = track(bed, footprint)
+        if course.stop_x - course.start_x < footprint.length:
+            raise ConfigError(
+                f"config key bed.length: {bed['length']} m leaves {where} under one vehicle length "
+                f"({footprint.length:.4g} m) to drive between bed.clearance.ends = {clearance['ends']} "
+                f"vehicle lengths ({ends:.4g} m) from each end wall"
+            )
+    if bed["lateral"] != "periodic":
+        side = (bed["width"] - footprint.width) / 2
+        if side < clearance["sides"] * footprint.track - 1e-12:
+            raise ConfigError(
+                f"config key bed.width: {bed['width']} m leaves {where} {side:.4g} m to each side wall, "
+                f"under bed.clearance.sides = {clearance['sides']} widths of {footprint.track:.4g} m"
+            )
+    if bed["depth"] < clearance["depth"] * footprint.diameter - 1e-12:
+        raise ConfigError(
+            f"config key bed.depth: {bed['depth']} m is under bed.clearance.depth = {clearance['depth']} "
+            f"of the {footprint.diameter:.4g} m diameter of {where}"
+        )

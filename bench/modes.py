@@ -1,0 +1,239 @@
+"""``make bench-modes``: the bed modes side by side on one case, and whether they agree.
+
+The default campaign's reference wheel at its highest speed, driven for a
+``--transient`` plus a ``--window`` in turns (early stop off, so every mode
+averages the same window), on ``--seeds`` bed replicates in each of:
+
+- ``fixed-walls``: a fixed bed long enough for the drive between its clearances;
+- ``fixed-symmetry``: the same bed and wheel halved against a symmetry plane;
+- ``treadmill-walls`` and ``treadmill-symmetry``: a window of tiles moving with the wheel.
+
+Prints per mode the spheres, the work (sphere-steps of the whole run), the
+steady mean power and velocity over seeds with their standard errors, the
+sphere-steps per effective sample of mean power, and each mode's difference
+from ``fixed-walls`` in combined standard errors (the issue's criterion:
+within 2). Jobs run directly through the YADE launcher, ``--cores`` at a
+time, in ``bench/out-modes/``; a finished job is not run again, and an
+interrupted one resumes from its checkpoint.
+"""
+
+from __future__ import annotations
+
+import argparse
+import copy
+import json
+import math
+import sys
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+
+import numpy as np
+
+from analysis import clearance, cost
+from analysis.campaign import derive_sets, expand
+from analysis.config import DEFAULT_CONFIG_PATH, load_config, validate
+from workflows.yade_launch import run_yade
+
+ROOT = Path(__file__).resolve().parents[1]
+OUT = ROOT / "bench" / "out-modes"
+MODES = {
+    "fixed-walls": ("fixed", "walls"),
+    "fixed-symmetry": ("fixed", "symmetry"),
+    "treadmill-walls": ("treadmill", "walls"),
+    "treadmill-symmetry": ("treadmill", "symmetry"),
+}
+RUN_ID = "set1_speed1_seed{seed}"
+
+
+# The bed every mode shares: the schema's clearances for the default campaign's wheels (a
+# wheel width to the side walls, 0.75 diameters deep), except that the half wheel against
+# a symmetry plane is let be 1.3 grains wide (bed.clearance.section): this coarse case is
+# the symmetry mode's worst.
+BED = {"width": 0.15, "depth": 0.075, "clearance": {"section": 1.0}}
+
+
+def mode_config(base: dict, mode: str, *, transient: float, window: float, seeds: int, tile: float) -> dict:
+    """``base``'s first two sets at its highest speed on a bed of ``mode``, clear of its boundaries.
+
+    A fixed bed is as long as its clearances plus 1.2 times the no-slip travel of the
+    drive; a treadmill window is the fewest tiles that keep the front clearance.
+    """
+    config = copy.deepcopy(base)
+    bed_mode, lateral_mode = MODES[mode]
+    config.update(campaign=f"bench-{mode}", rpm=[max(config["rpm"])], seeds=seeds)
+    config["vehicle"]["sets"] = config["vehicle"]["sets"][:2]  # a campaign has a scaled set too
+    config["bed"] = {**copy.deepcopy(BED), "mode": bed_mode, "lateral": lateral_mode}
+    sim = config["simulation"]
+    sim.update(drive={"turns": transient + window}, steady_start={"turns": transient})
+    sim["early_stop"]["enabled"] = False
+    config = validate(config)
+    footprint = derive_sets(config)[0]["footprint"]
+    if bed_mode == "fixed":
+        travel = 1.2 * (transient + window) * math.pi * config["vehicle"]["diameter"]
+        config["bed"]["length"] = round(2 * clearance.track(config["bed"], footprint).start_x + travel, 3)
+    else:
+        config["bed"]["tile_length"] = tile
+        tiles = 3
+        while True:
+            config["bed"]["length"] = round(tiles * tile, 6)
+            if (
+                clearance.front_gap(config["bed"], footprint)
+                >= config["bed"]["clearance"]["ends"] * footprint.length
+            ):
+                break
+            tiles += 1
+    return config
+
+
+def job(config: dict, mode: str, seed: int) -> dict:
+    """Settle the bed and drive the reference run of one mode and seed (each skipped if done)."""
+    campaign = expand(config)
+    run = campaign.runs[RUN_ID.format(seed=seed)]
+    where = OUT / mode / f"seed{seed}"
+    where.mkdir(parents=True, exist_ok=True)
+    bed = {"bed": str(where / "bed.yade.gz"), "meta": str(where / "bed.json")}
+    if not Path(bed["meta"]).exists():
+        _yade("settle_bed.py", {**campaign.beds[run["bed_id"]], "outputs": bed}, where / "bed", mode)
+    outputs = {"series": str(where / "timeseries.csv"), "summary": str(where / "summary.json")}
+    if not Path(outputs["summary"]).exists():
+        _yade("run_vehicle.py", {**run, "inputs": bed, "outputs": outputs}, where / "run", mode)
+    return json.loads(Path(outputs["summary"]).read_text())
+
+
+def _yade(script: str, params: dict, stem: Path, mode: str) -> None:
+    params = {
+        **params,
+        "job_id": f"{mode}-{stem.parent.name}-{stem.name}",
+        "checkpoint": {"path": f"{stem}.checkpoint.yade.gz", "minutes": 10, "keep": 1},
+    }
+    path = Path(f"{stem}.params.json")
+    path.write_text(json.dumps(params, indent=2))
+    run_yade(script, path, threads=1, log_path=Path(f"{stem}.log"))
+
+
+def seed_statistics(values: list[float]) -> tuple[float, float, int]:
+    """Mean over seeds, its standard error and the seeds (NaN error with one seed: the spread is unknown)."""
+    array = np.asarray(values, dtype=float)
+    if array.size < 2:
+        return float(array.mean()), math.nan, int(array.size)
+    return float(array.mean()), float(array.std(ddof=1) / math.sqrt(array.size)), int(array.size)
+
+
+# Two-sided 95 % quantiles of Student's t by degrees of freedom (interpolated in 1/df between).
+T_975 = {
+    1: 12.706,
+    2: 4.303,
+    3: 3.182,
+    4: 2.776,
+    5: 2.571,
+    6: 2.447,
+    8: 2.306,
+    10: 2.228,
+    15: 2.131,
+    30: 2.042,
+}
+
+
+def t_975(df: float) -> float:
+    """The 97.5 % quantile of Student's t with ``df`` (not necessarily whole) degrees of freedom."""
+    if df >= 30:
+        return 1.960 + (T_975[30] - 1.960) * 30 / df
+    keys = sorted(T_975)
+    low = max(k for k in keys if k <= df) if df >= 1 else 1
+    high = min(k for k in keys if k >= df) if df >= 1 else 1
+    if low == high:
+        return T_975[low]
+    w = (1 / df - 1 / high) / (1 / low - 1 / high)
+    return w * T_975[low] + (1 - w) * T_975[high]
+
+
+def welch_interval(ours: tuple, reference: tuple) -> tuple[float, float]:
+    """The relative difference ``ours / reference - 1`` and the half-width of its 95 % interval.
+
+    Welch's interval on the difference of two seed means (Welch-Satterthwaite degrees
+    of freedom), divided by the reference mean: with three seeds a mode is shown
+    to agree only as well as this interval is narrow.
+    """
+    (a, se_a, n_a), (b, se_b, n_b) = ours, reference
+    se = math.hypot(se_a, se_b)
+    if not math.isfinite(se) or se == 0:
+        return (a - b) / b, math.nan
+    df = se**4 / (se_a**4 / (n_a - 1) + se_b**4 / (n_b - 1))
+    return (a - b) / b, t_975(df) * se / abs(b)
+
+
+def table(summaries: dict[str, list[dict]]) -> list[str]:
+    """The benchmark's lines: cost and steady means per mode, and each mode against ``fixed-walls``."""
+    lines = [
+        f"{'mode':19s} {'spheres':>7s} {'sph-steps':>9s} {'P (W)':>7s} {'+-':>6s} {'V (m/s)':>7s} {'+-':>6s} "
+        f"{'steady':>6s} {'n_eff P':>7s} {'steps/eff':>9s} "
+        f"{'P vs fixed-walls':>16s} {'V vs fixed-walls':>16s}"
+    ]
+    reference = summaries.get("fixed-walls", [])
+
+    def stats(runs: list[dict], key: str) -> tuple:
+        return seed_statistics([s[key] for s in runs])
+
+    for mode, runs in summaries.items():
+        power, velocity = stats(runs, "power_mean"), stats(runs, "velocity_mean")
+        n_eff = float(np.mean([s["power_n_eff"] for s in runs]))
+        work = float(np.mean([s["sphere_steps_total"] for s in runs]))
+        steady = sum(bool(s["steady"]) for s in runs)
+        compared = []
+        for ours, key in ((power, "power_mean"), (velocity, "velocity_mean")):
+            if mode == "fixed-walls" or not reference:
+                compared.append("")
+                continue
+            difference, half = welch_interval(ours, stats(reference, key))
+            compared.append(f"{100 * difference:+.1f} +- {100 * half:.1f} %")
+        lines.append(
+            f"{mode:19s} {np.mean([s['spheres'] for s in runs]):7.0f} {work:9.3g} {power[0]:7.4g} "
+            f"{power[1]:6.2g} {velocity[0]:7.4g} {velocity[1]:6.2g} {steady:3d}/{len(runs):<2d} {n_eff:7.1f} "
+            f"{work / n_eff:9.3g} {compared[0]:>16s} {compared[1]:>16s}"
+        )
+    lines.append(
+        "P, V: steady means over seeds (the whole wheel's), +- their standard error over seeds (within-run "
+        "noise included); steady: runs whose window passed the steadiness test; steps/eff: sphere-steps per "
+        "effective sample of mean power; vs fixed-walls: relative difference of the seed means with its 95 % "
+        "Welch interval (agreement: the interval holds 0; its width is what the comparison can resolve)"
+    )
+    return lines
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run every mode's jobs and print the table."""
+    parser = argparse.ArgumentParser(prog="make bench-modes")
+    parser.add_argument("--configfile", default=str(DEFAULT_CONFIG_PATH))
+    parser.add_argument("--modes", nargs="+", default=list(MODES), choices=list(MODES))
+    parser.add_argument("--seeds", type=int, default=3)
+    parser.add_argument("--transient", type=float, default=0.5, help="turns before the window")
+    parser.add_argument("--window", type=float, default=1.0, help="turns averaged")
+    parser.add_argument("--tile", type=float, default=0.09, help="treadmill tile length, m")
+    parser.add_argument("--cores", type=int, default=2)
+    args = parser.parse_args(argv)
+    base = load_config(args.configfile)
+    configs = {
+        mode: mode_config(
+            base, mode, transient=args.transient, window=args.window, seeds=args.seeds, tile=args.tile
+        )
+        for mode in args.modes
+    }
+    for mode, config in configs.items():
+        run = expand(config).runs[RUN_ID.format(seed=1)]
+        print(
+            f"{mode}: bed {config['bed']['length']} x {config['bed']['width']} x {config['bed']['depth']} m, "
+            f"about {cost.run_spheres(run)} spheres, "
+            f"a run at most {cost.run_sphere_steps(run):.3g} sphere-steps",
+        )
+    tasks = [(mode, seed) for seed in range(1, args.seeds + 1) for mode in args.modes]
+    with ThreadPoolExecutor(max_workers=args.cores) as pool:
+        done = list(pool.map(lambda task: (task[0], job(configs[task[0]], *task)), tasks))
+    summaries: dict[str, list[dict]] = {mode: [] for mode in args.modes}
+    for mode, summary in done:
+        summaries[mode].append(summary)
+    print("\n".join(table(summaries)))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
