@@ -111,12 +111,17 @@ def _yade(script: str, params: dict, stem: Path, mode: str) -> None:
     run_yade(script, path, threads=1, log_path=Path(f"{stem}.log"))
 
 
-def seed_statistics(values: list[float]) -> tuple[float, float, int]:
-    """Mean over seeds, its standard error and the seeds (NaN error with one seed: the spread is unknown)."""
+def seed_statistics(values: list[float], within: list[float]) -> tuple[float, float, float]:
+    """Mean over seeds, its standard error and its degrees of freedom.
+
+    With two seeds or more the error is the seed-to-seed spread's (within-run noise
+    included); with one, only the run's own (``within``: its standard error, infinite
+    degrees of freedom), which leaves out the packing-to-packing spread.
+    """
     array = np.asarray(values, dtype=float)
     if array.size < 2:
-        return float(array.mean()), math.nan, int(array.size)
-    return float(array.mean()), float(array.std(ddof=1) / math.sqrt(array.size)), int(array.size)
+        return float(array.mean()), float(within[0]), math.inf
+    return float(array.mean()), float(array.std(ddof=1) / math.sqrt(array.size)), float(array.size - 1)
 
 
 # Two-sided 95 % quantiles of Student's t by degrees of freedom (interpolated in 1/df between).
@@ -136,6 +141,8 @@ T_975 = {
 
 def t_975(df: float) -> float:
     """The 97.5 % quantile of Student's t with ``df`` (not necessarily whole) degrees of freedom."""
+    if math.isinf(df):
+        return 1.960
     if df >= 30:
         return 1.960 + (T_975[30] - 1.960) * 30 / df
     keys = sorted(T_975)
@@ -154,11 +161,12 @@ def welch_interval(ours: tuple, reference: tuple) -> tuple[float, float]:
     of freedom), divided by the reference mean: with three seeds a mode is shown
     to agree only as well as this interval is narrow.
     """
-    (a, se_a, n_a), (b, se_b, n_b) = ours, reference
+    (a, se_a, df_a), (b, se_b, df_b) = ours, reference
     se = math.hypot(se_a, se_b)
     if not math.isfinite(se) or se == 0:
         return (a - b) / b, math.nan
-    df = se**4 / (se_a**4 / (n_a - 1) + se_b**4 / (n_b - 1))
+    spread = se_a**4 / df_a + se_b**4 / df_b
+    df = se**4 / spread if spread > 0 else math.inf  # run errors alone: a normal interval
     return (a - b) / b, t_975(df) * se / abs(b)
 
 
@@ -172,15 +180,15 @@ def table(summaries: dict[str, list[dict]]) -> list[str]:
     reference = summaries.get("fixed-walls", [])
 
     def stats(runs: list[dict], key: str) -> tuple:
-        return seed_statistics([s[key] for s in runs])
+        return seed_statistics([s[f"{key}_mean"] for s in runs], [s[f"{key}_se"] for s in runs])
 
     for mode, runs in summaries.items():
-        power, velocity = stats(runs, "power_mean"), stats(runs, "velocity_mean")
+        power, velocity = stats(runs, "power"), stats(runs, "velocity")
         n_eff = float(np.mean([s["power_n_eff"] for s in runs]))
         work = float(np.mean([s["sphere_steps_total"] for s in runs]))
         steady = sum(bool(s["steady"]) for s in runs)
         compared = []
-        for ours, key in ((power, "power_mean"), (velocity, "velocity_mean")):
+        for ours, key in ((power, "power"), (velocity, "velocity")):
             if mode == "fixed-walls" or not reference:
                 compared.append("")
                 continue
@@ -193,7 +201,8 @@ def table(summaries: dict[str, list[dict]]) -> list[str]:
         )
     lines.append(
         "P, V: steady means over seeds (the whole wheel's), +- their standard error over seeds (within-run "
-        "noise included); steady: runs whose window passed the steadiness test; steps/eff: sphere-steps per "
+        "noise included; with one seed the run's own, which leaves out the packing spread); "
+        "steady: runs whose window passed the steadiness test; steps/eff: sphere-steps per "
         "effective sample of mean power; vs fixed-walls: relative difference of the seed means with its 95 % "
         "Welch interval (agreement: the interval holds 0; its width is what the comparison can resolve)"
     )
@@ -210,6 +219,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--window", type=float, default=1.0, help="turns averaged")
     parser.add_argument("--tile", type=float, default=0.09, help="treadmill tile length, m")
     parser.add_argument("--cores", type=int, default=2)
+    parser.add_argument(
+        "--report", action="store_true", help="print the table of the jobs done so far; run nothing"
+    )
     args = parser.parse_args(argv)
     base = load_config(args.configfile)
     configs = {
@@ -226,11 +238,19 @@ def main(argv: list[str] | None = None) -> int:
             f"a run at most {cost.run_sphere_steps(run):.3g} sphere-steps",
         )
     tasks = [(mode, seed) for seed in range(1, args.seeds + 1) for mode in args.modes]
-    with ThreadPoolExecutor(max_workers=args.cores) as pool:
-        done = list(pool.map(lambda task: (task[0], job(configs[task[0]], *task)), tasks))
+    if args.report:
+        done = [
+            (mode, json.loads(path.read_text()))
+            for mode, seed in tasks
+            if (path := OUT / mode / f"seed{seed}" / "summary.json").exists()
+        ]
+    else:
+        with ThreadPoolExecutor(max_workers=args.cores) as pool:
+            done = list(pool.map(lambda task: (task[0], job(configs[task[0]], *task)), tasks))
     summaries: dict[str, list[dict]] = {mode: [] for mode in args.modes}
     for mode, summary in done:
         summaries[mode].append(summary)
+    summaries = {mode: runs for mode, runs in summaries.items() if runs}
     print("\n".join(table(summaries)))
     return 0
 

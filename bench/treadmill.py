@@ -52,7 +52,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--configfile", default=str(DEFAULT_CONFIG_PATH))
     parser.add_argument("--turns", type=float, default=1.0)
     parser.add_argument("--tile-grains", type=float, default=6.5, help="tile length in mean grain sizes")
-    parser.add_argument("--tiles", type=int, default=5, help="window length in tiles (its clearances)")
+    parser.add_argument("--tiles", type=int, default=7, help="window length in tiles (its clearances)")
     args = parser.parse_args(argv)
     config = treadmill_config(
         load_config(args.configfile), tile_grains=args.tile_grains, tiles=args.tiles, turns=args.turns
