@@ -97,7 +97,7 @@ def start_run(params: dict, vehicle_class):
     else:
         track, period = (0.0 if bed["lateral"] == "symmetry" else -half, half), None
     xs, surface = surface_profile(track, grain_size, bed["length"], period=period)
-    x0 = params["track"]["start_x"]  # clear of the rear wall or window edge (analysis.clearance)
+    x0 = params["track"]["start_x"]  # clear of the rear wall or held rear tile (analysis.clearance)
     under = np.abs(xs - x0) <= reach
     z0 = float(np.nanmax(surface[under])) + vehicle_class.depth_of(spec) + 0.25 * grain_size
     if O.periodic and z0 + 2 * reach > O.cell.size[2] - reach:

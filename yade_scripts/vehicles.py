@@ -59,10 +59,10 @@ class _Vehicle:
     """What every vehicle shares: its bodies by id, and the per-pair rolling resistance of its contacts.
 
     A vehicle is built on the scene (``build``) or attached to bodies a loaded
-    checkpoint already holds (the constructor, from :meth:`ids`). On a symmetry bed
-    the bodies are the simulated section of the vehicle (``analysis.lateral``), with
-    its share of the mass; forces and torques are read and applied in the whole
-    vehicle's units.
+    checkpoint already holds (the constructor, from :meth:`ids`). On a symmetry bed or
+    a plane-strain slab the bodies are the simulated section of the vehicle
+    (``analysis.lateral``), with its share of the mass; forces and torques are read
+    and applied in the whole vehicle's units.
     """
 
     def __init__(self, spec: dict, body_ids: list[int], members: list[int], rolling_friction=None) -> None:
