@@ -6,7 +6,9 @@ averages the same window), on ``--seeds`` bed replicates in each of:
 
 - ``fixed-walls``: a fixed bed long enough for the drive between its clearances;
 - ``fixed-symmetry``: the same bed and wheel halved against a symmetry plane;
-- ``treadmill-walls`` and ``treadmill-symmetry``: a window of tiles moving with the wheel.
+- ``treadmill-walls`` and ``treadmill-symmetry``: a window of tiles moving with the wheel;
+- ``treadmill-slab6``, ``-slab9``, ``-slab12`` (on request, ``--modes``): plane-strain slabs
+  of 6, 9 and 12 grain sizes' period, for the slab's convergence with its width.
 
 Prints per mode the spheres, the work (sphere-steps of the whole run), the
 steady mean power and velocity over seeds with their standard errors, the
@@ -31,17 +33,22 @@ import numpy as np
 
 from analysis import clearance, cost
 from analysis.campaign import derive_sets, expand
+from analysis.clumps import mean_grain_size
 from analysis.config import DEFAULT_CONFIG_PATH, load_config, validate
 from workflows.yade_launch import run_yade
 
 ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "bench" / "out-modes"
+# Mode name: bed mode, lateral mode and, for a plane-strain slab, its period in mean grain sizes.
 MODES = {
-    "fixed-walls": ("fixed", "walls"),
-    "fixed-symmetry": ("fixed", "symmetry"),
-    "treadmill-walls": ("treadmill", "walls"),
-    "treadmill-symmetry": ("treadmill", "symmetry"),
+    "fixed-walls": ("fixed", "walls", None),
+    "fixed-symmetry": ("fixed", "symmetry", None),
+    "treadmill-walls": ("treadmill", "walls", None),
+    "treadmill-symmetry": ("treadmill", "symmetry", None),
 }
+DEFAULT_MODES = list(MODES)
+# The slab's convergence with its period (not run by default: ask for them with --modes).
+MODES.update({f"treadmill-slab{n}": ("treadmill", "periodic", n) for n in (6, 9, 12)})
 RUN_ID = "set1_speed1_seed{seed}"
 
 
@@ -59,10 +66,12 @@ def mode_config(base: dict, mode: str, *, transient: float, window: float, seeds
     drive; a treadmill window is the fewest tiles that keep the front clearance.
     """
     config = copy.deepcopy(base)
-    bed_mode, lateral_mode = MODES[mode]
+    bed_mode, lateral_mode, slab_grains = MODES[mode]
     config.update(campaign=f"bench-{mode}", rpm=[max(config["rpm"])], seeds=seeds)
     config["vehicle"]["sets"] = config["vehicle"]["sets"][:2]  # a campaign has a scaled set too
     config["bed"] = {**copy.deepcopy(BED), "mode": bed_mode, "lateral": lateral_mode}
+    if slab_grains:
+        config["bed"]["width"] = round(slab_grains * mean_grain_size(config["material"]["clumps"]), 5)
     sim = config["simulation"]
     sim.update(drive={"turns": transient + window}, steady_start={"turns": transient})
     sim["early_stop"]["enabled"] = False
@@ -199,6 +208,12 @@ def table(summaries: dict[str, list[dict]]) -> list[str]:
             f"{power[1]:6.2g} {velocity[0]:7.4g} {velocity[1]:6.2g} {steady:3d}/{len(runs):<2d} {n_eff:7.1f} "
             f"{work / n_eff:9.3g} {compared[0]:>16s} {compared[1]:>16s}"
         )
+    slabs = [stats(runs, "power")[0] for mode, runs in summaries.items() if MODES[mode][2]]
+    if len(slabs) >= 2:
+        spread = (max(slabs) - min(slabs)) / float(np.mean(slabs))
+        lines.append(
+            f"plane-strain slabs: power per width spreads by {100 * spread:.1f} % over their periods"
+        )
     lines.append(
         "P, V: steady means over seeds (the whole wheel's), +- their standard error over seeds (within-run "
         "noise included; with one seed the run's own, which leaves out the packing spread); "
@@ -213,7 +228,7 @@ def main(argv: list[str] | None = None) -> int:
     """Run every mode's jobs and print the table."""
     parser = argparse.ArgumentParser(prog="make bench-modes")
     parser.add_argument("--configfile", default=str(DEFAULT_CONFIG_PATH))
-    parser.add_argument("--modes", nargs="+", default=list(MODES), choices=list(MODES))
+    parser.add_argument("--modes", nargs="+", default=DEFAULT_MODES, choices=list(MODES))
     parser.add_argument("--seeds", type=int, default=3)
     parser.add_argument("--transient", type=float, default=0.5, help="turns before the window")
     parser.add_argument("--window", type=float, default=1.0, help="turns averaged")
