@@ -215,15 +215,17 @@ class ScrewPair(_Vehicle):
     @classmethod
     def build(cls, vehicle: dict, material_id: int, centre: np.ndarray, rolling_friction=None) -> ScrewPair:
         """A new pair of screws on the scene, the vehicle's centre at ``centre``."""
-        half_mass = vehicle["mass"] / 2
+        sides = cls.sides(vehicle)
+        # Each simulated pontoon's share of the section's mass (a symmetry bed's one: half the pair).
+        pontoon_mass = vehicle["mass"] * vehicle["section_fraction"] / len(sides)
         r, length = vehicle["r_outer"], vehicle["length"]
         inertia = Vector3(
-            0.5 * half_mass * r**2,
-            half_mass * (3 * r**2 + length**2) / 12,
-            half_mass * (3 * r**2 + length**2) / 12,
+            0.5 * pontoon_mass * r**2,
+            pontoon_mass * (3 * r**2 + length**2) / 12,
+            pontoon_mass * (3 * r**2 + length**2) / 12,
         )
         body_ids, all_members = [], []
-        for side in cls.sides(vehicle):
+        for side in sides:
             triangles = screw_mesh(
                 pitch=vehicle["pitch"],
                 r_inner=vehicle["r_inner"],
@@ -234,7 +236,7 @@ class ScrewPair(_Vehicle):
                 segments=vehicle["segments"],
             )
             offset = np.array([0.0, side * vehicle["separation"] / 2, 0.0])
-            body, members = _clump(triangles, material_id, centre + offset, half_mass, inertia)
+            body, members = _clump(triangles, material_id, centre + offset, pontoon_mass, inertia)
             body_ids.append(body.id)
             all_members += members
         return cls(vehicle, body_ids, all_members, rolling_friction)
@@ -274,6 +276,8 @@ class ScrewPair(_Vehicle):
 
     def couple(self) -> None:
         """Project both screws' x and z motion onto their mean: the rigid link of the vehicle."""
+        if len(self.bodies) < 2:  # a symmetry bed's single pontoon
+            return
         a, b = (body.state for body in self.bodies)
         for i in (0, 2):
             v = 0.5 * (a.vel[i] + b.vel[i])
