@@ -12,16 +12,30 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from analysis import lateral
 from analysis.config import ConfigError
 from analysis.kinds import Footprint
 
 
 @dataclass(frozen=True)
 class Track:
-    """Where a run's vehicle centre starts, and where a fixed bed's drive must end (None on a treadmill)."""
+    """Where a run's vehicle drives: its centre's start and a fixed bed's stop (None on a treadmill),
+    its outline's reach ahead and behind, and the band across the track (``y_min``, ``y_max``)
+    its sinkage reference is read over."""
 
     start_x: float
     stop_x: float | None
+    reach: float
+    y_min: float
+    y_max: float
+
+
+def _band(bed: dict, footprint: Footprint) -> tuple[float, float]:
+    """The band the vehicle runs on: its width, a symmetry bed's half of it, or a slab's whole period."""
+    if lateral.is_periodic_across(bed):
+        return lateral.span(bed)
+    half = footprint.width / 2
+    return (0.0 if bed["lateral"] == "symmetry" else -half, half)
 
 
 def track(bed: dict, footprint: Footprint) -> Track:
@@ -32,9 +46,11 @@ def track(bed: dict, footprint: Footprint) -> Track:
     is as rigid a boundary as a wall; the window moves on, so there is no stop.
     """
     behind = bed["clearance"]["ends"] * footprint.length
+    y_min, y_max = _band(bed, footprint)
+    across = {"reach": footprint.reach, "y_min": y_min, "y_max": y_max}
     if bed["mode"] == "treadmill":
-        return Track(start_x=bed["tile_length"] + behind + footprint.reach, stop_x=None)
-    return Track(start_x=behind + footprint.reach, stop_x=bed["length"] - behind - footprint.reach)
+        return Track(start_x=bed["tile_length"] + behind + footprint.reach, stop_x=None, **across)
+    return Track(start_x=behind + footprint.reach, stop_x=bed["length"] - behind - footprint.reach, **across)
 
 
 def front_gap(bed: dict, footprint: Footprint) -> float:
@@ -78,7 +94,7 @@ def check(bed: dict, footprint: Footprint, set_name: str, index: int, grain: flo
                 f"({footprint.length:.4g} m) to drive between bed.clearance.ends = {clearance['ends']} "
                 f"vehicle lengths ({ends:.4g} m) from each end wall"
             )
-    if bed["lateral"] != "periodic":
+    if not lateral.is_periodic_across(bed):
         side = (bed["width"] - footprint.width) / 2
         if side < clearance["sides"] * footprint.track - 1e-12:
             raise ConfigError(

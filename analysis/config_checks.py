@@ -122,7 +122,7 @@ def check_box(config: dict, sets: list[dict], grain: float) -> None:
             )
     for i, s in enumerate(sets):
         footprint = s["footprint"]
-        if bed["lateral"] != "periodic" and bed["width"] < footprint.width + 4 * grain:
+        if not lateral.is_periodic_across(bed) and bed["width"] < footprint.width + 4 * grain:
             raise ConfigError(
                 f"config key bed.width: {bed['width']} m is too narrow for set {s['name']} "
                 f"(vehicle.sets[{i}]): the vehicle is {footprint.width:.4g} m wide and needs two grain "
@@ -138,7 +138,7 @@ def check_box(config: dict, sets: list[dict], grain: float) -> None:
 def check_lateral(config: dict, grain: float) -> None:
     """A plane-strain slab carries a wheel whose rim is the same across the axle, over a few grains."""
     bed, vehicle = config["bed"], config["vehicle"]
-    if bed["lateral"] != "periodic":
+    if not lateral.is_periodic_across(bed):
         return
     if vehicle["kind"] != "wheel":
         raise ConfigError(

@@ -94,7 +94,13 @@ def test_a_set_too_close_to_a_boundary_is_refused_naming_key_and_set(tiny_config
 def test_a_fixed_run_starts_and_stops_its_clearance_from_the_end_walls(tiny_config):
     run = expand(config_module.validate(tiny_config)).runs["set1_speed1_seed1"]
     ends, length, reach = 0.25 * 0.08, 0.24, 0.04
-    assert run["track"] == pytest.approx({"start_x": ends + reach, "stop_x": length - ends - reach})
+    course = {key: run["track"][key] for key in ("start_x", "stop_x", "reach", "y_min", "y_max")}
+    # On the wheel's own band across the track (walls: the whole wheel's width).
+    expected = {"start_x": ends + reach, "stop_x": length - ends - reach, "reach": reach}
+    assert course == pytest.approx({**expected, "y_min": -0.0125, "y_max": 0.0125})
+    tiny_config["bed"]["lateral"] = "symmetry"
+    half = expand(config_module.validate(tiny_config)).runs["set1_speed1_seed1"]["track"]
+    assert (half["y_min"], half["y_max"]) == pytest.approx((0.0, 0.0125))
 
 
 def test_the_cost_model_knows_the_modes(tiny_config):

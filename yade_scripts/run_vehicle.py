@@ -90,14 +90,11 @@ def start_run(params: dict, vehicle_class):
     spec, bed = params["vehicle"], params["bed"]
     ids, critical, _ = load_bed_scene(params)
     grain_size = params["grain_size"]
-    reach = vehicle_class.reach_of(spec)
-    half = vehicle_class.footprint_half_width(spec)
-    if lateral.is_periodic_across(bed):  # the slab's whole period is the track
-        track, period = lateral.span(bed), bed["width"]
-    else:
-        track, period = (0.0 if bed["lateral"] == "symmetry" else -half, half), None
-    xs, surface = surface_profile(track, grain_size, bed["length"], period=period)
-    x0 = params["track"]["start_x"]  # clear of the rear wall or held rear tile (analysis.clearance)
+    track = params["track"]  # where the vehicle drives (analysis.clearance)
+    reach = track["reach"]
+    period = bed["width"] if lateral.is_periodic_across(bed) else None
+    xs, surface = surface_profile((track["y_min"], track["y_max"]), grain_size, bed["length"], period=period)
+    x0 = track["start_x"]  # clear of the rear wall or held rear tile
     under = np.abs(xs - x0) <= reach
     z0 = float(np.nanmax(surface[under])) + vehicle_class.depth_of(spec) + 0.25 * grain_size
     if O.periodic and z0 + 2 * reach > O.cell.size[2] - reach:

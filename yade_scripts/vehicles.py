@@ -135,16 +135,6 @@ class Wheel(_Vehicle):
         return cls(vehicle, [body.id], members, rolling_friction)
 
     @staticmethod
-    def footprint_half_width(vehicle: dict) -> float:
-        """Half the width of the track the vehicle runs on."""
-        return vehicle["width"] / 2
-
-    @staticmethod
-    def reach_of(vehicle: dict) -> float:
-        """Largest distance from the vehicle centre to its outline, below and ahead."""
-        return outer_radius(diameter=vehicle["diameter"], outline=vehicle["outline"])
-
-    @staticmethod
     def depth_of(vehicle: dict) -> float:
         """Distance from the centre down to the lowest point of the outline."""
         return outer_radius(diameter=vehicle["diameter"], outline=vehicle["outline"])
@@ -240,15 +230,6 @@ class ScrewPair(_Vehicle):
             body_ids.append(body.id)
             all_members += members
         return cls(vehicle, body_ids, all_members, rolling_friction)
-
-    @staticmethod
-    def footprint_half_width(vehicle: dict) -> float:
-        return vehicle["separation"] / 2 + vehicle["r_outer"]
-
-    @staticmethod
-    def reach_of(vehicle: dict) -> float:
-        """Half the pontoon length ahead, the flight radius below."""
-        return max(vehicle["length"] / 2, vehicle["r_outer"])
 
     @staticmethod
     def depth_of(vehicle: dict) -> float:
