@@ -63,10 +63,15 @@ lint: setup
 	$(VENV)/bin/ruff format --check .
 	$(SNAKEMAKE) --configfile $(CONFIG) --lint
 
+# The default campaign's cost and errors, then the bed modes side by side from what
+# bench-modes has run so far (it runs nothing: `make bench-modes` runs them, for hours).
 bench: setup
 	$(VENV)/bin/python -m bench.campaign --configfile $(CONFIG) --cores 2
+	$(VENV)/bin/python -m bench.modes --configfile $(CONFIG) --report --modes $(BENCH_MODES)
 
-# The treadmill bed's cost per turn and its DEM throughput against distance driven.
+BENCH_MODES ?= fixed-walls fixed-symmetry treadmill-walls treadmill-symmetry treadmill-slab6 treadmill-slab9 treadmill-slab12
+
+# A treadmill run's spheres, DEM throughput and memory against distance driven (10 windows).
 bench-treadmill: setup
 	$(VENV)/bin/python -m bench.treadmill --configfile $(CONFIG)
 

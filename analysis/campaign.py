@@ -9,6 +9,7 @@ it asks of a cluster is :mod:`analysis.resources`.
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import hashlib
 import json
@@ -21,7 +22,7 @@ from analysis.config import load_config
 
 # The grammar of run and bed ids (see `expand`), for Snakemake's wildcard constraints.
 RUN_ID_PATTERN = r"set[A-Za-z0-9-]+_speed[0-9]+_seed[0-9]+"
-BED_ID_PATTERN = r"g[0-9.e+-]+_seed[0-9]+"
+BED_ID_PATTERN = r"g[0-9.e+-]+(_m[0-9a-f]{8})?_seed[0-9]+"
 
 
 @dataclass
@@ -56,6 +57,9 @@ class Campaign:
                 "rpm": run["rpm"],
                 "omega": run["vehicle"]["omega"],
                 "gravity": run["gravity"],
+                "stiffness": run["stiffness"],
+                "grain_young": run["material"]["grain"]["young"],
+                "wheel_young": run["material"]["wheel"]["young"],
                 **{key: run["vehicle"][key] for key in law.geometry_keys},
             }
             for run_id, run in self.runs.items()
@@ -68,7 +72,7 @@ def seeds_of(config: dict) -> list[int]:
     return list(range(1, seeds + 1)) if isinstance(seeds, int) else list(seeds)
 
 
-def bed_seed(config: dict, replicate: int) -> int:
+def bed_seed(config: dict, replicate: int, material: dict | None = None) -> int:
     """The random seed of a replicate's bed packing, derived from the config.
 
     A hash of the material, the bed box (its clearances aside) and the replicate number, so two
@@ -76,12 +80,46 @@ def bed_seed(config: dict, replicate: int) -> int:
     of either gives new ones. Gravity is left out on purpose: the sets compared
     at different gravities settle the same generated packing (common random
     numbers), so their difference is not blurred by packing-to-packing noise.
+    ``material``: a set's own packing material (:func:`set_material` unscaled), by default
+    the campaign's; a stiffness scaled with gravity is left out with gravity.
     """
     # Clearances say where vehicles drive, not how the bed packs.
     box = {key: value for key, value in config["bed"].items() if key != "clearance"}
-    parts = {"material": config["material"], "bed": box, "replicate": replicate}
+    parts = {"material": material or config["material"], "bed": box, "replicate": replicate}
     digest = hashlib.sha256(json.dumps(parts, sort_keys=True).encode()).hexdigest()
     return int(digest[:8], 16)
+
+
+def _merged(base: dict, changes: dict) -> dict:
+    """``base`` with ``changes`` merged in key by key (nested dicts merged, not replaced)."""
+    out = copy.deepcopy(base)
+    for key, value in changes.items():
+        nested = isinstance(value, dict) and isinstance(out.get(key), dict)
+        out[key] = _merged(out[key], value) if nested else value
+    return out
+
+
+def set_material(config: dict, index: int, *, scaled: bool = True) -> dict:
+    """The material ``vehicle.sets[index]`` runs with: the campaign's, its own changes merged in,
+    and (``stiffness: similar``, unless ``scaled`` is False) both Young's moduli times its
+    gravity scalar: every contact force then scales with the weights, as the law's
+    similarity asks, and the overlaps stay the reference's.
+    """
+    item = config["vehicle"]["sets"][index]
+    material = _merged(config["material"], item.get("material", {}))
+    if scaled and config_checks.set_stiffness(config, index) == "similar":
+        gravity_name = config_checks.vehicle_kind(config).law.scalar_names[2]
+        factor = config_checks.set_scalars(config, index)[gravity_name]
+        for body in ("grain", "wheel"):
+            material[body]["young"] = material[body]["young"] * factor
+    return material
+
+
+def material_tag(config: dict, material: dict) -> str:
+    """A bed id's mark of a material other than the campaign's (empty for the campaign's own)."""
+    if material == config["material"]:
+        return ""
+    return "_m" + hashlib.sha256(json.dumps(material, sort_keys=True).encode()).hexdigest()[:8]
 
 
 def derive_sets(config: dict) -> list[dict]:
@@ -109,6 +147,10 @@ def derive_sets(config: dict) -> list[dict]:
                 "rpm": [gsl.rad_per_s_to_rpm(x["omega"]) for x in scaled],
                 "shape": shape,
                 "footprint": kind.footprint(geometry, shape),
+                "stiffness": config_checks.set_stiffness(config, i),
+                "material": set_material(config, i),
+                # The packing's own material: a similar set's stiffness scaling left out.
+                "packing_material": set_material(config, i, scaled=False),
             }
         )
     return sets
@@ -180,7 +222,6 @@ def expand(config: dict) -> Campaign:
 
     campaign = Campaign(config=config, name=config["campaign"], sets=sets)
     bed_common = {
-        "material": material,
         "bed": _settled_box(config["bed"]),
         **({"periodic_x": True} if config["bed"]["mode"] == "treadmill" else {}),
         "timestep_safety": sim["timestep_safety"],
@@ -188,11 +229,18 @@ def expand(config: dict) -> Campaign:
         "safe_point_steps": sim["checkpoint"]["safe_point_steps"],
     }
     for seed in seeds_of(config):
-        rng_seed = bed_seed(config, seed)
         for s in sets:
-            bed_id = f"g{s['gravity']:.6g}_seed{seed}"
+            rng_seed = bed_seed(config, seed, s["packing_material"])
+            bed_id = f"g{s['gravity']:.6g}{material_tag(config, s['material'])}_seed{seed}"
             campaign.beds.setdefault(
-                bed_id, {**bed_common, "seed": rng_seed, "replicate": seed, "gravity": s["gravity"]}
+                bed_id,
+                {
+                    **bed_common,
+                    "material": s["material"],
+                    "seed": rng_seed,
+                    "replicate": seed,
+                    "gravity": s["gravity"],
+                },
             )
             for k, (ref_rpm, rpm, omega) in enumerate(zip(config["rpm"], s["rpm"], s["omega"], strict=True)):
                 run_id = f"set{s['name']}_speed{k + 1}_seed{seed}"
@@ -209,7 +257,8 @@ def expand(config: dict) -> Campaign:
                     "grain_size": grain,
                     "rolling_radius": bed_common["rolling_radius"],
                     "timestep_safety": sim["timestep_safety"],
-                    "material": material,
+                    "material": s["material"],
+                    "stiffness": s["stiffness"],
                     "bed": config["bed"],
                     "vehicle": {
                         "kind": vehicle["kind"],

@@ -106,3 +106,13 @@ def check(bed: dict, footprint: Footprint, set_name: str, index: int, grain: flo
             f"config key bed.depth: {bed['depth']} m is under bed.clearance.depth = {clearance['depth']} "
             f"of the {footprint.diameter:.4g} m diameter of {where}"
         )
+
+
+def fewest_tiles(bed: dict, footprint: Footprint) -> int:
+    """The fewest of ``bed.tile_length``'s tiles (at least 3) whose window :func:`check` accepts ahead."""
+    tiles = 3
+    while front_gap({**bed, "length": tiles * bed["tile_length"]}, footprint) < (
+        bed["clearance"]["ends"] * footprint.length - 1e-12
+    ):
+        tiles += 1
+    return tiles

@@ -48,11 +48,25 @@ def smallest_member_radius(clumps: dict) -> float:
     return min(r for kind in CLUMP_KINDS for _, r in clump_members(kind, clumps[f"{kind}_size"]))
 
 
-def generated_clump_counts(bed: dict, clumps: dict) -> dict[str, int]:
-    """Clumps a bed is generated with: enough solid to overfill the nominal depth at the expected porosity."""
-    mean_volume = sum(
+def mean_clump_volume(clumps: dict) -> float:
+    """Solid volume of the recipe's mean clump (number-weighted)."""
+    return sum(
         clumps[f"{kind}_fraction"] * clump_volume(kind, clumps[f"{kind}_size"]) for kind in CLUMP_KINDS
     )
+
+
+def split_kinds(total: int, clumps: dict) -> dict[str, int]:
+    """``total`` clumps split into the recipe's bispheres and tetraspheres."""
+    n_bi = int(round(total * clumps["bisphere_fraction"]))
+    return {"clumps": total, "bispheres": n_bi, "tetraspheres": total - n_bi}
+
+
+def generated_clump_counts(bed: dict, clumps: dict) -> dict[str, int]:
+    """Clumps a bed is generated with: enough solid to overfill the nominal depth at the expected porosity.
+
+    ``bed.expected_porosity`` is a first guess: a bed that settles below the depth it
+    needs is topped up from its own measured packing (:func:`top_up_count`).
+    """
     solid = (
         bed["length"]
         * lateral.simulated_width(bed)
@@ -60,9 +74,27 @@ def generated_clump_counts(bed: dict, clumps: dict) -> dict[str, int]:
         * bed["overfill"]
         * (1 - bed["expected_porosity"])
     )
-    total = int(math.ceil(solid / mean_volume))
-    n_bi = int(round(total * clumps["bisphere_fraction"]))
-    return {"clumps": total, "bispheres": n_bi, "tetraspheres": total - n_bi}
+    return split_kinds(int(math.ceil(solid / mean_clump_volume(clumps))), clumps)
+
+
+def settled_height(bed: dict, solid_volume: float, porosity: float) -> float:
+    """The height of a settled bed's mean surface: its solid at its measured bulk ``porosity``, m."""
+    return solid_volume / ((1 - porosity) * bed["length"] * lateral.simulated_width(bed))
+
+
+def top_up_count(bed: dict, clumps: dict, *, height: float, porosity: float) -> int:
+    """Clumps to add to a settled bed whose mean surface ``height`` fell short; 0 if it did not.
+
+    Trimming at ``bed.depth`` leaves a flat full surface only if the bed stands well
+    above it. A bed that settled below half the asked overfill (``bed.overfill``)
+    above the depth was generated from too high a ``bed.expected_porosity``: it gets
+    the solid that fills it to the whole overfill at the ``porosity`` it packed to.
+    """
+    depth, overfill = bed["depth"], bed["overfill"]
+    if height >= depth * (1 + (overfill - 1) / 2):
+        return 0
+    solid = (overfill * depth - height) * (1 - porosity) * bed["length"] * lateral.simulated_width(bed)
+    return int(math.ceil(solid / mean_clump_volume(clumps)))
 
 
 def generated_sphere_count(bed: dict, clumps: dict) -> int:

@@ -71,6 +71,29 @@ def check_sets(config: dict) -> None:
                 )
 
 
+STIFFNESS_MODES = ("material", "similar")
+
+
+def set_stiffness(config: dict, index: int) -> str:
+    """How ``vehicle.sets[index]`` takes its stiffness: ``material`` (as given) or ``similar``.
+
+    ``similar`` scales the Young's moduli with the set's gravity scalar; it is exact
+    similarity only where the set's length scalar is 1 (the grains are not scaled), so
+    anywhere else it is refused.
+    """
+    item = config["vehicle"]["sets"][index]
+    mode = item.get("stiffness", "material")
+    length_name, _, gravity_name = vehicle_kind(config).law.scalar_names
+    scalars = set_scalars(config, index)
+    if mode == "similar" and scalars[length_name] != 1:
+        raise ConfigError(
+            f"config key vehicle.sets[{index}].stiffness: 'similar' scales the stiffness with "
+            f"{gravity_name} and is the reference's exact problem only at {length_name} = 1 (set "
+            f"{item['name']!r} has {length_name} = {scalars[length_name]}): the grains are not scaled"
+        )
+    return mode
+
+
 def check_material(config: dict) -> None:
     """The clump fractions add up to one."""
     clumps = config["material"]["clumps"]

@@ -69,6 +69,15 @@ def _flag(values: np.ndarray, long_name: str, meanings: str) -> tuple:
     return ("set", "speed", "seed"), values, attrs
 
 
+# What every set is run with, beyond its geometry and scalars: (units, long_name).
+SET_COORDINATES = {
+    "gravity": ("m s-2", "gravity"),
+    "stiffness": ("1", "stiffness of the set: material (as given) or similar (scaled with q)"),
+    "grain_young": ("Pa", "grain Young's modulus"),
+    "wheel_young": ("Pa", "Young's modulus of the vehicle's material"),
+}
+
+
 def build_summary(table: pd.DataFrame, summaries: Mapping[str, dict], provenance: Mapping) -> xr.Dataset:
     """Steady-state results on dimensions ``(set, speed, seed)``.
 
@@ -166,7 +175,10 @@ def build_summary(table: pd.DataFrame, summaries: Mapping[str, dict], provenance
         ),
         "rpm": (("set", "speed"), rpm, {"units": "min-1", "long_name": "angular speed of the set"}),
         "omega": (("set", "speed"), omega, {"units": "rad s-1", "long_name": "angular speed of the set"}),
-        "gravity": ("set", per_set["gravity"].to_numpy(), {"units": "m s-2", "long_name": "gravity"}),
+        **{
+            key: ("set", per_set[key].to_numpy(), {"units": units, "long_name": long_name})
+            for key, (units, long_name) in SET_COORDINATES.items()
+        },
         **{
             key: ("set", per_set[key].to_numpy(), {"units": GEOMETRY_UNITS[key], "long_name": long_name})
             for key, long_name in kind.geometry_long_names.items()

@@ -5,7 +5,8 @@ and velocity at the same speed index are scaled with :func:`analysis.gsl.predict
 (the set's angular speeds are derived from the law, so they match the
 prescribed ``omega'`` exactly and no interpolation is needed), and compared with
 what the scaled set measured: signed error ``(measured - predicted) / predicted``
-in percent, with its first-order uncertainty.
+in percent, seed by seed on the beds both sets share, with its paired Student-t
+uncertainty over seeds (:mod:`analysis.uncertainty`; within-run only with one seed).
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ import math
 import numpy as np
 import xarray as xr
 
-from analysis import gsl, kinds, quantities, validity
+from analysis import gsl, kinds, quantities, uncertainty, validity
 from analysis.provenance import utc_now
 
 
@@ -72,9 +73,22 @@ def _compared_meta(quantity: quantities.Quantity) -> dict[str, dict]:
         f"{name}_predicted": _attrs(units, f"{name} predicted by the scaling law from the reference set"),
         f"{name}_predicted_se": _attrs(units, f"standard error of the predicted {name}"),
         f"{name}_error": _attrs(
-            "percent", f"signed {name} prediction error (measured - predicted)/predicted"
+            "percent",
+            f"signed {name} prediction error (measured - predicted)/predicted, mean over the paired seeds",
         ),
-        f"{name}_error_u": _attrs("percent", f"standard uncertainty of the {name} prediction error"),
+        f"{name}_error_u": _attrs(
+            "percent",
+            f"standard uncertainty of the {name} prediction error: over the paired seeds with two or more, "
+            "within-run only with one",
+        ),
+        f"{name}_error_ci95": _attrs(
+            "percent",
+            f"half-width of the 95 % Student-t interval of the {name} prediction error over the paired "
+            "seeds (NaN with one seed: the seed-to-seed spread is unknown)",
+        ),
+        f"{name}_error_within_u": _attrs(
+            "percent", f"within-run part of the {name} error's uncertainty (the runs' own standard errors)"
+        ),
         f"{name}_ratio_measured": _attrs(
             "1", f"measured {name} ratio {symbol}'/{symbol} (scaled over reference)"
         ),
@@ -100,10 +114,22 @@ def error_table(summary: xr.Dataset, *, sinkage_criterion_grains: float) -> xr.D
             f"both sets sink at least {sinkage_criterion_grains} grain diameters", "too_shallow ok"
         ),
         "steady": _flag("all runs of both sets were steady in the averaging window", "not_steady steady"),
+        "tolerance_met": _flag(
+            "all runs of both sets met the early-stop tolerance on their compared means",
+            "tolerance_not_met tolerance_met",
+        ),
+        "seeds_paired": _attrs("1", "seeds both sets completed, over which the errors are paired"),
     }
-    flags = ("sinkage_ok", "steady")
+    flags = ("sinkage_ok", "steady", "tolerance_met")
+    integers = ("seeds_paired",)
     shape = (len(scaled), summary.sizes["speed"])
-    out = {k: np.zeros(shape, dtype=np.int8) if k in flags else np.full(shape, np.nan) for k in meta}
+    out = {
+        k: np.zeros(shape, dtype=np.int8 if k in flags else np.int32)
+        if k in flags or k in integers
+        else np.full(shape, np.nan)
+        for k in meta
+    }
+    tolerance_met = summary["tolerance_met"].astype(bool).all("seed")
     for i, name in enumerate(scaled):
         scalars = {k: float(summary[k].sel(set=name)) for k in law.scalar_names}
         factors = dict(zip(gsl.LAW_OUTPUTS, law.predict(power=1.0, velocity=1.0, **scalars), strict=True))
@@ -126,14 +152,25 @@ def error_table(summary: xr.Dataset, *, sinkage_criterion_grains: float) -> xr.D
                         f"{q}_ratio_predicted": factors[q],
                     }
                 )
-                if pred and math.isfinite(pred) and math.isfinite(meas):
-                    row[f"{q}_error"] = 100 * gsl.prediction_error(measured=meas, predicted=pred)
-                    row[f"{q}_error_u"] = 100 * gsl.prediction_error_uncertainty(
-                        measured=meas,
-                        predicted=pred,
-                        measured_se=meas_se,
-                        predicted_se=row[f"{q}_predicted_se"],
+                per_seed = {
+                    key: summary[f"{q}_{stat}"].sel(set=which, speed=speed).values
+                    for key, which, stat in (
+                        ("measured", name, "mean"),
+                        ("measured_se", name, "se"),
+                        ("reference", ref, "mean"),
+                        ("reference_se", ref, "se"),
                     )
+                }
+                paired = uncertainty.paired_error(**per_seed, factor=factors[q])
+                row.update(
+                    {
+                        f"{q}_error": 100 * paired.error,
+                        f"{q}_error_u": 100 * paired.u,
+                        f"{q}_error_ci95": 100 * paired.ci95,
+                        f"{q}_error_within_u": 100 * paired.within_u,
+                    }
+                )
+                row["seeds_paired"] = min(row.get("seeds_paired", paired.seeds), paired.seeds)
             row["sinkage_grains"] = float(sinkage_grains.sel(set=name, speed=speed))
             row["reference_sinkage_grains"] = float(sinkage_grains.sel(set=ref, speed=speed))
             row["sinkage_ok"] = int(
@@ -142,9 +179,10 @@ def error_table(summary: xr.Dataset, *, sinkage_criterion_grains: float) -> xr.D
                     criterion_grains=sinkage_criterion_grains,
                 )
             )
-            row["steady"] = int(
-                bool(steady.sel(set=name, speed=speed)) and bool(steady.sel(set=ref, speed=speed))
-            )
+            for flag, per_set in (("steady", steady), ("tolerance_met", tolerance_met)):
+                row[flag] = int(
+                    bool(per_set.sel(set=name, speed=speed)) and bool(per_set.sel(set=ref, speed=speed))
+                )
             for key, value in row.items():
                 out[key][i, j] = value
     data_vars = {k: (("set", "speed"), v, meta[k]) for k, v in out.items()}
@@ -154,6 +192,7 @@ def error_table(summary: xr.Dataset, *, sinkage_criterion_grains: float) -> xr.D
         "reference_rpm": summary["reference_rpm"],
         "rpm": summary["rpm"].sel(set=scaled),
         **{k: summary[k].sel(set=scaled) for k in law.scalar_names},
+        **{k: summary[k].sel(set=scaled) for k in ("stiffness",) if k in summary.coords},
     }
     ds = xr.Dataset(data_vars, coords=coords)
     ds.attrs = {
@@ -163,6 +202,8 @@ def error_table(summary: xr.Dataset, *, sinkage_criterion_grains: float) -> xr.D
         "reference_set": ref,
         "prediction_method": f"reference set's seed-mean at the same speed index, scaled by analysis.gsl."
         f"{law.predict.__name__}; speeds derived by the law, so no interpolation",
+        "error_method": "per seed e_k = M_k / (f R_k) - 1 on the bed both sets share, mean over the paired "
+        "seeds, Student-t interval on their spread (analysis.uncertainty); one seed: within-run only",
         "sinkage_criterion_grains": float(sinkage_criterion_grains),
     }
     return ds
@@ -172,4 +213,5 @@ def error_frame(errors: xr.Dataset):
     """The error table as a flat pandas DataFrame, one row per (set, speed)."""
     frame = errors.to_dataframe().reset_index()
     scalars = [k for k in kinds.ALL_SCALAR_NAMES if k in errors.coords]
-    return frame[["set", "speed", "reference_rpm", "rpm", *scalars, *[k for k in errors.data_vars]]]
+    described = [k for k in ("stiffness",) if k in errors.coords]
+    return frame[["set", "speed", "reference_rpm", "rpm", *scalars, *described, *list(errors.data_vars)]]

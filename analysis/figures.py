@@ -113,22 +113,45 @@ def ratio_plot(errors: xr.Dataset):
     return fig
 
 
+def error_bars(errors: xr.Dataset, quantity: str) -> tuple[xr.DataArray, bool]:
+    """The bars a comparison's error is drawn with: its 95 % interval, or (one seed) its within-run u.
+
+    Returns the bars and whether they are intervals over seeds everywhere.
+    """
+    over_seeds = bool((errors["seeds_paired"] >= 2).all())
+    return (errors[f"{quantity}_error_ci95"] if over_seeds else errors[f"{quantity}_error_u"]), over_seeds
+
+
 def error_vs_rpm(errors: xr.Dataset):
-    """Signed prediction errors (percent) against the reference speed, per set."""
+    """Signed prediction errors (percent) against the reference speed, per set.
+
+    Bars: 95 % intervals over the paired seeds; with a single seed, the within-run standard
+    uncertainty, drawn with open markers and said so in the title.
+    """
     fig, axes = plt.subplots(1, 2, figsize=(10, 4.2))
     rpm = errors["reference_rpm"].values
     for ax, quantity in zip(axes, (q.name for q in quantities.COMPARED), strict=True):
+        bars, over_seeds = error_bars(errors, quantity)
         for k, name in enumerate(errors["set"].values):
             sub = errors.sel(set=name)
             ax.errorbar(
                 rpm,
                 sub[f"{quantity}_error"].values,
-                yerr=sub[f"{quantity}_error_u"].values,
+                yerr=bars.sel(set=name).values,
                 fmt=MARKERS[k % len(MARKERS)] + "-",
                 capsize=3,
                 label=f"set {name}",
+                **({} if over_seeds else {"mfc": "none"}),
             )
         ax.axhline(0, color="k", lw=1)
+        if not over_seeds:
+            ax.text(
+                0.02,
+                0.02,
+                "bars: within-run u only (one seed: spread unknown)",
+                transform=ax.transAxes,
+                fontsize=7,
+            )
         ax.set_xlabel("reference angular speed [rpm]")
         ax.set_ylabel(f"{quantity} error [%]")
         ax.set_title(f"{quantity.capitalize()} prediction error")

@@ -315,20 +315,6 @@ def prediction_error(*, measured: float, predicted: float) -> float:
     return (measured - predicted) / predicted
 
 
-def prediction_error_uncertainty(
-    *, measured: float, predicted: float, measured_se: float, predicted_se: float
-) -> float:
-    """First-order standard uncertainty of :func:`prediction_error`.
-
-    With ``e = M/P - 1``: ``u_e = (M/P) sqrt((u_M/M)^2 + (u_P/P)^2)``, the two
-    means treated as independent (they come from different runs).
-    """
-    if predicted == 0 or measured == 0:
-        return math.nan
-    ratio = measured / predicted
-    return abs(ratio) * math.hypot(measured_se / measured, predicted_se / predicted)
-
-
 # ------------------------------------------------ scalars from two designs
 
 

@@ -1,16 +1,21 @@
 """The report's validity notes: what a reader must know before trusting a comparison or a run.
 
 Each note is one sentence with counts and the remedy where there is one:
-shallow sinkage (spec section 4), windows that are not steady, vehicles that
-drove before carrying their weight, grousers spaced wider than the spec's
-criterion, the windows' own notes (:func:`analysis.windows.window_notes`),
+shallow sinkage (spec section 4), windows that are not steady, errors resting on
+one seed or on runs short of their tolerance, bihelix treads whose helix angle
+the scaling changes, vehicles that drove before carrying their weight, grousers
+spaced wider than the spec's criterion, the windows' own notes (:func:`analysis.windows.window_notes`),
 and failed runs.
 """
 
 from __future__ import annotations
 
+import json
+import math
+
 import xarray as xr
 
+from analysis.validity import helix_tangent_factor
 from analysis.windows import window_notes
 
 
@@ -25,6 +30,29 @@ def failed_runs(summary: xr.Dataset) -> dict[str, str]:
             summary["run_id"].values[failed], summary["failure_reason"].values[failed], strict=True
         )
     }
+
+
+def helix_notes(summary: xr.Dataset) -> list[str]:
+    """A note on the sets of a bihelix wheel whose scaling changes the grousers' helix angle."""
+    config = json.loads(summary.attrs.get("campaign_config") or "{}")
+    outline = config.get("vehicle", {}).get("outline", {})
+    if summary.attrs.get("vehicle_kind") != "wheel" or outline.get("type") != "bihelix":
+        return []
+    factors = {
+        str(name): helix_tangent_factor(
+            r=float(summary["r"].sel(set=name)), s=float(summary["s"].sel(set=name))
+        )
+        for name in summary["set"].values
+    }
+    changed = {name: f for name, f in factors.items() if not math.isclose(f, 1.0, rel_tol=1e-9)}
+    if not changed:
+        return []
+    listed = ", ".join(f"set {name} x{f:.3g}" for name, f in changed.items())
+    return [
+        f"{len(changed)} sets scale a bihelix wheel with s != r^3: the sweep angle is held while the width "
+        f"scales by s r^-2, so the grousers' helix angle changes (its tangent {listed}); their comparison "
+        "is partly one of a different tread."
+    ]
 
 
 def validity_notes(
@@ -44,6 +72,20 @@ def validity_notes(
             f"{len(unsteady)} comparisons include a run whose window was not steady: treat them "
             "with suspicion."
         )
+    one_seed = [r for r in comparisons if int(r.get("seeds_paired", 0)) < 2]
+    if one_seed:
+        notes.append(
+            f"{len(one_seed)} of {len(comparisons)} comparisons rest on one seed: their error bars are the "
+            "runs' own noise alone; the spread between bed packings, often larger, is unknown. Run "
+            "more seeds (config key seeds) for a 95 % interval."
+        )
+    untolerated = [r for r in comparisons if not r.get("tolerance_met", 1)]
+    if untolerated:
+        notes.append(
+            f"{len(untolerated)} comparisons include a run whose means did not reach the early-stop "
+            "tolerance (simulation.early_stop.tolerance) within its longest drive."
+        )
+    notes.extend(helix_notes(summary))
     unsettled = int((abs(summary["lowering_weight_ratio"] - 1) > 0.1).sum())
     if unsettled:
         notes.append(

@@ -48,20 +48,32 @@ def _table(rows: list[dict], columns: list[tuple[str, str]], warn=None) -> str:
     return f"<table><tr>{head}</tr>{''.join(body)}</table>"
 
 
+def error_text(row: dict, name: str) -> str:
+    """A comparison's error as the report prints it: its 95 % interval, or a within-run bar that says so."""
+    error, seeds = row[f"{name}_error"], int(row["seeds_paired"])
+    if not np.isfinite(error):
+        return "no paired seeds"
+    if seeds >= 2:
+        return f"{error:+.1f} ± {row[f'{name}_error_ci95']:.1f} (95 %, {seeds} seeds)"
+    return f"{error:+.1f} ± {row[f'{name}_error_u']:.1f} (within-run only: 1 seed, spread unknown)"
+
+
 def _error_rows(errors: xr.Dataset) -> list[dict]:
     frame = error_frame(errors)
     rows = []
     for rec in frame.to_dict("records"):
         for q in quantities.COMPARED:
-            rec[f"{q.name}_error_txt"] = f"{rec[f'{q.name}_error']:+.1f} ± {rec[f'{q.name}_error_u']:.1f}"
+            rec[f"{q.name}_error_txt"] = error_text(rec, q.name)
         rec["sinkage_ok_txt"] = "yes" if rec["sinkage_ok"] else "no: too shallow"
         rec["steady_txt"] = "yes" if rec["steady"] else "NO"
+        rec["tolerance_txt"] = "yes" if rec["tolerance_met"] else "no"
         rows.append(rec)
     return rows
 
 
 ERROR_COLUMNS = [
     ("set", "set"),
+    ("stiffness", "stiffness"),
     ("reference_rpm", "ref. rpm"),
     ("rpm", "rpm"),
     *quantities.compared_columns(
@@ -77,6 +89,7 @@ ERROR_COLUMNS = [
     ("sinkage_grains", "sinkage [grains]"),
     ("sinkage_ok_txt", "sinkage ok"),
     ("steady_txt", "steady"),
+    ("tolerance_txt", "both met tolerance"),
 ]
 
 
@@ -125,6 +138,7 @@ def write_report(
         ("seeds", attrs.get("seeds")),
         ("created", attrs.get("date_created")),
         ("prediction", errors.attrs.get("prediction_method")),
+        ("error and interval", errors.attrs.get("error_method")),
         ("averaging window", attrs.get("window_method")),
     ]
     prov_html = "".join(
@@ -139,9 +153,13 @@ def write_report(
 <h2>Validity flags</h2><ul>{notes_html}</ul>
 {_failed_html(failed)}
 <h2>Prediction errors</h2>
-<p>Error = (measured − predicted) / predicted, in percent, ± its standard uncertainty (the
-autocorrelation-corrected standard errors of both steady-state means, see the runs table);
-"seed sd" is the spread of the scaled set's run means over bed seeds (blank with one seed).
+<p>Error = (measured − predicted) / predicted, in percent, seed by seed on the bed both sets
+share, averaged over the seeds both completed, ± the half-width of its 95 % Student-t interval over
+those seeds (the seed-to-seed spread and the runs' own noise together). With one seed the spread of
+packings is unknown: the bar is then the within-run standard uncertainty alone (from the
+autocorrelation-corrected standard errors of both means, see the runs table), and says so.
+"seed sd" is the spread of the scaled set's run means over bed seeds (blank with one seed);
+"both met tolerance": every run of both sets reached the early-stop tolerance on its means.
 Rows in yellow: sinkage below {criterion:g} grain diameters; red: not steady.</p>
 {_table(rows, ERROR_COLUMNS, warn=_row_class)}
 <h2>Runs: averaging windows and the uncertainty of their means</h2>

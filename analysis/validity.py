@@ -35,3 +35,12 @@ def grouser_spacing_ok(
 def sinkage_ok(*, sinkage_grains: float, criterion_grains: float) -> bool:
     """Steady sinkage deep enough (in mean grain diameters) for the continuum assumption."""
     return sinkage_grains >= criterion_grains
+
+
+def helix_tangent_factor(*, r: float, s: float) -> float:
+    """How a bihelix wheel's helix angle tangent scales with the set: ``r^3 / s``.
+
+    The law holds the sweep angle, scales the radius by ``r`` and the width by ``s r^-2``;
+    the helix's tangent (rim length swept over the width crossed) goes as their ratio.
+    """
+    return r**3 / s

@@ -35,7 +35,8 @@ from analysis import clearance, cost
 from analysis.campaign import derive_sets, expand
 from analysis.clumps import mean_grain_size
 from analysis.config import DEFAULT_CONFIG_PATH, load_config, validate
-from workflows.yade_launch import run_yade
+from analysis.uncertainty import student_t_quantile
+from bench.jobs import job
 
 ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "bench" / "out-modes"
@@ -82,42 +83,13 @@ def mode_config(base: dict, mode: str, *, transient: float, window: float, seeds
         config["bed"]["length"] = round(2 * clearance.track(config["bed"], footprint).start_x + travel, 3)
     else:
         config["bed"]["tile_length"] = tile
-        tiles = 3
-        while True:
-            config["bed"]["length"] = round(tiles * tile, 6)
-            if (
-                clearance.front_gap(config["bed"], footprint)
-                >= config["bed"]["clearance"]["ends"] * footprint.length
-            ):
-                break
-            tiles += 1
+        config["bed"]["length"] = round(clearance.fewest_tiles(config["bed"], footprint) * tile, 6)
     return config
 
 
-def job(config: dict, mode: str, seed: int) -> dict:
+def mode_job(config: dict, mode: str, seed: int) -> dict:
     """Settle the bed and drive the reference run of one mode and seed (each skipped if done)."""
-    campaign = expand(config)
-    run = campaign.runs[RUN_ID.format(seed=seed)]
-    where = OUT / mode / f"seed{seed}"
-    where.mkdir(parents=True, exist_ok=True)
-    bed = {"bed": str(where / "bed.yade.gz"), "meta": str(where / "bed.json")}
-    if not Path(bed["meta"]).exists():
-        _yade("settle_bed.py", {**campaign.beds[run["bed_id"]], "outputs": bed}, where / "bed", mode)
-    outputs = {"series": str(where / "timeseries.csv"), "summary": str(where / "summary.json")}
-    if not Path(outputs["summary"]).exists():
-        _yade("run_vehicle.py", {**run, "inputs": bed, "outputs": outputs}, where / "run", mode)
-    return json.loads(Path(outputs["summary"]).read_text())
-
-
-def _yade(script: str, params: dict, stem: Path, mode: str) -> None:
-    params = {
-        **params,
-        "job_id": f"{mode}-{stem.parent.name}-{stem.name}",
-        "checkpoint": {"path": f"{stem}.checkpoint.yade.gz", "minutes": 10, "keep": 1},
-    }
-    path = Path(f"{stem}.params.json")
-    path.write_text(json.dumps(params, indent=2))
-    run_yade(script, path, threads=1, log_path=Path(f"{stem}.log"))
+    return job(config, RUN_ID.format(seed=seed), OUT / mode / f"seed{seed}", f"{mode}-seed{seed}")
 
 
 def seed_statistics(values: list[float], within: list[float]) -> tuple[float, float, float]:
@@ -133,36 +105,6 @@ def seed_statistics(values: list[float], within: list[float]) -> tuple[float, fl
     return float(array.mean()), float(array.std(ddof=1) / math.sqrt(array.size)), float(array.size - 1)
 
 
-# Two-sided 95 % quantiles of Student's t by degrees of freedom (interpolated in 1/df between).
-T_975 = {
-    1: 12.706,
-    2: 4.303,
-    3: 3.182,
-    4: 2.776,
-    5: 2.571,
-    6: 2.447,
-    8: 2.306,
-    10: 2.228,
-    15: 2.131,
-    30: 2.042,
-}
-
-
-def t_975(df: float) -> float:
-    """The 97.5 % quantile of Student's t with ``df`` (not necessarily whole) degrees of freedom."""
-    if math.isinf(df):
-        return 1.960
-    if df >= 30:
-        return 1.960 + (T_975[30] - 1.960) * 30 / df
-    keys = sorted(T_975)
-    low = max(k for k in keys if k <= df) if df >= 1 else 1
-    high = min(k for k in keys if k >= df) if df >= 1 else 1
-    if low == high:
-        return T_975[low]
-    w = (1 / df - 1 / high) / (1 / low - 1 / high)
-    return w * T_975[low] + (1 - w) * T_975[high]
-
-
 def welch_interval(ours: tuple, reference: tuple) -> tuple[float, float]:
     """The relative difference ``ours / reference - 1`` and the half-width of its 95 % interval.
 
@@ -176,7 +118,7 @@ def welch_interval(ours: tuple, reference: tuple) -> tuple[float, float]:
         return (a - b) / b, math.nan
     spread = se_a**4 / df_a + se_b**4 / df_b
     df = se**4 / spread if spread > 0 else math.inf  # run errors alone: a normal interval
-    return (a - b) / b, t_975(df) * se / abs(b)
+    return (a - b) / b, student_t_quantile(0.975, df) * se / abs(b)
 
 
 def table(summaries: dict[str, list[dict]]) -> list[str]:
@@ -261,7 +203,7 @@ def main(argv: list[str] | None = None) -> int:
         ]
     else:
         with ThreadPoolExecutor(max_workers=args.cores) as pool:
-            done = list(pool.map(lambda task: (task[0], job(configs[task[0]], *task)), tasks))
+            done = list(pool.map(lambda task: (task[0], mode_job(configs[task[0]], *task)), tasks))
     summaries: dict[str, list[dict]] = {mode: [] for mode in args.modes}
     for mode, summary in done:
         summaries[mode].append(summary)

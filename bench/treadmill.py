@@ -1,105 +1,130 @@
-"""``make bench-treadmill``: what a treadmill bed costs per turn against a fixed bed, and that it stays flat.
+"""``make bench-treadmill``: a treadmill run holds its spheres, speed and memory however far it drives.
 
-Runs the default campaign's first two sets at its lowest speed on a treadmill
-bed (windows of tiles, ``bed.mode: treadmill``) for ``--turns`` turns, in
-``bench/out-treadmill/``, and prints: the window's sphere count (constant), the
-DEM steps per second between successive tile moves (they must not fall with
-distance), the run's peak memory, and the sphere-steps per turn of the
-treadmill against those of the fixed bed a 2-turn window after a 1-turn
-transient would need (its length from the distance this run drove per turn).
+Drives the default campaign's reference wheel at its highest speed on a treadmill
+bed (``bed.mode: treadmill``, the fewest tiles its clearances allow; by default
+against a symmetry plane, the cheapest lateral mode) for ``--windows`` window
+lengths of travel, in ``bench/out-treadmill/``, and prints per window length
+travelled: the window's sphere count, the DEM steps per second and the run's
+resident memory at the tile moves in it. None of them may grow with distance.
+Then the sphere-steps per turn of this window against a fixed bed of the same
+lateral mode long enough for a 2-turn window after a 1-turn transient.
+A finished run is not run again (delete the folder to rerun); an interrupted one resumes.
 """
 
 from __future__ import annotations
 
 import argparse
 import copy
-import json
 import math
-import shutil
-import subprocess
 import sys
-import time
 from pathlib import Path
 
-import pandas as pd
-import yaml
+import numpy as np
 
-from analysis import clearance
+from analysis import clearance, cost
 from analysis.campaign import derive_sets, expand
-from analysis.clumps import generated_sphere_count, mean_grain_size
+from analysis.clumps import mean_grain_size
 from analysis.config import DEFAULT_CONFIG_PATH, load_config, validate
-from analysis.series_io import read_series
+from bench.jobs import job
+from bench.modes import BED
 
 ROOT = Path(__file__).resolve().parents[1]
+OUT = ROOT / "bench" / "out-treadmill"
+RUN_ID = "set1_speed1_seed1"
+# The distance a turn drives at this slip or less: the drive is long enough for the windows asked.
+SLIP_ALLOWED = 0.15
 
 
-def treadmill_config(base: dict, *, tile_grains: float, tiles: int, turns: float) -> dict:
-    """The first two sets of ``base`` at its lowest speed on a treadmill of ``tiles`` tiles."""
+def treadmill_config(base: dict, *, tile_grains: float, lateral_mode: str, windows: float) -> dict:
+    """``base``'s first two sets at its highest speed on the shortest treadmill its clearances allow.
+
+    The drive is long enough for ``windows`` window lengths of travel at a slip up to
+    :data:`SLIP_ALLOWED`; early stop is off.
+    """
     config = copy.deepcopy(base)
-    grain = mean_grain_size(config["material"]["clumps"])
-    tile = round(tile_grains * grain, 4)
-    config.update(campaign="bench-treadmill", rpm=[min(config["rpm"])], seeds=1)
+    tile = round(tile_grains * mean_grain_size(config["material"]["clumps"]), 4)
+    config.update(campaign="bench-treadmill", rpm=[max(config["rpm"])], seeds=1)
     config["vehicle"]["sets"] = config["vehicle"]["sets"][:2]  # a campaign has a scaled set too
-    config["bed"].update(mode="treadmill", tile_length=tile, length=tiles * tile)
-    config["simulation"].update(drive={"turns": turns}, steady_start={"turns": min(0.5, turns / 2)})
+    # bench-modes' half track (the default wheel's half is 1.3 grains wide) on the campaign's own bed.
+    config["bed"].update(mode="treadmill", lateral=lateral_mode, tile_length=tile, length=3 * tile)
+    config["bed"].setdefault("clearance", {})["section"] = BED["clearance"]["section"]
     config["simulation"]["early_stop"]["enabled"] = False
+    checked = validate(copy.deepcopy(config))
+    footprint = derive_sets(checked)[0]["footprint"]
+    config["bed"]["length"] = round(clearance.fewest_tiles(checked["bed"], footprint) * tile, 6)
+    per_turn = math.pi * config["vehicle"]["diameter"] * (1 - SLIP_ALLOWED)
+    turns = round(windows * config["bed"]["length"] / per_turn + 0.5, 1)
+    config["simulation"].update(drive={"turns": turns}, steady_start={"turns": 0.5})
     return validate(config)
+
+
+def per_window(moves: list[list[float]], start_x: float, window: float) -> list[str]:
+    """Lines of steps per second, spheres and memory at the tile moves in each window length travelled.
+
+    ``moves``: the run's ``treadmill_moves`` (iteration, wall seconds, x, spheres, resident MiB).
+    A window's rate is over the moves that end in it, each from the move before.
+    """
+    rows = np.asarray(moves, dtype=float)
+    header = f"{'window':>6s} {'x (m)':>13s} {'moves':>5s} {'steps/s':>8s} {'spheres':>11s} {'MiB':>13s}"
+    which = np.floor((rows[:, 2] - start_x) / window).astype(int)
+    lines = [header]
+    for k in np.unique(which):
+        index = np.nonzero(which == k)[0]
+        mine, first = rows[index], max(0, int(index[0]) - 1)
+        steps, wall = rows[index[-1], :2] - rows[first, :2]
+        lines.append(
+            f"{k + 1:6d} {mine[0, 2]:6.2f}-{mine[-1, 2]:6.2f} {len(mine):5d} "
+            f"{steps / wall if wall > 0 else math.nan:8.0f} {mine[:, 3].min():5.0f}-{mine[:, 3].max():5.0f} "
+            f"{mine[:, 4].min():6.0f}-{mine[:, 4].max():6.0f}"
+        )
+    return lines
 
 
 def main(argv: list[str] | None = None) -> int:
     """Run the treadmill benchmark and print its figures."""
     parser = argparse.ArgumentParser(prog="make bench-treadmill")
     parser.add_argument("--configfile", default=str(DEFAULT_CONFIG_PATH))
-    parser.add_argument("--turns", type=float, default=1.0)
-    parser.add_argument("--tile-grains", type=float, default=6.5, help="tile length in mean grain sizes")
-    parser.add_argument("--tiles", type=int, default=7, help="window length in tiles (its clearances)")
+    parser.add_argument("--windows", type=float, default=10.0, help="window lengths to drive")
+    parser.add_argument("--tile-grains", type=float, default=4.0, help="tile length in mean grain sizes")
+    parser.add_argument("--lateral", default="symmetry", choices=["walls", "symmetry"])
     args = parser.parse_args(argv)
     config = treadmill_config(
-        load_config(args.configfile), tile_grains=args.tile_grains, tiles=args.tiles, turns=args.turns
+        load_config(args.configfile),
+        tile_grains=args.tile_grains,
+        lateral_mode=args.lateral,
+        windows=args.windows,
     )
-    workdir = ROOT / "bench" / "out-treadmill"
-    shutil.rmtree(workdir, ignore_errors=True)
-    workdir.mkdir(parents=True)
-    configfile = workdir / "treadmill.yaml"
-    configfile.write_text(yaml.safe_dump(config, sort_keys=False))
-    snakemake = Path(sys.executable).with_name("snakemake")
-    started = time.time()
-    subprocess.run(
-        [str(snakemake), "-s", str(ROOT / "Snakefile"), "--directory", str(workdir)]
-        + ["--configfile", str(configfile), "--cores", "2", "--quiet"],
-        check=True,
-    )
-    wall = time.time() - started
-    campaign = expand(config)
-    run_id = next(iter(campaign.runs))  # the reference set's
-    results = workdir / campaign.results
-    summary = json.loads((results / "runs" / run_id / "summary.json").read_text())
-    rss = float(pd.read_csv(results / "benchmarks" / "runs" / f"{run_id}.tsv", sep="\t")["max_rss"].max())
-    moves = summary["treadmill_moves"]
-    rates = [(b[0] - a[0]) / (b[1] - a[1]) for a, b in zip(moves[:-1], moves[1:], strict=True) if b[1] > a[1]]
     bed = config["bed"]
-    series = read_series(results / "runs" / run_id / "timeseries.csv")
-    turns = campaign.runs[run_id]["vehicle"]["omega"] * summary["drive_time"] / (2 * math.pi)
-    per_turn = float(series["x"].iloc[-1] - series["x"].iloc[0]) / turns
-    # The fixed bed with the same clearances: its drive between them after a 1-turn transient.
-    footprint = derive_sets(config)[0]["footprint"]
-    start = clearance.track({**bed, "mode": "fixed"}, footprint).start_x
-    fixed_length = 3 * per_turn + 2 * start
-    fixed_bed = {**bed, "mode": "fixed", "length": fixed_length}
-    clumps = config["material"]["clumps"]
-    fixed_spheres = generated_sphere_count(fixed_bed, clumps) / bed["overfill"]
+    campaign = expand(config)
+    run = campaign.runs[RUN_ID]
+    print(
+        f"treadmill window of {bed['length'] / bed['tile_length']:.0f} tiles of {bed['tile_length']} m = "
+        f"{bed['length']:.3g} m ({args.lateral}), driven {config['simulation']['drive']['turns']} turns at "
+        f"{config['rpm'][0]} rpm: at most {cost.run_sphere_steps(run):.3g} sphere-steps"
+    )
+    summary = job(config, RUN_ID, OUT / args.lateral, f"treadmill-{args.lateral}")
+    moves = summary["treadmill_moves"]
+    start_x = run["track"]["start_x"]
+    travelled = (moves[-1][2] - start_x) / bed["length"] if moves else 0.0
+    turns = run["vehicle"]["omega"] * summary["drive_time"] / (2 * math.pi)
+    wall = moves[-1][1] - moves[0][1] if len(moves) > 1 else math.nan
     lines = [
-        f"treadmill window              {args.tiles} tiles of {bed['tile_length']} m = "
-        f"{bed['length']:.3g} m, {summary['spheres']} spheres throughout",
-        f"drove                         {summary['treadmill_tiles_moved']} tiles moved in {turns:.2f} turns "
-        f"({per_turn:.3f} m per turn), wall {wall:.0f} s",
-        "DEM steps/s between moves     " + ", ".join(f"{r:.0f}" for r in rates),
-        f"peak memory of the run        {rss:.0f} MB",
-        f"fixed bed, 2-turn window      {fixed_length:.2f} m long after a 1-turn transient, about "
-        f"{fixed_spheres:.0f} spheres",
-        f"sphere-steps per turn         fixed / treadmill = {fixed_spheres / summary['spheres']:.1f} "
-        "(walls mode; equal effective samples per turn assumed, to be checked against a fixed bed)",
+        f"drove {travelled:.1f} window lengths: {summary['treadmill_tiles_moved']} tiles moved in "
+        f"{turns:.2f} turns, {summary['spheres']} spheres at the end, {wall:.0f} s wall from the first "
+        "move to the last",
+        *per_window(moves, start_x, bed["length"]),
     ]
+    # The fixed bed of the same lateral mode and clearances: its drive between them after a 1-turn transient.
+    per_turn = (moves[-1][2] - start_x) / turns if moves else math.nan
+    footprint = derive_sets(config)[0]["footprint"]
+    fixed_bed = {**bed, "mode": "fixed"}
+    fixed_bed["length"] = 3 * per_turn + 2 * clearance.track(fixed_bed, footprint).start_x
+    fixed_spheres = cost.run_spheres({"bed": fixed_bed, "material": config["material"]})
+    lines.append(
+        f"fixed bed for a 2-turn window: {fixed_bed['length']:.2f} m, about {fixed_spheres:.0f} spheres; "
+        f"sphere-steps per turn, fixed / treadmill = {fixed_spheres / summary['spheres']:.1f} "
+        "(equal effective samples per turn: bench-modes checks it)"
+    )
     print("\n".join(lines))
     return 0
 

@@ -161,6 +161,59 @@ def test_bed_seeds_are_derived_from_material_box_and_replicate_only(tiny_config)
     }
 
 
+def test_a_similar_set_scales_both_stiffnesses_with_gravity_and_shares_the_packing(tiny_config):
+    import re
+
+    tiny_config["vehicle"]["sets"] = [
+        {"name": "1", "r": 1, "s": 1},
+        {"name": "moon", "r": 1, "s": 1, "q": 0.25},
+        {"name": "moon-similar", "r": 1, "s": 1, "q": 0.25, "stiffness": "similar"},
+    ]
+    c = expand(tiny_config)
+    runs = {run["set"]: run for run in c.runs.values()}
+    grain, wheel = (tiny_config["material"].get(k, {}).get("young") for k in ("grain", "wheel"))
+    reference = runs["1"]["material"]
+    assert runs["moon"]["material"] == reference and runs["moon"]["stiffness"] == "material"
+    similar = runs["moon-similar"]["material"]
+    assert similar["grain"]["young"] == 0.25 * reference["grain"]["young"] == 0.25 * grain
+    assert similar["wheel"]["young"] == 0.25 * reference["wheel"]["young"]
+    assert wheel is None or reference["wheel"]["young"] == wheel
+    assert {k: v for k, v in similar.items() if k not in ("grain", "wheel")} == {
+        k: v for k, v in reference.items() if k not in ("grain", "wheel")
+    }
+    # Its own bed (the stiffness differs), settled from the same generated packing as the others.
+    beds = {name: run["bed_id"] for name, run in runs.items()}
+    assert len(set(beds.values())) == 3 and re.fullmatch(campaign.BED_ID_PATTERN, beds["moon-similar"])
+    assert c.beds[beds["moon-similar"]]["material"] == similar
+    assert len({c.beds[b]["seed"] for b in beds.values()}) == 1
+    rows = {row["set"]: row for row in c.run_rows()}
+    assert (
+        rows["moon-similar"]["stiffness"] == "similar" and rows["moon-similar"]["grain_young"] == 0.25 * grain
+    )
+
+
+def test_similar_stiffness_is_refused_where_the_grains_would_need_scaling_too(tiny_config):
+    tiny_config["vehicle"]["sets"][1].update(r=2, stiffness="similar")
+    with pytest.raises(config_module.ConfigError, match=r"vehicle\.sets\[1\]\.stiffness: .* r = 1"):
+        expand(tiny_config)
+
+
+def test_a_set_may_change_the_material_and_gets_its_own_packing(tiny_config):
+    tiny_config["vehicle"]["sets"][1]["material"] = {"grain_wheel": {"friction": 0.3}}
+    c = expand(tiny_config)
+    runs = {run["set"]: run for run in c.runs.values()}
+    changed, reference = runs["heavy"]["material"], runs["1"]["material"]
+    assert changed["grain_wheel"] == {**reference["grain_wheel"], "friction": 0.3}
+    assert changed["grain"] == reference["grain"]
+    assert runs["heavy"]["bed_id"] != runs["1"]["bed_id"]
+    assert runs["heavy"]["bed_seed"] != runs["1"]["bed_seed"]
+    tiny_config["vehicle"]["sets"][1]["material"] = {"grain_wheel": {"friction": -1}}
+    with pytest.raises(
+        config_module.ConfigError, match=r"vehicle\.sets\[1\]\.material\.grain_wheel\.friction"
+    ):
+        expand(tiny_config)
+
+
 def test_seed_count_means_one_to_n(tiny_config):
     tiny_config["seeds"] = 3
     assert campaign.seeds_of(config_module.validate(tiny_config)) == [1, 2, 3]

@@ -17,10 +17,13 @@ PROVENANCE = {
 }
 
 
-def synthetic(tiny_config, power_error=0.05, velocity_error=-0.02):
-    """Run table and summaries where the scaled set misses the law by known fractions."""
+def synthetic(tiny_config, power_error=0.05, velocity_error=-0.02, seeds=2, seed_errors=None):
+    """Run table and summaries where the scaled set misses the law by known fractions.
+
+    ``seed_errors``: an extra power error per seed (index ``seed - 1``) of the scaled sets.
+    """
     tiny_config["rpm"] = [20, 40]
-    tiny_config["seeds"] = 2
+    tiny_config["seeds"] = seeds
     kind = kinds.KINDS[tiny_config["vehicle"].get("kind", "wheel")].law
     moon = dict(zip(kind.scalar_names, (1, 1, 1 / 6), strict=True))
     tiny_config["vehicle"]["sets"].append({"name": "moon", **moon})
@@ -34,7 +37,8 @@ def synthetic(tiny_config, power_error=0.05, velocity_error=-0.02):
         scalars = {k: getattr(row, k) for k in kind.scalar_names}
         p, v = kind.predict(power=p_ref, velocity=v_ref, **scalars)
         if row.set != "1":
-            p, v = p * (1 + power_error), v * (1 + velocity_error)
+            extra = seed_errors[row.seed - 1] if seed_errors else 0.0
+            p, v = p * (1 + power_error + extra), v * (1 + velocity_error)
         summaries[row.run_id] = {
             "power_mean": p,
             "power_se": 0.01 * p,
@@ -44,6 +48,7 @@ def synthetic(tiny_config, power_error=0.05, velocity_error=-0.02):
             "sinkage_se": 0.001,
             "sinkage_grains": 12.0 if row.set != "moon" else 4.0,
             "steady": True,
+            "tolerance_met": True,
             "window_start_time": 0.1,
             "yade_version": "2023.02a",
             "seed": row.seed,
@@ -90,9 +95,13 @@ def test_error_table_recovers_the_planted_errors(tiny_config):
     assert table_ds["velocity_ratio_predicted"].sel(set="moon").values == pytest.approx([v_ratio] * 2)
     assert list(table_ds["sinkage_ok"].sel(set="moon").values) == [0, 0]
     assert list(table_ds["sinkage_ok"].sel(set="heavy").values) == [1, 1]
-    # Uncertainty from 1 % standard errors on each of two independent seed means.
-    expected_u = 100 * 1.05 * math.hypot(0.01 / math.sqrt(2), 0.01 / math.sqrt(2))
-    assert table_ds["power_error_u"].sel(set="heavy", speed=1) == pytest.approx(expected_u, rel=0.02)
+    # Both seeds miss by exactly 5 %: no spread over the pairs. The runs' own 1 % errors are
+    # the within-run part: two pairs of independent 1 % errors, averaged.
+    assert float(table_ds["power_error_u"].sel(set="heavy", speed=1)) == pytest.approx(0.0, abs=1e-9)
+    expected_within = 100 * 1.05 * math.hypot(0.01, 0.01) / math.sqrt(2)
+    assert table_ds["power_error_within_u"].sel(set="heavy", speed=1) == pytest.approx(expected_within)
+    assert table_ds["seeds_paired"].dtype == np.int32 and int(table_ds["seeds_paired"].min()) == 2
+    assert int(table_ds["tolerance_met"].min()) == 1
     for var in table_ds.data_vars.values():
         assert "units" in var.attrs and "long_name" in var.attrs
     frame = errors.error_frame(table_ds)
@@ -135,6 +144,29 @@ def test_seed_spread_is_reported_beside_the_within_run_error(tiny_config):
         1.4 * 1.05 * 0.01 / math.sqrt(2), rel=1e-9
     )
     assert float(table_ds["velocity_seed_sd"].sel(set="heavy", speed=1)) == pytest.approx(0.0, abs=1e-15)
+
+
+def test_the_error_interval_is_paired_over_seeds_and_unknown_with_one(tiny_config):
+    import copy
+
+    spread = [0.03, -0.01, 0.01]
+    table, summaries = synthetic(copy.deepcopy(tiny_config), power_error=0.05, seeds=3, seed_errors=spread)
+    three = errors.error_table(
+        dataset.build_summary(table, summaries, PROVENANCE), sinkage_criterion_grains=10
+    )
+    # Per seed e_k = 1.05 + spread_k - 1 (the reference's own seed effect cancels in the pairs).
+    per_seed = 100 * (0.05 + np.array(spread))
+    heavy = three.sel(set="heavy", speed=2)
+    assert float(heavy["power_error"]) == pytest.approx(per_seed.mean())
+    assert float(heavy["power_error_u"]) == pytest.approx(per_seed.std(ddof=1) / math.sqrt(3))
+    assert float(heavy["power_error_ci95"]) == pytest.approx(4.3027 * float(heavy["power_error_u"]), rel=1e-4)
+    table, summaries = synthetic(copy.deepcopy(tiny_config), power_error=0.05, seeds=1)
+    one = errors.error_table(dataset.build_summary(table, summaries, PROVENANCE), sinkage_criterion_grains=10)
+    assert np.isnan(one["power_error_ci95"].values).all() and int(one["seeds_paired"].max()) == 1
+    np.testing.assert_allclose(one["power_error_u"].values, one["power_error_within_u"].values)
+    assert float(one["power_error_u"].sel(set="heavy", speed=1)) == pytest.approx(
+        100 * 1.05 * math.hypot(0.01, 0.01)
+    )
 
 
 def test_a_failed_run_is_named_and_left_out_not_averaged(tiny_config, tmp_path):
@@ -246,3 +278,16 @@ def test_runs_table_shows_each_window_and_flags_the_untrustworthy(tiny_config, t
     )
     page = index.read_text()
     assert "Runs: averaging windows" in page and "2.50–9.00" in page and "power still drifting" in page
+
+
+def test_a_bihelix_campaign_says_which_sets_change_the_helix_angle(tiny_config):
+    import json
+
+    from analysis.notes import helix_notes
+
+    table, summaries = synthetic(tiny_config)
+    bihelix = {"vehicle": {"outline": {"type": "bihelix"}}}
+    ds = dataset.build_summary(table, summaries, {**PROVENANCE, "campaign_config": json.dumps(bihelix)})
+    (note,) = helix_notes(ds)
+    assert "set heavy x0.714" in note and "moon" not in note  # r = 1, s = 1.4
+    assert helix_notes(dataset.build_summary(table, summaries, PROVENANCE)) == []

@@ -160,13 +160,11 @@ def test_screw_scalars_check_radii_and_length():
         gsl.screw_scalars(ref, {**good, "r_outer": good["r_outer"] * 1.1})
 
 
-def test_prediction_error_sign_and_uncertainty():
+def test_prediction_error_sign():
     assert gsl.prediction_error(measured=11.0, predicted=10.0) == pytest.approx(0.1)
     assert gsl.prediction_error(measured=9.0, predicted=10.0) == pytest.approx(-0.1)
     with pytest.raises(gsl.ScalingError):
         gsl.prediction_error(measured=1.0, predicted=0.0)
-    u = gsl.prediction_error_uncertainty(measured=11.0, predicted=10.0, measured_se=0.11, predicted_se=0.1)
-    assert u == pytest.approx(1.1 * math.hypot(0.01, 0.01))
 
 
 def test_interpolation_is_a_linear_regression():

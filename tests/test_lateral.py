@@ -68,6 +68,9 @@ def test_the_treadmill_start_stays_a_vehicle_length_clear_of_its_held_tiles(tiny
     # The window moves on a tile past the start: the vehicle comes a tile nearer the held front tile.
     assert clearance.front_gap(config["bed"], footprint) == pytest.approx(0.48 - 0.06 - 0.18 - 0.06 - 0.04)
     expand(config)  # 0.14 m >= one vehicle length: accepted
+    # The shortest window accepted: seven tiles leave exactly one vehicle length ahead.
+    assert clearance.fewest_tiles(config["bed"], footprint) == 7
+    expand(config_module.validate({**tiny_config, "bed": {**tiny_config["bed"], "length": 0.42}}))
     tiny_config["bed"]["length"] = 0.36  # six tiles: 0.02 m ahead
     with pytest.raises(config_module.ConfigError, match=r"config key bed\.length: .*held front tile.*set 1"):
         expand(config_module.validate(tiny_config))

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 import json
 import math
 
@@ -124,6 +125,24 @@ def test_free_fall_of_each_vehicle_is_g_and_spin_is_held(tmp_path, outline, damp
     assert result["mass"] == pytest.approx(3.0 * fraction(lateral), rel=1e-12)
 
 
+@pytest.mark.parametrize("outline", ["screw", "bihelix"])
+def test_a_vehicle_mesh_turns_about_its_own_axis(tmp_path, outline):
+    """A screw of 3.2 flight turns (not whole: its mesh is lopsided about its axis) and a bihelix wheel.
+
+    Every vertex is at its designed distance from the axis the body turns about, before and
+    after half a turn, to round-off: the clump turns about the mesh's own axis, not about its
+    facets' mean centroid.
+    """
+    extra = (
+        {"vehicle": {**SCREW, "length": 0.128, "lateral": "walls", "section_fraction": 1.0}}
+        if outline == "screw"
+        else {}
+    )
+    result = run_check(tmp_path, "spin_axis", outline=outline, **extra)
+    # m; the mesh of equal facet masses was 0.9 mm off (its facets' mean centroid)
+    assert result["largest"] > 0.01 and result["max_off_design"] < 1e-9 and result["max_change"] < 1e-9
+
+
 @pytest.mark.parametrize("lateral", ["walls", "symmetry"])
 def test_smooth_wheel_rolls_on_a_rigid_floor(tmp_path, lateral):
     result = run_check(
@@ -161,6 +180,31 @@ def test_recorded_torque_is_the_sum_over_contacts_on_a_bed(tmp_path, tiny_campai
     assert result["bed_contact_eta"] == [spec["material"]["grain_grain"]["rolling_friction"]]
 
 
+def test_a_grain_on_the_wheel_rolls_against_the_intended_limit_and_its_hertz_radius_is_stated(tmp_path):
+    """One grain on the held wheel's rim under a torque of twice the intended rolling limit.
+
+    The limit is ``eta_gw r |Fn|`` with ``r`` the grain's radius (not YADE's mean of the
+    reference radii, 1.5 r for a facet); the facet's reference radius is twice the
+    grain's, so the Hertz radius of a wheel contact is ``2r/3`` where a sphere on a plane
+    has ``r`` (docs/physics.md): its stiffness is sqrt(2/3) of a flat plate's.
+    """
+    radius = 0.004
+    material = copy.deepcopy(config_module.validate(TINY_CONFIG)["material"])
+    material["grain_wheel"]["friction"] = 0.0  # the rolling moment alone resists the torque
+    result = run_check(
+        tmp_path, "facet_contact", gravity=9.81, grain_radius=radius, torque_factor=2.0, material=material
+    )
+    eta = material["grain_wheel"]["rolling_friction"]
+    assert result["normal_force"] == pytest.approx(result["weight"], rel=0.02)
+    assert result["spin"] > 0  # turning: the moment is at its plastic limit
+    assert result["bending_moment"] == pytest.approx(eta * radius * result["normal_force"], rel=0.01)
+    assert result["ref_radii"] == pytest.approx([radius, 2 * radius], rel=1e-9)
+    hertz_radius = (
+        3 * result["normal_force"] / (4 * result["effective_young"] * result["overlap"] ** 1.5)
+    ) ** 2
+    assert hertz_radius == pytest.approx(2 * radius / 3, rel=0.02)
+
+
 def test_settled_bed_meets_its_tolerances_and_stays_put(tmp_path, tiny_campaign):
     result, spec = bed_check(tmp_path, tiny_campaign, "bed_stability", duration=0.05)
     _, _, results = tiny_campaign
@@ -185,10 +229,27 @@ def test_driving_power_balances_the_energy_books(tmp_path, tiny_campaign):
     assert result["booked"] == pytest.approx(result["motor_work"], rel=0.05)
 
 
-def test_sinkage_reference_is_the_beds_own_surface_under_the_track(tmp_path):
-    # Columns of grains whose tops are at known heights along x; one tall grain off the track.
-    columns = [[0.01 + 0.02 * i, 0.03 + 0.002 * i] for i in range(10)]
+def test_sinkage_reference_is_the_beds_mean_surface_under_the_track(tmp_path):
+    """Simple-cubic stacks (solid fraction pi/6) of known heights, some capped by half-size grains.
+
+    The mean surface (equal solid at the bulk's fraction) of a column of ``n`` layers is
+    its top, ``2 r n``; a cap of grains of half the radius adds an eighth of a layer's
+    solid, ``r / 4``, while the top envelope rises by ``r``: the two definitions differ
+    there, as a random packing's highest grain tops stand above its mean surface.
+    """
+    radius = 0.004
+    layers = [4, 5, 6, 7, 8, 6, 5, 4]
+    caps = [False, True, False, True, False, False, True, True]
     result = run_check(
-        tmp_path, "surface", radius=0.004, half_width=0.02, cell=0.02, length=0.2, columns=columns
+        tmp_path,
+        "surface",
+        radius=radius,
+        half_width=0.02,
+        layers=layers,
+        caps=caps,
+        bulk=[4 * radius, 8 * radius],
     )
-    assert result["surface"] == pytest.approx([top for _, top in columns], abs=1e-12)
+    mean = [2 * radius * n + (radius / 4 if cap else 0) for n, cap in zip(layers, caps, strict=True)]
+    tops = [2 * radius * n + (radius if cap else 0) for n, cap in zip(layers, caps, strict=True)]
+    assert result["mean"] == pytest.approx(mean, abs=1e-9)
+    assert result["tops"] == pytest.approx(tops, abs=1e-12)

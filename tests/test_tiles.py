@@ -58,6 +58,28 @@ def test_a_tile_settles_periodic_and_its_copies_join_without_a_seam(tmp_path):
     assert result["across_join"] <= 1.5 * result["inside"]
 
 
+def test_a_bed_generated_too_thin_is_topped_up_from_its_own_packing(tmp_path):
+    """An expected porosity far too high generates too little; the bed ends as a well-guessed one does."""
+    metas = {}
+    for guess in (0.6, 0.75):
+        config = treadmill_config(0.1, 5)
+        config["bed"]["expected_porosity"] = guess
+        where = tmp_path / str(guess)
+        where.mkdir()
+        spec = settle(where, config)
+        metas[guess] = json.loads((where / "tile.json").read_text())
+    good, thin = metas[0.6], metas[0.75]
+    depth, grain = spec["bed"]["depth"], mean_grain_size(spec["material"]["clumps"])
+    assert good["top_ups"] == []
+    assert len(thin["top_ups"]) >= 1 and thin["top_ups"][0]["height"] < depth
+    assert thin["generated"]["clumps"] > good["generated"]["clumps"] * 0.25 / 0.4
+    # Trimmed at the depth, full to it, and as dense as the bed that needed no top-up.
+    assert thin["max_top_z"] <= depth and thin["removed_above_surface"] > 0
+    assert thin["surface_z"] == pytest.approx(good["surface_z"], abs=0.25 * grain)
+    assert thin["porosity"] == pytest.approx(good["porosity"], abs=0.03)
+    assert thin["packing_porosity"] == pytest.approx(good["packing_porosity"], abs=0.03)
+
+
 def drive(tmp_path, config: dict) -> tuple[dict, dict]:
     """Settle ``config``'s bed and drive its reference run at its first speed: (run spec, summary)."""
     config["simulation"]["early_stop"]["enabled"] = False
@@ -89,6 +111,12 @@ def test_a_treadmill_run_drives_past_its_window_with_a_constant_number_of_sphere
     )
     assert [int(n) for n, _ in moved] == list(range(1, summary["treadmill_tiles_moved"] + 1))
     assert {int(spheres) for _, spheres in moved} == {summary["spheres"]}
+    # Each move's record: iteration, wall seconds, x, spheres, resident memory (MiB).
+    records = summary["treadmill_moves"]
+    assert len(records) == summary["treadmill_tiles_moved"]
+    assert [row[3] for row in records] == [summary["spheres"]] * len(records)
+    assert all(50 < row[4] < 4096 for row in records)
+    assert [row[0] for row in records] == sorted(row[0] for row in records)
     series = read_series(tmp_path / "timeseries.csv")
     # Further than a fixed bed of the window's length lets a vehicle drive between its clearances.
     fixed = campaign.expand(config_module.validate({**config, "bed": {**config["bed"], "mode": "fixed"}}))

@@ -6,7 +6,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from analysis import validity
+from analysis import gsl, validity
 
 
 def test_spacing_bound_without_slip_or_sinkage_is_the_grouser_chord():
@@ -42,3 +42,16 @@ def test_sinkage_criterion():
     assert validity.sinkage_ok(sinkage_grains=12.0, criterion_grains=10.0)
     assert not validity.sinkage_ok(sinkage_grains=0.8, criterion_grains=10.0)
     assert validity.sinkage_ok(sinkage_grains=3.0, criterion_grains=3.0)
+
+
+@given(st.floats(0.3, 3.0), st.floats(0.3, 5.0))
+def test_the_helix_angle_of_a_scaled_bihelix_tread_goes_as_r_cubed_over_s(r, s):
+    """The law's geometry: the rim length a grouser sweeps over the width it crosses (sweep held)."""
+    reference = {"diameter": 0.1, "width": 0.04, "mass": 2.0, "omega": 1.0, "gravity": 9.81}
+    scaled = gsl.scale_wheel(**reference, r=r, s=s)
+    sweep = 0.6
+
+    def tangent(geometry: dict) -> float:
+        return geometry["diameter"] / 2 * sweep / (geometry["width"] / 2)
+
+    assert tangent(scaled) / tangent(reference) == pytest.approx(validity.helix_tangent_factor(r=r, s=s))

@@ -316,6 +316,19 @@ def sphere_count() -> int:
     return sum(1 for b in O.bodies if b is not None and isinstance(b.shape, yade.Sphere))
 
 
+def resident_memory_mb() -> float:
+    """This process's resident memory now, in MiB (Linux ``/proc``; NaN elsewhere).
+
+    The current size, not the peak: a treadmill run that leaked would show it growing move by move.
+    """
+    try:
+        with open("/proc/self/statm") as statm:
+            pages = int(statm.read().split()[1])
+    except (OSError, IndexError, ValueError):
+        return math.nan
+    return pages * os.sysconf("SC_PAGE_SIZE") / 2**20
+
+
 class Progress:
     """Logs simulated time, steps per second and estimated time left, every ``period`` wall seconds."""
 

@@ -42,6 +42,7 @@ from yade_scripts.common import (
     material_ids,
     provenance,
     require_positive,
+    resident_memory_mb,
     spent,
     sphere_count,
     wheel_material,
@@ -93,10 +94,14 @@ def start_run(params: dict, vehicle_class):
     track = params["track"]  # where the vehicle drives (analysis.clearance)
     reach = track["reach"]
     period = bed["width"] if lateral.is_periodic_across(bed) else None
-    xs, surface = surface_profile((track["y_min"], track["y_max"]), grain_size, bed["length"], period=period)
+    # The bulk the mean surface is measured against: the bed's middle half in depth.
+    bulk = (0.25 * bed["depth"], 0.5 * bed["depth"])
+    xs, surface, tops = surface_profile(
+        (track["y_min"], track["y_max"]), grain_size, bed["length"], bulk=bulk, period=period
+    )
     x0 = track["start_x"]  # clear of the rear wall or held rear tile
     under = np.abs(xs - x0) <= reach
-    z0 = float(np.nanmax(surface[under])) + vehicle_class.depth_of(spec) + 0.25 * grain_size
+    z0 = float(np.nanmax(tops[under])) + vehicle_class.depth_of(spec) + 0.25 * grain_size
     if O.periodic and z0 + 2 * reach > O.cell.size[2] - reach:
         raise SystemExit(
             f"run: the periodic cell ({O.cell.size[2]:.3g} m high) is too low for the vehicle at "
@@ -232,8 +237,11 @@ def main() -> None:
             if join is not None:
                 log(f"treadmill: released tile's kinetic energy after the join at most {join:.2g} of M g h")
         if moving and treadmill.follow(moving, x, state["start_x"], grain_id):
-            # Where and when: the benchmark's DEM steps per second against distance driven.
-            moving.setdefault("moves", []).append([int(O.iter), spent(started, earlier)["wall"], float(x)])
+            # Where and when, and what the window holds: the benchmark's DEM steps per
+            # second, sphere count and memory against distance driven.
+            moving.setdefault("moves", []).append(
+                [int(O.iter), spent(started, earlier)["wall"], float(x), sphere_count(), resident_memory_mb()]
+            )
             log(
                 f"treadmill: window moved to x = {moving['x_rear']:.3f} m "
                 f"({moving['shifts']} tiles), {sphere_count()} spheres"

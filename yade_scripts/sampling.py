@@ -82,37 +82,65 @@ def read_vehicle(vehicle, *, time: float, gravity: float, omega: float, surface_
     )
 
 
-def surface_profile(
-    track: tuple[float, float], cell: float, length: float, period: float | None = None
-) -> tuple[np.ndarray, np.ndarray]:
-    """Bed surface height along x under the vehicle's track ``(y_min, y_max)``, from the bed's own grains.
+def sphere_volume_below(level: np.ndarray, centre_z: np.ndarray, radius: np.ndarray) -> np.ndarray:
+    """Volume of each sphere below ``level`` (arrays broadcast): a spherical cap, exactly."""
+    below = np.clip(level - centre_z + radius, 0.0, 2 * radius)
+    return np.pi * below**2 * (3 * radius - below) / 3
 
-    The track is cut into square cells of one grain size; a cell's height is
-    its highest grain top, and the surface at x is the mean over the cells
-    across the track. A symmetry bed's track is the half at ``y >= 0``, so that
-    no cell straddles the plane half empty. ``period``: a scene periodic across
-    the track of that width (positions are not wrapped into the cell; they are here).
+
+def surface_profile(
+    track: tuple[float, float],
+    cell: float,
+    length: float,
+    *,
+    bulk: tuple[float, float],
+    period: float | None = None,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The bed's surface along x under the vehicle's track ``(y_min, y_max)``, from its own grains.
+
+    The track is cut into bins one grain size ``cell`` long across the whole track. In
+    each, the mean surface is the Gibbs (equal-solid) dividing surface: the height a flat
+    top at the bed's bulk solid fraction would stand at with the bin's solid above the
+    level ``bulk[1]``, every sphere's part above that level summed exactly,
+
+        z_s = z_ref + V_above / (phi_bulk A_bin),
+
+    ``phi_bulk`` the solid fraction of the whole track band between ``bulk[0]`` and
+    ``bulk[1]`` (inside the bed, clear of its floor and its surface layer). The sinkage
+    reference. Also returned, the top envelope: per bin the mean over square cells
+    across the track of each cell's highest grain top, which stands 0.3-0.5 grain
+    above the mean surface (where a vehicle can be placed without touching a grain).
+    A symmetry bed's track is the half at ``y >= 0``, so that no cell straddles the
+    plane half empty. ``period``: a scene periodic across the track of that width
+    (positions are not wrapped into the cell; they are here).
+
+    Returns the bins' centres, the mean surface and the top envelope.
     """
     low, high = track
-    pos, top = [], []
+    z_low, z_ref = bulk
+    rows = []
     for b in O.bodies:
         if b is None or not isinstance(b.shape, Sphere):
             continue
         p = b.state.pos
         y = p[1] if period is None else (p[1] + period / 2) % period - period / 2
         if low <= y <= high:
-            pos.append((p[0], y))
-            top.append(p[2] + b.shape.radius)
-    pos_a, top_a = np.asarray(pos), np.asarray(top)
+            rows.append((p[0], y, p[2], b.shape.radius))
+    x, y, z, radius = np.asarray(rows, dtype=float).T
     nx, ny = max(1, int(length / cell)), max(1, int((high - low) / cell))
-    ix = np.clip((pos_a[:, 0] / length * nx).astype(int), 0, nx - 1)
-    iy = np.clip(((pos_a[:, 1] - low) / (high - low) * ny).astype(int), 0, ny - 1)
+    ix = np.clip((x / length * nx).astype(int), 0, nx - 1)
+    iy = np.clip(((y - low) / (high - low) * ny).astype(int), 0, ny - 1)
     grid = np.full((nx, ny), np.nan)
-    for i, j, z in zip(ix, iy, top_a, strict=True):
-        if not z <= grid[i, j]:
-            grid[i, j] = z
+    for i, j, top in zip(ix, iy, z + radius, strict=True):
+        if not top <= grid[i, j]:
+            grid[i, j] = top
+    band = sphere_volume_below(z_ref, z, radius) - sphere_volume_below(z_low, z, radius)
+    phi_bulk = band.sum() / (length * (high - low) * (z_ref - z_low))
+    above = 4 / 3 * np.pi * radius**3 - sphere_volume_below(z_ref, z, radius)
+    solid_above = np.bincount(ix, weights=above, minlength=nx)
+    mean_surface = z_ref + solid_above / (phi_bulk * (length / nx) * (high - low))
     centres = (np.arange(nx) + 0.5) * length / nx
-    return centres, np.nanmean(grid, axis=1)
+    return centres, mean_surface, np.nanmean(grid, axis=1)
 
 
 def step(vehicle, steps: int) -> None:

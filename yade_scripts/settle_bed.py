@@ -17,7 +17,13 @@ from yade import O, Sphere, utils
 from yade.minieigenHP import Quaternion, Vector3
 
 from analysis import gsl, lateral
-from analysis.clumps import clump_members, generated_clump_counts
+from analysis.clumps import (
+    clump_members,
+    generated_clump_counts,
+    settled_height,
+    split_kinds,
+    top_up_count,
+)
 from yade_scripts.checkpoint import Checkpointer
 from yade_scripts.common import (
     Progress,
@@ -30,6 +36,7 @@ from yade_scripts.common import (
     injected_stop,
     load_params,
     log,
+    material_ids,
     provenance,
     require_positive,
     save_scene_atomic,
@@ -49,10 +56,20 @@ def random_rotation(rng: np.random.Generator) -> Quaternion:
 
 def generate(params: dict, material_id: int) -> dict:
     """Append loose clumps on a lattice, enough to overfill the nominal depth; returns counts."""
+    counts = generated_clump_counts(params["bed"], params["material"]["clumps"])
+    drop_clumps(params, counts, material_id, floor=0.0, rng=np.random.default_rng(params["seed"]))
+    return counts
+
+
+def drop_clumps(
+    params: dict, counts: dict, material_id: int, *, floor: float, rng: np.random.Generator
+) -> float:
+    """Stack ``counts``' clumps, shuffled and randomly turned, on a loose lattice from ``floor`` up.
+
+    Returns the height of the lattice's top.
+    """
     bed, clumps = params["bed"], params["material"]["clumps"]
-    rng = np.random.default_rng(params["seed"])
     kinds = {"bisphere": clumps["bisphere_size"], "tetrasphere": clumps["tetrasphere_size"]}
-    counts = generated_clump_counts(bed, clumps)
     total, n_bi = counts["clumps"], counts["bispheres"]
     order = np.array(["bisphere"] * n_bi + ["tetrasphere"] * (total - n_bi))
     rng.shuffle(order)
@@ -67,7 +84,7 @@ def generate(params: dict, material_id: int) -> dict:
             [
                 (i + 0.5) * cell + (bed["length"] - nx * cell) / 2,
                 y_mid + (j + 0.5) * cell - ny * cell / 2,
-                (layer + 0.5) * cell,
+                floor + (layer + 0.5) * cell,
             ]
         )
         rotation = random_rotation(rng)
@@ -76,7 +93,7 @@ def generate(params: dict, material_id: int) -> dict:
             for offset, radius in clump_members(kind, kinds[kind])
         ]
         O.bodies.appendClumped(members)
-    return counts
+    return floor + -(-total // (nx * ny)) * cell
 
 
 def add_box(bed: dict, ids: dict[str, int]) -> None:
@@ -270,6 +287,71 @@ def clump_mass() -> float:
     return sum(O.bodies[int(i)].state.mass for i in ids_top)
 
 
+def bulk_porosity(bed: dict) -> float:
+    """Porosity of the settled bed below half its median clump top (the looser surface layer left out).
+
+    The solid below that level is summed exactly, sphere by sphere (a clump's members
+    do not overlap), cutting the spheres the level crosses.
+    """
+    _, tops = grain_tops()
+    level = 0.5 * float(np.median(tops))
+    solid = 0.0
+    for b in O.bodies:
+        if b is None or not isinstance(b.shape, Sphere):
+            continue
+        radius = b.shape.radius
+        below = min(max(level - b.state.pos[2] + radius, 0.0), 2 * radius)  # height of the part below
+        solid += math.pi * below**2 * (3 * radius - below) / 3
+    return 1.0 - solid / (bed["length"] * lateral.simulated_width(bed) * level)
+
+
+# Top-ups a bed may need before its expected porosity is called wrong.
+MAX_TOP_UPS = 3
+
+
+def top_up(params: dict, state: dict) -> int:
+    """Add the clumps a settled bed lacks to stand its overfill above the depth; returns how many.
+
+    From the bed's own packing (:func:`bulk_porosity`), not ``bed.expected_porosity``:
+    see :func:`analysis.clumps.top_up_count`. The clumps drop from a loose lattice just
+    above the bed's top, from a random stream of their own (the bed's seed and the
+    top-up's number), and the bed settles again.
+    """
+    bed, clumps = params["bed"], params["material"]["clumps"]
+    density = params["material"]["grain"]["density"]
+    porosity = bulk_porosity(bed)
+    height = settled_height(bed, clump_mass() / density, porosity)
+    count = top_up_count(bed, clumps, height=height, porosity=porosity)
+    if not count:
+        return 0
+    done = state.setdefault("top_ups", [])
+    if len(done) >= MAX_TOP_UPS:
+        raise SystemExit(
+            f"bed: settled to {height:.4g} m after {MAX_TOP_UPS} top-ups, short of bed.depth "
+            f"{bed['depth']} m times bed.overfill {bed['overfill']}; lower bed.expected_porosity "
+            f"({bed['expected_porosity']})"
+        )
+    counts = split_kinds(count, clumps)
+    _, tops = grain_tops()
+    cell, nx, ny = lattice(bed, clumps)
+    floor = float(tops.max())
+    if O.periodic and floor + -(-count // (nx * ny)) * cell > O.cell.size[2] - cell:
+        raise SystemExit(
+            f"bed: a top-up of {count} clumps does not fit under the periodic cell's top "
+            f"({O.cell.size[2]:.4g} m); lower bed.expected_porosity ({bed['expected_porosity']})"
+        )
+    rng = np.random.default_rng([params["seed"], len(done) + 1])
+    drop_clumps(params, counts, material_ids()["grain"], floor=floor, rng=rng)
+    done.append({"height": height, "porosity": porosity, "clumps": count})
+    for key in counts:
+        state["counts"][key] += counts[key]
+    log(
+        f"bed: settled to a mean surface of {height:.4g} m at porosity {porosity:.3f}, short of "
+        f"{bed['depth'] * (1 + (bed['overfill'] - 1) / 2):.4g} m: topped up with {count} clumps"
+    )
+    return count
+
+
 def main() -> None:
     started = time.time()
     params = load_params(sys.argv)
@@ -296,6 +378,10 @@ def main() -> None:
     log(f"bed: {counts['clumps']} clumps, {sphere_count()} spheres, dt = {O.dt:.3e} s, g = {gravity} m/s2")
     if state["phase"] == "settling":
         state["fall"] = run_until_settled(bed, gravity, "settling", state, safe_point)
+        while top_up(params, state):
+            state["settling"] = {"start": O.time, "iter": O.iter}
+            safe_point()
+            state["fall"] = run_until_settled(bed, gravity, "settling", state, safe_point)
         state["removed"] = trim_above(bed["depth"])
         log(f"bed: removed {state['removed']} clumps above the nominal surface z = {bed['depth']} m")
         state.update(phase="resettling", resettling={"start": O.time, "iter": O.iter})
@@ -338,6 +424,8 @@ def main() -> None:
         "max_top_z": float(tops.max()),
         "surface_z": surface,
         "porosity": porosity,
+        "packing_porosity": bulk_porosity(bed),
+        "top_ups": state.get("top_ups", []),
         "kinetic_energy": kinetic,
         "kinetic_over_potential": kinetic / state["potential_scale"],
         "kinetic_tolerance": bed["kinetic_tolerance"],

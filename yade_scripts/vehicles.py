@@ -19,32 +19,56 @@ from analysis.outlines import outer_radius
 from yade_scripts.geometry import SECTIONS, screw_mesh, wheel_mesh
 
 
+def axis_centred_masses(centroids: np.ndarray, axis: int) -> np.ndarray:
+    """Member masses near 1 whose weighted centroid lies exactly on the spin axis through the origin.
+
+    ``centroids``: the members' positions relative to a point of the axis; ``axis``: the
+    axis (0, 1, 2) the vehicle spins about. A clump turns about its members' mass
+    centroid; with equal masses, a mesh that is not symmetric about its axis (a screw
+    of a non-integer number of flight turns) would put that centroid off the axis and
+    spin the mesh off it. Masses ``1 + w . p_i`` (``p_i`` the centroids across the axis)
+    with ``w`` solving ``sum p_i + (sum p_i p_i^T) w = 0`` cancel the first moment across
+    the axis; the correction is of the offset over the radius, so the masses stay positive.
+    """
+    across = np.delete(np.asarray(centroids, dtype=float), axis, axis=1)
+    moment = across.T @ across
+    w = -np.linalg.solve(moment, across.sum(axis=0))
+    masses = 1.0 + across @ w
+    if masses.min() <= 0:
+        raise ValueError("the mesh is too lopsided about its axis for a clump centred on it")
+    return masses
+
+
 def _clump(
     triangles: np.ndarray,
     material_id: int,
     centre: np.ndarray,
     mass: float,
     inertia: Vector3,
-    axle: int | None = None,
+    axis: int,
 ):
     """Append ``triangles`` (vehicle frame) at ``centre`` as one clump of the given mass and inertia.
 
-    The clump is placed with its reference point at ``centre``, except along the
-    ``axle`` axis (if given), where it keeps its members' own centroid: a half wheel's
-    facets lie off its mid-plane, and moving its reference point there would move them.
+    The clump turns about the line through ``centre`` along ``axis`` (its spin axis): its
+    members' masses are weighted so that their centroid, the clump's reference point,
+    lies on that line (:func:`axis_centred_masses`). Along the axis the reference point
+    stays the members' own centroid: a half wheel's facets lie off its mid-plane, and
+    moving the reference point there would move them.
     """
-    facets = []
-    for tri in triangles:
-        facet = utils.facet([Vector3(*(v + centre)) for v in tri], material=material_id, fixed=False)
-        facet.state.mass = 1.0  # appendClumped needs positive member masses; overridden below
-        facets.append(facet)
+    facets = [
+        utils.facet([Vector3(*(v + centre)) for v in tri], material=material_id, fixed=False)
+        for tri in triangles
+    ]
+    # A facet's position is its incircle's centre (YADE's), not its centroid: weight those.
+    masses = axis_centred_masses(np.array([np.array(f.state.pos) for f in facets]) - centre, axis)
+    for facet, member_mass in zip(facets, masses, strict=True):
+        facet.state.mass = float(member_mass)  # the clump's centre only; its mass is set below
     clump_id, member_ids = O.bodies.appendClumped(facets)
     body = O.bodies[clump_id]
     body.state.mass = mass
     body.state.inertia = inertia
     placed = [float(c) for c in centre]
-    if axle is not None:
-        placed[axle] = float(body.state.pos[axle])
+    placed[axis] = float(body.state.pos[axis])
     body.state.pos = Vector3(*placed)
     body.state.isDamped = False
     return body, list(member_ids)
@@ -82,13 +106,16 @@ class _Vehicle:
         self.bodies = [O.bodies[i] for i in self.body_ids]
 
     def correct_rolling_limits(self) -> None:
-        """Give the vehicle's contacts the grain-wheel rolling coefficient.
+        """Give the vehicle's contacts the grain-wheel rolling limit ``eta r |Fn|``, ``r`` the grain's radius.
 
         The Hertz-Mindlin Ip2 of this YADE takes one rolling coefficient for all
-        pairs (the grain-grain one); its plastic rolling limit is ``eta * Rmean`` with
-        ``Rmean = (refR1 + refR2) / 2``, so the vehicle's contacts are set to the
-        grain-wheel ``eta`` with the same ``Rmean``. Called after every few steps, a new
-        contact runs with the grain-grain limit for those few steps at most.
+        pairs (the grain-grain one), and its plastic limit is ``eta (refR1 + refR2) / 2``
+        times the normal force. A facet-sphere contact gives the facet a reference
+        radius of twice the sphere's, so that limit would be 1.5 times the intended one
+        (and scale with d/l into the drive torque); the vehicle's contacts get the
+        grain-wheel ``eta`` times the smaller reference radius, the grain's. Called after
+        every few steps, a new contact runs with the grain-grain limit for those few
+        steps at most.
         """
         if self.rolling_friction is None:
             return
@@ -96,7 +123,7 @@ class _Vehicle:
             for inter in O.interactions.withBody(member):
                 if inter.isReal:
                     geom = inter.geom
-                    inter.phys.maxBendPl = self.rolling_friction * 0.5 * (geom.refR1 + geom.refR2)
+                    inter.phys.maxBendPl = self.rolling_friction * min(geom.refR1, geom.refR2)
 
 
 class Wheel(_Vehicle):
@@ -114,24 +141,34 @@ class Wheel(_Vehicle):
     def body(self):
         return self.bodies[0]
 
+    @staticmethod
+    def meshes(vehicle: dict) -> list[np.ndarray]:
+        """The wheel's triangles in its own frame (centre at the origin, axle along y), one body's."""
+        section = SECTIONS[vehicle["lateral"]]
+        return [
+            wheel_mesh(
+                diameter=vehicle["diameter"],
+                # The half wheel's mesh is cut from the whole one; a slab's spans its period.
+                width=vehicle["width"] * vehicle["section_fraction"]
+                if section == "slab"
+                else vehicle["width"],
+                outline=vehicle["outline"],
+                segments=vehicle["segments"],
+                section=section,
+            )
+        ]
+
     @classmethod
     def build(cls, vehicle: dict, material_id: int, centre: np.ndarray, rolling_friction=None) -> Wheel:
         """A new wheel on the scene, its centre at ``centre``."""
-        fraction, section = vehicle["section_fraction"], SECTIONS[vehicle["lateral"]]
+        fraction = vehicle["section_fraction"]
         mass, width = vehicle["mass"] * fraction, vehicle["width"] * fraction
-        triangles = wheel_mesh(
-            diameter=vehicle["diameter"],
-            # The half wheel's mesh is cut from the whole one; a slab's spans its period.
-            width=width if section == "slab" else vehicle["width"],
-            outline=vehicle["outline"],
-            segments=vehicle["segments"],
-            section=section,
-        )
+        (triangles,) = cls.meshes(vehicle)
         r = vehicle["diameter"] / 2
         inertia = Vector3(
             mass * (3 * r**2 + width**2) / 12, 0.5 * mass * r**2, mass * (3 * r**2 + width**2) / 12
         )
-        body, members = _clump(triangles, material_id, centre, mass, inertia, axle=1)
+        body, members = _clump(triangles, material_id, centre, mass, inertia, axis=1)
         return cls(vehicle, [body.id], members, rolling_friction)
 
     @staticmethod
@@ -203,6 +240,22 @@ class ScrewPair(_Vehicle):
         return [1] if vehicle["lateral"] == "symmetry" else [1, -1]
 
     @classmethod
+    def meshes(cls, vehicle: dict) -> list[np.ndarray]:
+        """Each simulated screw's triangles in its own frame (centre at the origin, axis along x)."""
+        return [
+            screw_mesh(
+                pitch=vehicle["pitch"],
+                r_inner=vehicle["r_inner"],
+                r_outer=vehicle["r_outer"],
+                length=vehicle["length"],
+                flight_thickness=vehicle["flight_thickness"],
+                handedness=side,
+                segments=vehicle["segments"],
+            )
+            for side in cls.sides(vehicle)
+        ]
+
+    @classmethod
     def build(cls, vehicle: dict, material_id: int, centre: np.ndarray, rolling_friction=None) -> ScrewPair:
         """A new pair of screws on the scene, the vehicle's centre at ``centre``."""
         sides = cls.sides(vehicle)
@@ -215,18 +268,9 @@ class ScrewPair(_Vehicle):
             pontoon_mass * (3 * r**2 + length**2) / 12,
         )
         body_ids, all_members = [], []
-        for side in sides:
-            triangles = screw_mesh(
-                pitch=vehicle["pitch"],
-                r_inner=vehicle["r_inner"],
-                r_outer=vehicle["r_outer"],
-                length=length,
-                flight_thickness=vehicle["flight_thickness"],
-                handedness=side,
-                segments=vehicle["segments"],
-            )
+        for side, triangles in zip(sides, cls.meshes(vehicle), strict=True):
             offset = np.array([0.0, side * vehicle["separation"] / 2, 0.0])
-            body, members = _clump(triangles, material_id, centre + offset, pontoon_mass, inertia)
+            body, members = _clump(triangles, material_id, centre + offset, pontoon_mass, inertia, axis=0)
             body_ids.append(body.id)
             all_members += members
         return cls(vehicle, body_ids, all_members, rolling_friction)

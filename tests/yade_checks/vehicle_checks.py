@@ -23,7 +23,7 @@ from yade_scripts.common import (
 from yade_scripts.lowering import lower
 from yade_scripts.run_vehicle import load_bed_scene
 from yade_scripts.sampling import step
-from yade_scripts.vehicles import _force_and_torque, build_vehicle
+from yade_scripts.vehicles import _force_and_torque, build_vehicle, vehicle_class
 
 
 def free_fall(params: dict) -> dict:
@@ -45,6 +45,48 @@ def free_fall(params: dict) -> dict:
         "acceleration": -(vehicle.velocity()[2] - v0) / (O.time - t0),
         "spins": [float(np.linalg.norm(np.array(b.state.angVel))) for b in vehicle.bodies],
         "mass": sum(b.state.mass for b in vehicle.bodies),
+    }
+
+
+def spin_axis(params: dict) -> dict:
+    """The vehicle spun half a turn in free space: does its mesh stay on its own axis?
+
+    Each body's vertices, by their distance from the spin axis through the body's reference
+    point (along the axle), against the same distances in the designed mesh: a mesh
+    shifted off the axis it turns about changes them by up to its offset.
+    """
+    ids = add_materials(params["material"], params["vehicle"]["lateral"])
+    O.engines = build_engines(
+        gravity=0.0, damping=0.0, physics=contact_functor(params["material"], ids, 0.001), extra=[]
+    )
+    O.dt = 1e-4
+    spec = params["vehicle"]
+    kind = vehicle_class(spec["kind"])
+    vehicle = kind.build(spec, ids["wheel"], np.array([0.0, 0.0, 1.0]))
+    axis = 0 if spec["kind"] == "screw" else 1
+    designed = [
+        np.sort(np.linalg.norm(np.delete(t.reshape(-1, 3), axis, axis=1), axis=1)) for t in kind.meshes(spec)
+    ]
+    vehicle.drive(spec["omega"])
+
+    def distances(body) -> np.ndarray:
+        point = np.delete(np.array(body.state.pos), axis)
+        out = []
+        for member in body.shape.members:
+            facet = O.bodies[member]
+            for vertex in facet.shape.vertices:
+                world = np.array(facet.state.pos + facet.state.ori * vertex)
+                out.append(np.linalg.norm(np.delete(world, axis) - point))
+        return np.sort(out)
+
+    step(vehicle, 1)
+    before = [distances(body) for body in vehicle.bodies]
+    step(vehicle, int(round(math.pi / spec["omega"] / O.dt)))
+    after = [distances(body) for body in vehicle.bodies]
+    return {
+        "max_off_design": float(max(np.max(np.abs(b - d)) for b, d in zip(before, designed, strict=True))),
+        "max_change": float(max(np.max(np.abs(a - b)) for a, b in zip(after, before, strict=True))),
+        "largest": float(max(d.max() for d in designed)),
     }
 
 
@@ -162,19 +204,90 @@ def bed_torque(params: dict) -> dict:
         mismatch.append(contact_torque_mismatch(body, members, tq))
         norms.append(float(np.linalg.norm(tq)))
 
-    def eta(inter) -> float:
-        return inter.phys.maxBendPl / (0.5 * (inter.geom.refR1 + inter.geom.refR2))
+    def eta(inter, radius) -> float:
+        return inter.phys.maxBendPl / radius(inter.geom)
 
     real = [i for i in O.interactions if i.isReal and i.phys.maxBendPl > 0]
-    on_wheel = [eta(i) for i in real if i.id1 in members or i.id2 in members]
+    # The wheel's contacts: the grain's radius; the bed's sphere-sphere contacts: the mean.
+    on_wheel = [eta(i, lambda g: min(g.refR1, g.refR2)) for i in real if i.id1 in members or i.id2 in members]
     in_bed = [
-        eta(i) for i in real if i.id1 not in members and i.id2 not in members and hasattr(i.geom, "refR1")
+        eta(i, lambda g: 0.5 * (g.refR1 + g.refR2))
+        for i in real
+        if i.id1 not in members and i.id2 not in members and hasattr(i.geom, "refR1")
     ]
     return {
         "max_relative_mismatch": float(np.max(np.array(mismatch) / np.array(norms))),
         "mean_torque_norm": float(np.mean(norms)),
         "wheel_contact_eta": sorted({round(v, 12) for v in on_wheel}),
         "bed_contact_eta": sorted({round(v, 12) for v in in_bed}),
+    }
+
+
+def facet_contact(params: dict) -> dict:
+    """One grain resting on the held wheel's rim, a torque about y rolling it: the facet contact's laws.
+
+    The grain may only sink and spin (x, y blocked), so it rests on one facet under its
+    weight; a torque ``params["torque_factor"]`` times the intended rolling limit turns
+    it, and the contact's bending moment saturates at its plastic limit. The test gives the
+    pair no sliding friction, which would otherwise hold the blocked grain's spin. Returns that
+    moment, the normal force, the sphere's radius, the overlap and the contact's
+    reference radii, from which the Hertz radius the contact runs with follows.
+    """
+    ids = add_materials(params["material"], params["vehicle"]["lateral"])
+    radius = params["grain_radius"]
+    O.engines = build_engines(
+        gravity=params["gravity"],
+        damping=0.0,
+        physics=contact_functor(params["material"], ids, radius),
+        extra=[],
+    )
+    eta = params["material"]["grain_wheel"]["rolling_friction"]
+    wheel = build_vehicle(params["vehicle"], ids["wheel"], np.array([0.0, 0.0, 0.0]), eta)
+    wheel.hold()
+    wheel.body.state.blockedDOFs = "xyzXYZ"
+
+    # Above the middle of the topmost rim triangle, clear of its edges.
+    def centroid(member: int) -> np.ndarray:
+        body = O.bodies[member]
+        return np.mean([np.array(body.state.pos + body.state.ori * v) for v in body.shape.vertices], axis=0)
+
+    top = max((centroid(m) for m in wheel.members), key=lambda c: c[2])
+    grain = O.bodies.append(
+        utils.sphere((float(top[0]), float(top[1]), float(top[2]) + radius), radius, material=ids["grain"])
+    )
+    O.bodies[grain].state.blockedDOFs = "xy"
+    O.dt = 0.2 * utils.PWaveTimeStep()
+    # Settle onto the rim without spin, then turn it with the torque; damped throughout (the
+    # contact's moment is the contact's, whatever the integrator's damping does to the spin).
+    O.engines[-1].damping = 0.5
+    O.bodies[grain].state.blockedDOFs = "xyXYZ"
+    advance(int(0.1 / O.dt))
+    O.bodies[grain].state.blockedDOFs = "xy"
+    weight = O.bodies[grain].state.mass * params["gravity"]
+    torque = params["torque_factor"] * eta * radius * weight
+    O.forces.setPermT(grain, Vector3(0, torque, 0))
+    for _ in range(20):
+        advance(50)
+        wheel.correct_rolling_limits()
+    inter = [i for i in O.interactions.withBody(grain) if i.isReal]
+    assert len(inter) == 1, f"the grain touches {len(inter)} facets"
+    phys, geom = inter[0].phys, inter[0].geom
+    return {
+        "bending_moment": float(phys.momentBend.norm()),
+        "normal_force": float(phys.normalForce.norm()),
+        "weight": float(weight),
+        "spin": float(O.bodies[grain].state.angVel[1]),
+        "torque": float(torque),
+        "grain_radius": radius,
+        "ref_radii": sorted([float(geom.refR1), float(geom.refR2)]),
+        "overlap": float(geom.penetrationDepth),
+        "effective_young": float(
+            1
+            / (
+                (1 - params["material"]["grain"]["poisson"] ** 2) / params["material"]["grain"]["young"]
+                + (1 - params["material"]["wheel"]["poisson"] ** 2) / params["material"]["wheel"]["young"]
+            )
+        ),
     }
 
 
@@ -244,23 +357,33 @@ def power_balance(params: dict) -> dict:
 
 
 def surface(params: dict) -> dict:
-    """Sinkage reference: the surface profile read from grains placed at known heights."""
+    """Sinkage reference: the surface profile of simple-cubic stacks of grains of known height.
+
+    Column ``i`` (one bin along x, the whole track across) is ``layers[i]`` layers of
+    spheres of ``radius`` on a square lattice of pitch ``2 radius``; where ``caps[i]``,
+    each lattice site of its top carries a sphere of half the radius.
+    """
     from yade_scripts.sampling import surface_profile
 
     ids = add_materials(params["material"], params["vehicle"]["lateral"])
-    radius = params["radius"]
-    for x, top in params["columns"]:
-        for y in np.arange(-params["half_width"] + radius, params["half_width"], 2 * radius):
-            O.bodies.append(
-                utils.sphere((x, float(y), top - radius), radius, material=ids["grain"], fixed=True)
-            )
+    radius, half = params["radius"], params["half_width"]
+    for i, (layers, cap) in enumerate(zip(params["layers"], params["caps"], strict=True)):
+        x = (2 * i + 1) * radius
+        for y in np.arange(-half + radius, half, 2 * radius):
+            for k in range(layers):
+                O.bodies.append(
+                    utils.sphere(
+                        (x, float(y), (2 * k + 1) * radius), radius, material=ids["grain"], fixed=True
+                    )
+                )
+            if cap:
+                z = 2 * layers * radius + radius / 2
+                O.bodies.append(utils.sphere((x, float(y), z), radius / 2, material=ids["grain"], fixed=True))
     # A tall grain outside the track must not count.
-    O.bodies.append(
-        utils.sphere((params["columns"][0][0], 3 * params["half_width"], 1.0), radius, fixed=True)
-    )
-    half = params["half_width"]
-    xs, heights = surface_profile((-half, half), params["cell"], params["length"])
-    return {"x": xs.tolist(), "surface": heights.tolist()}
+    O.bodies.append(utils.sphere((radius, 3 * half, 1.0), radius, fixed=True))
+    length = 2 * radius * len(params["layers"])
+    xs, mean, tops = surface_profile((-half, half), 2 * radius, length, bulk=tuple(params["bulk"]))
+    return {"x": xs.tolist(), "mean": mean.tolist(), "tops": tops.tolist()}
 
 
 def tile_joins(params: dict) -> dict:
@@ -323,9 +446,11 @@ CHECKS = {
     "tile_joins": tile_joins,
     "treadmill_join": treadmill_join,
     "free_fall": free_fall,
+    "spin_axis": spin_axis,
     "rolling": rolling,
     "bed_torque": bed_torque,
     "bed_stability": bed_stability,
+    "facet_contact": facet_contact,
     "power_balance": power_balance,
     "surface": surface,
 }

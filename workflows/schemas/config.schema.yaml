@@ -19,6 +19,20 @@ $defs:
       density: {$ref: "#/$defs/positive", description: "kg/m^3"}
       young: {$ref: "#/$defs/positive", description: "Young's modulus, Pa"}
       poisson: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.5}
+  elastic_change:
+    type: object
+    additionalProperties: false
+    properties:
+      density: {$ref: "#/$defs/positive"}
+      young: {$ref: "#/$defs/positive"}
+      poisson: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.5}
+  pair_change:
+    type: object
+    additionalProperties: false
+    properties:
+      restitution: {type: number, exclusiveMinimum: 0, maximum: 1}
+      friction: {type: number, minimum: 0}
+      rolling_friction: {type: number, minimum: 0}
   duration:
     description: >
       a time of the driving phase in one unit: `turns` of the vehicle (revolutions of the
@@ -122,8 +136,8 @@ properties:
       relax_tau: {$ref: "#/$defs/positive", default: 0.75, description: "undamped relaxation after settling (at least, and per check), t sqrt(g/depth)"}
       settle_check_tau: {$ref: "#/$defs/positive", default: 0.075, description: "how often settling checks the unbalanced force, t sqrt(g/depth)"}
       kinetic_tolerance: {$ref: "#/$defs/positive", default: 1.0e-4, description: "a settled bed's kinetic energy over M g h must be below this"}
-      overfill: {type: number, minimum: 1, default: 1.15, description: "generated material / nominal depth"}
-      expected_porosity: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.6}
+      overfill: {type: number, minimum: 1, default: 1.15, description: "settled height the bed is filled to before its trim at the depth, over the depth"}
+      expected_porosity: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.6, description: "first guess of the settled porosity the bed is generated from; a bed that settles below half its overfill is topped up from its own measured packing"}
   vehicle:
     type: object
     additionalProperties: false
@@ -194,6 +208,18 @@ properties:
             r_outer: {$ref: "#/$defs/positive", description: "optional check against the law"}
             length: {$ref: "#/$defs/positive", description: "optional check against the law"}
             mass: {$ref: "#/$defs/positive", description: "optional check against the law"}
+            stiffness:
+              enum: [material, similar]
+              description: "material (default): the set's material as given; similar: its grain and wheel Young's moduli times its gravity scalar, so that a set at unit length scalar is the reference's dimensionless problem exactly (the exact-similarity control)"
+            material:
+              type: object
+              additionalProperties: false
+              description: "this set's changes to the campaign's material (merged key by key), before stiffness: similar scales it"
+              properties:
+                grain: {$ref: "#/$defs/elastic_change"}
+                wheel: {$ref: "#/$defs/elastic_change"}
+                grain_grain: {$ref: "#/$defs/pair_change"}
+                grain_wheel: {$ref: "#/$defs/pair_change"}
   design:
     type: array
     description: "optional design table from python -m analysis.design; checked against the law"

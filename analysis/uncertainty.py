@@ -1,0 +1,133 @@
+"""The uncertainty of a prediction error over bed replicates (seeds): a paired Student-t interval.
+
+Every set of a campaign runs on the same bed replicates: bed ``k`` of every set starts
+from the same generated packing (``analysis.campaign.bed_seed`` leaves gravity out),
+so what a packing does to a run is shared by the sets compared on it. The error of a
+scaled set is therefore estimated seed by seed, as a paired comparison:
+
+    e_k = M_k / (f R_k) - 1
+
+with ``M_k`` the scaled set's steady mean on bed ``k``, ``R_k`` the reference set's on
+the same bed and ``f`` the law's ratio. The error reported is the mean of the ``e_k``
+over the ``n`` seeds both sets completed; its standard uncertainty is their standard
+deviation over ``sqrt(n)``, which holds the within-run noise and the packing-to-packing
+spread alike, and its 95 % interval is Student's t with ``n - 1`` degrees of freedom.
+With one seed the spread is unknown: the uncertainty is the within-run one alone (first
+order, from the runs' autocorrelation-corrected standard errors) and no interval is
+given, rather than one too narrow to trust.
+
+numpy only (no scipy in the stack): Student's t quantile is computed here.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+
+# Simpson intervals of the t density's integral; quantiles good to about 1e-9 on the table's.
+_SIMPSON_INTERVALS = 4000
+
+
+def _t_density(t: np.ndarray, df: float) -> np.ndarray:
+    log_norm = math.lgamma((df + 1) / 2) - math.lgamma(df / 2) - 0.5 * math.log(df * math.pi)
+    return np.exp(log_norm - (df + 1) / 2 * np.log1p(t**2 / df))
+
+
+def _t_cdf_above_half(t: float, df: float) -> float:
+    """``P(T <= t) - 1/2`` for ``t >= 0``: Simpson's rule on the density from 0 to ``t``."""
+    if t == 0:
+        return 0.0
+    grid = np.linspace(0.0, t, _SIMPSON_INTERVALS + 1)
+    values = _t_density(grid, df)
+    weights = np.ones_like(grid)
+    weights[1:-1:2], weights[2:-1:2] = 4.0, 2.0
+    return float(t / (3 * _SIMPSON_INTERVALS) * np.dot(weights, values))
+
+
+@lru_cache(maxsize=256)
+def student_t_quantile(probability: float, df: float) -> float:
+    """The ``probability`` quantile of Student's t with ``df`` (> 0, maybe fractional) degrees of freedom.
+
+    ``df`` infinite gives the normal quantile.
+    """
+    if not 0 < probability < 1:
+        raise ValueError(f"probability {probability} is not in (0, 1)")
+    if not df > 0:
+        raise ValueError(f"degrees of freedom {df} must be positive")
+    if probability < 0.5:
+        return -student_t_quantile(1 - probability, df)
+    target = probability - 0.5
+    if math.isinf(df):
+
+        def above_half(t: float) -> float:
+            return 0.5 * math.erf(t / math.sqrt(2))
+    else:
+
+        def above_half(t: float) -> float:
+            return _t_cdf_above_half(t, df)
+
+    low, high = 0.0, 1.0
+    while above_half(high) < target:
+        low, high = high, 2 * high
+    for _ in range(80):
+        middle = (low + high) / 2
+        low, high = (middle, high) if above_half(middle) < target else (low, middle)
+    return (low + high) / 2
+
+
+@dataclass(frozen=True)
+class PairedError:
+    """A scaled set's prediction error over the seeds both sets completed (fractions, not percent).
+
+    ``u``: standard uncertainty (over seeds with two or more, else within-run only);
+    ``ci95``: half-width of the 95 % interval (NaN with one seed: the spread is unknown);
+    ``within_u``: the within-run uncertainty alone; ``seeds``: seeds paired;
+    ``per_seed``: the ``e_k``.
+    """
+
+    error: float
+    u: float
+    ci95: float
+    within_u: float
+    seeds: int
+    per_seed: tuple[float, ...]
+
+    @property
+    def spread_known(self) -> bool:
+        """Whether the seed-to-seed spread is in ``u`` (two seeds or more)."""
+        return self.seeds >= 2
+
+
+def paired_error(
+    measured: np.ndarray,
+    measured_se: np.ndarray,
+    reference: np.ndarray,
+    reference_se: np.ndarray,
+    factor: float,
+) -> PairedError:
+    """The paired estimate of the error of ``measured`` against ``factor`` times ``reference``, seed by seed.
+
+    Arrays are over seeds, NaN where a run did not complete; a seed counts only where
+    both sets have a finite mean and the prediction is not zero.
+    """
+    m, sm = np.asarray(measured, dtype=float), np.asarray(measured_se, dtype=float)
+    r, sr = np.asarray(reference, dtype=float), np.asarray(reference_se, dtype=float)
+    both = np.isfinite(m) & np.isfinite(r) & (factor * r != 0)
+    m, sm, r, sr = m[both], sm[both], r[both], sr[both]
+    n = int(m.size)
+    if n == 0:
+        return PairedError(math.nan, math.nan, math.nan, math.nan, 0, ())
+    ratio = m / (factor * r)
+    per_seed = ratio - 1
+    with np.errstate(divide="ignore", invalid="ignore"):
+        within_each = np.abs(ratio) * np.hypot(sm / m, sr / r)
+    within_u = float(np.sqrt(np.sum(within_each**2)) / n)
+    error = float(per_seed.mean())
+    if n < 2:
+        return PairedError(error, within_u, math.nan, within_u, n, tuple(map(float, per_seed)))
+    u = float(per_seed.std(ddof=1) / math.sqrt(n))
+    ci95 = student_t_quantile(0.975, n - 1) * u
+    return PairedError(error, u, ci95, within_u, n, tuple(map(float, per_seed)))

@@ -1,0 +1,39 @@
+"""One run of a benchmark's campaign, straight through the YADE launcher (no Snakemake).
+
+The benchmarks that need one run per case (``bench-modes``, ``bench-treadmill``)
+settle its bed and drive it in a folder of their own; a finished step is not run
+again and an interrupted one resumes from its checkpoint.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from analysis.campaign import expand
+from workflows.yade_launch import run_yade
+
+
+def job(config: dict, run_id: str, where: Path, label: str) -> dict:
+    """Settle the bed of ``config``'s run ``run_id`` and drive it in ``where``; returns its summary."""
+    campaign = expand(config)
+    run = campaign.runs[run_id]
+    where.mkdir(parents=True, exist_ok=True)
+    bed = {"bed": str(where / "bed.yade.gz"), "meta": str(where / "bed.json")}
+    if not Path(bed["meta"]).exists():
+        _yade("settle_bed.py", {**campaign.beds[run["bed_id"]], "outputs": bed}, where / "bed", label)
+    outputs = {"series": str(where / "timeseries.csv"), "summary": str(where / "summary.json")}
+    if not Path(outputs["summary"]).exists():
+        _yade("run_vehicle.py", {**run, "inputs": bed, "outputs": outputs}, where / "run", label)
+    return json.loads(Path(outputs["summary"]).read_text())
+
+
+def _yade(script: str, params: dict, stem: Path, label: str) -> None:
+    params = {
+        **params,
+        "job_id": f"{label}-{stem.name}",
+        "checkpoint": {"path": f"{stem}.checkpoint.yade.gz", "minutes": 10, "keep": 1},
+    }
+    path = Path(f"{stem}.params.json")
+    path.write_text(json.dumps(params, indent=2))
+    run_yade(script, path, threads=1, log_path=Path(f"{stem}.log"))

@@ -1,0 +1,90 @@
+"""The paired seed-to-seed estimate of a prediction error (analysis.uncertainty), on known answers."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from analysis.uncertainty import paired_error, student_t_quantile
+
+# Two-sided 95 % points of Student's t (standard tables, to 4 decimals).
+T_TABLE = {1: 12.7062, 2: 4.3027, 3: 3.1824, 4: 2.7764, 5: 2.5706, 10: 2.2281, 30: 2.0423}
+
+
+@pytest.mark.parametrize(("df", "expected"), sorted(T_TABLE.items()))
+def test_student_t_quantiles_match_the_tables(df, expected):
+    assert student_t_quantile(0.975, df) == pytest.approx(expected, abs=1e-4)
+
+
+def test_student_t_tends_to_the_normal_and_is_symmetric():
+    assert student_t_quantile(0.975, math.inf) == pytest.approx(1.959964, abs=1e-6)
+    assert student_t_quantile(0.975, 1e6) == pytest.approx(1.959964, abs=1e-5)
+    assert student_t_quantile(0.025, 4) == pytest.approx(-student_t_quantile(0.975, 4))
+    assert student_t_quantile(0.5, 3) == pytest.approx(0.0, abs=1e-12)
+    with pytest.raises(ValueError, match="probability"):
+        student_t_quantile(1.0, 3)
+
+
+@given(st.floats(1.0, 60.0))
+def test_fractional_degrees_of_freedom_fall_between_their_neighbours(df):
+    low, high = math.floor(df), math.ceil(df) + 1
+    assert student_t_quantile(0.975, high) <= student_t_quantile(0.975, df) + 1e-9
+    assert student_t_quantile(0.975, df) <= student_t_quantile(0.975, low) + 1e-9
+
+
+def test_a_packing_effect_shared_by_both_sets_cancels_in_the_pairs():
+    """Beds that change both sets' power alike (common packings) leave the paired error exact."""
+    packing = np.array([0.8, 1.0, 1.3])
+    reference = 2.0 * packing
+    measured = 1.4 * 1.05 * reference  # the law's ratio 1.4, a 5 % error
+    zero = np.zeros(3)
+    result = paired_error(measured, zero, reference, zero, factor=1.4)
+    assert result.error == pytest.approx(0.05, rel=1e-12)
+    assert result.u == pytest.approx(0.0, abs=1e-15) and result.ci95 == pytest.approx(0.0, abs=1e-14)
+    assert result.seeds == 3 and result.spread_known
+
+
+def test_the_paired_interval_covers_the_true_error_95_percent_of_the_time():
+    """Synthetic campaigns of three seeds with a known 5 % error, packing spread and run noise."""
+    rng = np.random.default_rng(20261214)
+    trials, seeds, true_error, covered = 4000, 3, 0.05, 0
+    for _ in range(trials):
+        packing = np.exp(rng.normal(0.0, 0.15, seeds))
+        reference = 3.0 * packing * (1 + rng.normal(0.0, 0.04, seeds))
+        noise = 1 + rng.normal(0.0, 0.06, seeds)
+        measured = 0.7 * reference * (1 + true_error) * noise
+        se = np.full(seeds, 0.01)
+        result = paired_error(measured, se, reference, se, factor=0.7)
+        covered += abs(result.error - true_error) <= result.ci95
+    # Binomial standard deviation of the coverage over 4000 trials: 0.0034.
+    assert 0.935 < covered / trials < 0.965
+
+
+def test_one_seed_gives_the_within_run_uncertainty_and_no_interval():
+    result = paired_error(np.array([11.0]), np.array([0.11]), np.array([5.0]), np.array([0.1]), factor=2.0)
+    assert result.error == pytest.approx(0.1)
+    expected = 1.1 * math.hypot(0.01, 0.02)
+    assert result.u == pytest.approx(expected) and result.within_u == pytest.approx(expected)
+    assert math.isnan(result.ci95) and not result.spread_known and result.seeds == 1
+
+
+def test_seeds_either_set_lacks_are_left_out_of_the_pairs():
+    measured = np.array([2.1, np.nan, 2.3])
+    reference = np.array([1.0, 1.1, np.nan])
+    result = paired_error(measured, np.zeros(3), reference, np.zeros(3), factor=2.0)
+    assert result.seeds == 1 and result.per_seed == pytest.approx((0.05,))
+    nothing = paired_error(np.array([np.nan]), np.zeros(1), np.array([1.0]), np.zeros(1), factor=1.0)
+    assert nothing.seeds == 0 and math.isnan(nothing.error)
+
+
+def test_the_interval_is_students_t_on_the_spread_of_the_pairs():
+    measured, reference = np.array([1.10, 1.00, 1.06]), np.ones(3)
+    result = paired_error(measured, np.zeros(3), reference, np.zeros(3), factor=1.0)
+    errors = measured - 1
+    assert result.error == pytest.approx(errors.mean())
+    assert result.u == pytest.approx(errors.std(ddof=1) / math.sqrt(3))
+    assert result.ci95 == pytest.approx(T_TABLE[2] * result.u, rel=1e-4)
