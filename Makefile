@@ -10,7 +10,7 @@ SNAKEMAKE := $(VENV)/bin/snakemake
 SNAKEMAKE_FLAGS := --configfile $(CONFIG) --cores $(CORES) --rerun-incomplete --keep-going --printshellcmds
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: campaign campaign-slurm status test lint bench bench-treadmill bench-modes setup yade venv dry-run clean-results
+.PHONY: campaign campaign-slurm status test lint bench bench-treadmill bench-modes pilot setup yade venv dry-run clean-results
 
 setup: yade venv
 
@@ -77,3 +77,8 @@ bench-treadmill: setup
 
 bench-modes: setup
 	$(VENV)/bin/python -m bench.modes --configfile $(CONFIG)
+
+# One run a speed of a candidate verification design: its cost and standard errors per turn
+# (PILOT_FLAGS, e.g. "--grains-across 10 --period-grains 3"; see bench/pilot.py).
+pilot: setup
+	$(VENV)/bin/python -m bench.pilot --configfile $(CONFIG) $(PILOT_FLAGS)

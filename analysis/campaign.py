@@ -75,7 +75,8 @@ def seeds_of(config: dict) -> list[int]:
 def bed_seed(config: dict, replicate: int, material: dict | None = None) -> int:
     """The random seed of a replicate's bed packing, derived from the config.
 
-    A hash of the material, the bed box (its clearances aside) and the replicate number, so two
+    A hash of the bed's material (:func:`bed_material`), the bed box (its clearances aside) and
+    the replicate number, so two
     campaigns of the same material and box share their packings and any change
     of either gives new ones. Gravity is left out on purpose: the sets compared
     at different gravities settle the same generated packing (common random
@@ -85,7 +86,7 @@ def bed_seed(config: dict, replicate: int, material: dict | None = None) -> int:
     """
     # Clearances say where vehicles drive, not how the bed packs.
     box = {key: value for key, value in config["bed"].items() if key != "clearance"}
-    parts = {"material": material or config["material"], "bed": box, "replicate": replicate}
+    parts = {"material": bed_material(material or config["material"]), "bed": box, "replicate": replicate}
     digest = hashlib.sha256(json.dumps(parts, sort_keys=True).encode()).hexdigest()
     return int(digest[:8], 16)
 
@@ -115,11 +116,22 @@ def set_material(config: dict, index: int, *, scaled: bool = True) -> dict:
     return material
 
 
+BED_MATERIAL_KEYS = ("grain", "grain_grain", "clumps")
+
+
+def bed_material(material: dict) -> dict:
+    """What of a material a bed is made of: the grains, their contacts, their clumps (not the vehicle's)."""
+    return {key: material[key] for key in BED_MATERIAL_KEYS}
+
+
 def material_tag(config: dict, material: dict) -> str:
-    """A bed id's mark of a material other than the campaign's (empty for the campaign's own)."""
-    if material == config["material"]:
+    """A bed id's mark of a bed material other than the campaign's (empty for the campaign's own).
+
+    A set that changes only the vehicle's material (``wheel``, ``grain_wheel``) shares the bed.
+    """
+    if bed_material(material) == bed_material(config["material"]):
         return ""
-    return "_m" + hashlib.sha256(json.dumps(material, sort_keys=True).encode()).hexdigest()[:8]
+    return "_m" + hashlib.sha256(json.dumps(bed_material(material), sort_keys=True).encode()).hexdigest()[:8]
 
 
 def derive_sets(config: dict) -> list[dict]:

@@ -77,9 +77,37 @@ def generated_clump_counts(bed: dict, clumps: dict) -> dict[str, int]:
     return split_kinds(int(math.ceil(solid / mean_clump_volume(clumps))), clumps)
 
 
-def settled_height(bed: dict, solid_volume: float, porosity: float) -> float:
-    """The height of a settled bed's mean surface: its solid at its measured bulk ``porosity``, m."""
-    return solid_volume / ((1 - porosity) * bed["length"] * lateral.simulated_width(bed))
+def sphere_volume_below(level, centre_z, radius):
+    """Volume of each sphere below ``level`` (numpy arrays broadcast): a spherical cap, exactly."""
+    below = np.clip(level - centre_z + radius, 0.0, 2 * radius)
+    return np.pi * below**2 * (3 * radius - below) / 3
+
+
+def reference_levels(top: float, grain: float) -> tuple[float, float]:
+    """Where a mean surface is measured from: ``(band_low, z_ref)`` below a bed top ``top``.
+
+    The solid above ``z_ref`` is spread at the solid fraction of the band from ``band_low``
+    to ``z_ref``: two grains below the top, so that the bulk it is measured in is the
+    one under the surface (not the floor's wall layer, not a gradient over a deep bed),
+    and two grains thick; on a shallow bed, its upper half and quarter.
+    """
+    z_ref = max(top - 2 * grain, top / 2)
+    return max(z_ref - 2 * grain, z_ref / 2), z_ref
+
+
+def gibbs_surface(
+    centre_z: np.ndarray, radius: np.ndarray, area: float, *, band_low: float, z_ref: float
+) -> tuple[float, float]:
+    """The solid fraction of a band and the equal-solid (Gibbs) dividing surface above it.
+
+    ``centre_z``, ``radius``: the spheres over a cross-section ``area``. The surface is
+    the height at which a flat top at the band's solid fraction would hold the solid
+    above ``z_ref``: ``z_ref + V_above / (phi A)``. Returns ``(phi, height)``.
+    """
+    band = sphere_volume_below(z_ref, centre_z, radius) - sphere_volume_below(band_low, centre_z, radius)
+    phi = float(band.sum() / (area * (z_ref - band_low)))
+    above = float((4 / 3 * np.pi * radius**3 - sphere_volume_below(z_ref, centre_z, radius)).sum())
+    return phi, z_ref + above / (phi * area)
 
 
 def top_up_count(bed: dict, clumps: dict, *, height: float, porosity: float) -> int:

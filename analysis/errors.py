@@ -102,7 +102,6 @@ def error_table(summary: xr.Dataset, *, sinkage_criterion_grains: float) -> xr.D
     ref = reference_set(summary)
     scaled = [str(s) for s in summary["set"].values if str(s) != ref]
     compared = quantities.COMPARED
-    means = {q.name: seed_mean(summary, q.name) for q in compared}
     spreads = {q.name: seed_spread(summary, q.name) for q in compared}
     sinkage_grains = summary["sinkage_grains"].mean("seed")
     steady = summary["steady"].astype(bool).all("seed")
@@ -137,21 +136,6 @@ def error_table(summary: xr.Dataset, *, sinkage_criterion_grains: float) -> xr.D
             row = {}
             for quantity in compared:
                 q = quantity.name
-                mean, se = means[q]
-                ref_mean = float(mean.sel(set=ref, speed=speed))
-                meas, meas_se = float(mean.sel(set=name, speed=speed)), float(se.sel(set=name, speed=speed))
-                pred = ref_mean * factors[q]
-                row.update(
-                    {
-                        f"{q}_measured": meas,
-                        f"{q}_measured_se": meas_se,
-                        f"{q}_seed_sd": float(spreads[q].sel(set=name, speed=speed)),
-                        f"{q}_predicted": pred,
-                        f"{q}_predicted_se": float(se.sel(set=ref, speed=speed)) * factors[q],
-                        f"{q}_ratio_measured": meas / ref_mean if ref_mean else math.nan,
-                        f"{q}_ratio_predicted": factors[q],
-                    }
-                )
                 per_seed = {
                     key: summary[f"{q}_{stat}"].sel(set=which, speed=speed).values
                     for key, which, stat in (
@@ -162,8 +146,18 @@ def error_table(summary: xr.Dataset, *, sinkage_criterion_grains: float) -> xr.D
                     )
                 }
                 paired = uncertainty.paired_error(**per_seed, factor=factors[q])
+                # Every column over the seeds both sets completed: measured / predicted - 1 is the error.
                 row.update(
                     {
+                        f"{q}_measured": paired.measured,
+                        f"{q}_measured_se": paired.measured_se,
+                        f"{q}_seed_sd": float(spreads[q].sel(set=name, speed=speed)),
+                        f"{q}_predicted": paired.reference * factors[q],
+                        f"{q}_predicted_se": paired.reference_se * factors[q],
+                        f"{q}_ratio_measured": paired.measured / paired.reference
+                        if paired.reference
+                        else math.nan,
+                        f"{q}_ratio_predicted": factors[q],
                         f"{q}_error": 100 * paired.error,
                         f"{q}_error_u": 100 * paired.u,
                         f"{q}_error_ci95": 100 * paired.ci95,
@@ -215,3 +209,57 @@ def error_frame(errors: xr.Dataset):
     scalars = [k for k in kinds.ALL_SCALAR_NAMES if k in errors.coords]
     described = [k for k in ("stiffness",) if k in errors.coords]
     return frame[["set", "speed", "reference_rpm", "rpm", *scalars, *described, *list(errors.data_vars)]]
+
+
+def stiffness_effects(summary: xr.Dataset) -> list[dict]:
+    """What the stiffness does: each set of the real material against its ``similar`` twin.
+
+    Two sets with the same scalars, one ``stiffness: similar`` (the reference's problem
+    exactly) and one ``material``, differ only by the contact stiffness: the real set's
+    steady means over its twin's, seed by seed on their shared packings, are the part of
+    the real set's prediction error that the stiffness makes (:mod:`analysis.uncertainty`).
+    One row per pair, speed and compared quantity: ``effect`` and its ``u`` and ``ci95``
+    in percent, ``seeds`` paired.
+    """
+    if "stiffness" not in summary.coords:
+        return []
+    law = vehicle_law(summary)
+    sets = [str(s) for s in summary["set"].values]
+
+    def scalars(name: str) -> tuple[float, ...]:
+        return tuple(float(summary[k].sel(set=name)) for k in law.scalar_names)
+
+    rows = []
+    for similar in (s for s in sets if summary["stiffness"].sel(set=s).item() == "similar"):
+        twins = [
+            s
+            for s in sets
+            if s != similar
+            and summary["stiffness"].sel(set=s).item() == "material"
+            and scalars(s) == scalars(similar)
+        ]
+        for real in twins:
+            for speed in summary["speed"].values:
+                for quantity in quantities.COMPARED:
+                    q = quantity.name
+                    paired = uncertainty.paired_error(
+                        summary[f"{q}_mean"].sel(set=real, speed=speed).values,
+                        summary[f"{q}_se"].sel(set=real, speed=speed).values,
+                        summary[f"{q}_mean"].sel(set=similar, speed=speed).values,
+                        summary[f"{q}_se"].sel(set=similar, speed=speed).values,
+                        factor=1.0,
+                    )
+                    rows.append(
+                        {
+                            "set": real,
+                            "similar_set": similar,
+                            "speed": int(speed),
+                            "reference_rpm": float(summary["reference_rpm"].sel(speed=speed)),
+                            "quantity": q,
+                            "effect": 100 * paired.error,
+                            "u": 100 * paired.u,
+                            "ci95": 100 * paired.ci95,
+                            "seeds": paired.seeds,
+                        }
+                    )
+    return rows

@@ -17,7 +17,7 @@ import xarray as xr
 
 from analysis import figures as figures_module
 from analysis import quantities
-from analysis.errors import error_frame, reference_set
+from analysis.errors import error_frame, reference_set, stiffness_effects
 from analysis.notes import failed_runs, validity_notes
 from analysis.windows import WINDOW_COLUMNS, window_row_class, window_rows
 
@@ -99,6 +99,33 @@ def _row_class(row: dict) -> str:
     return "" if row["sinkage_ok"] else "warn"
 
 
+def _stiffness_html(summary: xr.Dataset) -> str:
+    """The stiffness effect of each real-material set against its similar twin, or nothing."""
+    rows = stiffness_effects(summary)
+    if not rows:
+        return ""
+    for row in rows:
+        bar = (
+            f"{row['ci95']:.1f} (95 %, {row['seeds']} seeds)"
+            if row["seeds"] >= 2
+            else (f"{row['u']:.1f} (within-run only: 1 seed)")
+        )
+        row["effect_txt"] = f"{row['effect']:+.1f} ± {bar}"
+    columns = [
+        ("set", "real material"),
+        ("similar_set", "similar twin"),
+        ("reference_rpm", "ref. rpm"),
+        ("quantity", "quantity"),
+        ("effect_txt", "real / similar - 1 [%]"),
+    ]
+    return (
+        "<h2>What the stiffness does</h2><p>Each set of the real material against its twin with the "
+        "stiffness scaled by q (the reference's problem exactly), seed by seed on their shared packings: "
+        "the part of the real set's prediction error the contact stiffness makes, which a gravity test "
+        f"with a fixed stiffness cannot tell from the law's.</p>{_table(rows, columns)}"
+    )
+
+
 def _failed_html(failed: dict[str, str]) -> str:
     if not failed:
         return ""
@@ -162,6 +189,7 @@ autocorrelation-corrected standard errors of both means, see the runs table), an
 "both met tolerance": every run of both sets reached the early-stop tolerance on its means.
 Rows in yellow: sinkage below {criterion:g} grain diameters; red: not steady.</p>
 {_table(rows, ERROR_COLUMNS, warn=_row_class)}
+{_stiffness_html(summary)}
 <h2>Runs: averaging windows and the uncertainty of their means</h2>
 <p>Window in t sqrt(g/l) since the drive started ({html.escape(str(attrs.get("window_method")))}) and
 the vehicle's turns and distance driven (in grain diameters) in it; means ± standard errors corrected

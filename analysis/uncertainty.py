@@ -1,20 +1,24 @@
-"""The uncertainty of a prediction error over bed replicates (seeds): a paired Student-t interval.
+"""The uncertainty of a prediction error over bed replicates (seeds): a paired ratio estimate.
 
 Every set of a campaign runs on the same bed replicates: bed ``k`` of every set starts
 from the same generated packing (``analysis.campaign.bed_seed`` leaves gravity out),
 so what a packing does to a run is shared by the sets compared on it. The error of a
-scaled set is therefore estimated seed by seed, as a paired comparison:
+scaled set is therefore estimated over the ``n`` seeds both sets completed, as a
+paired ratio:
 
-    e_k = M_k / (f R_k) - 1
+    e = M / (f R) - 1,   M, R the means of M_k and R_k over those seeds,
 
 with ``M_k`` the scaled set's steady mean on bed ``k``, ``R_k`` the reference set's on
-the same bed and ``f`` the law's ratio. The error reported is the mean of the ``e_k``
-over the ``n`` seeds both sets completed; its standard uncertainty is their standard
-deviation over ``sqrt(n)``, which holds the within-run noise and the packing-to-packing
-spread alike, and its 95 % interval is Student's t with ``n - 1`` degrees of freedom.
-With one seed the spread is unknown: the uncertainty is the within-run one alone (first
-order, from the runs' autocorrelation-corrected standard errors) and no interval is
-given, rather than one too narrow to trust.
+the same bed and ``f`` the law's ratio (so ``e`` is the table's measured over predicted,
+less one). Its standard uncertainty is the ratio estimator's, from the pairs' residuals
+``z_k = (M_k - (M/R) R_k) / (f R)``: ``u = sqrt(sum z_k^2 / (n - 1) / n)``, which holds
+the packing-to-packing spread the pair does not share and the runs' own noise alike;
+its 95 % interval is Student's t with ``n - 1`` degrees of freedom. ``u`` is never
+taken below the within-run uncertainty (first order, from the runs'
+autocorrelation-corrected standard errors): two or three seeds can agree by chance far
+better than their runs' noise allows. With one seed the spread is unknown: the
+uncertainty is the within-run one alone and no interval is given, rather than one too
+narrow to trust.
 
 numpy only (no scipy in the stack): Student's t quantile is computed here.
 """
@@ -82,10 +86,13 @@ def student_t_quantile(probability: float, df: float) -> float:
 class PairedError:
     """A scaled set's prediction error over the seeds both sets completed (fractions, not percent).
 
-    ``u``: standard uncertainty (over seeds with two or more, else within-run only);
-    ``ci95``: half-width of the 95 % interval (NaN with one seed: the spread is unknown);
+    ``measured``, ``reference``: the means over those seeds (``error`` is
+    ``measured / (factor reference) - 1``); ``u``: standard uncertainty (over seeds with
+    two or more, never below ``within_u``; within-run only with one); ``ci95``:
+    half-width of the 95 % interval (NaN with one seed: the spread is unknown);
     ``within_u``: the within-run uncertainty alone; ``seeds``: seeds paired;
-    ``per_seed``: the ``e_k``.
+    ``per_seed``: each seed's own ``M_k / (f R_k) - 1``; ``measured_se``, ``reference_se``:
+    the within-run standard errors of the two means.
     """
 
     error: float
@@ -94,6 +101,10 @@ class PairedError:
     within_u: float
     seeds: int
     per_seed: tuple[float, ...]
+    measured: float = math.nan
+    reference: float = math.nan
+    measured_se: float = math.nan
+    reference_se: float = math.nan
 
     @property
     def spread_known(self) -> bool:
@@ -108,26 +119,38 @@ def paired_error(
     reference_se: np.ndarray,
     factor: float,
 ) -> PairedError:
-    """The paired estimate of the error of ``measured`` against ``factor`` times ``reference``, seed by seed.
+    """The paired ratio estimate of the error of ``measured`` against ``factor`` times ``reference``.
 
     Arrays are over seeds, NaN where a run did not complete; a seed counts only where
-    both sets have a finite mean and the prediction is not zero.
+    both sets have a finite mean, and none if the prediction is zero.
     """
     m, sm = np.asarray(measured, dtype=float), np.asarray(measured_se, dtype=float)
     r, sr = np.asarray(reference, dtype=float), np.asarray(reference_se, dtype=float)
-    both = np.isfinite(m) & np.isfinite(r) & (factor * r != 0)
+    both = np.isfinite(m) & np.isfinite(r)
     m, sm, r, sr = m[both], sm[both], r[both], sr[both]
     n = int(m.size)
-    if n == 0:
+    if n == 0 or factor * r.mean() == 0:
         return PairedError(math.nan, math.nan, math.nan, math.nan, 0, ())
-    ratio = m / (factor * r)
-    per_seed = ratio - 1
+    m_mean, r_mean = float(m.mean()), float(r.mean())
+    predicted = factor * r_mean
+    ratio = m_mean / r_mean
+    error = m_mean / predicted - 1
     with np.errstate(divide="ignore", invalid="ignore"):
-        within_each = np.abs(ratio) * np.hypot(sm / m, sr / r)
-    within_u = float(np.sqrt(np.sum(within_each**2)) / n)
-    error = float(per_seed.mean())
+        per_seed = tuple(map(float, m / (factor * r) - 1))
+    # First order in the runs' errors of the two seed means (absolute: a mean near zero is fine).
+    m_se, r_se = float(np.sqrt(np.sum(sm**2)) / n), float(np.sqrt(np.sum(sr**2)) / n)
+    within_u = math.hypot(m_se, ratio * r_se) / abs(predicted)
+    common = {
+        "within_u": within_u,
+        "seeds": n,
+        "per_seed": per_seed,
+        "measured": m_mean,
+        "reference": r_mean,
+        "measured_se": m_se,
+        "reference_se": r_se,
+    }
     if n < 2:
-        return PairedError(error, within_u, math.nan, within_u, n, tuple(map(float, per_seed)))
-    u = float(per_seed.std(ddof=1) / math.sqrt(n))
-    ci95 = student_t_quantile(0.975, n - 1) * u
-    return PairedError(error, u, ci95, within_u, n, tuple(map(float, per_seed)))
+        return PairedError(error, within_u, math.nan, **common)
+    residuals = (m - ratio * r) / predicted
+    u = max(float(np.sqrt(np.sum(residuals**2) / (n - 1) / n)), within_u)
+    return PairedError(error, u, student_t_quantile(0.975, n - 1) * u, **common)

@@ -64,7 +64,10 @@ def per_window(moves: list[list[float]], start_x: float, window: float) -> list[
     ``moves``: the run's ``treadmill_moves`` (iteration, wall seconds, x, spheres, resident MiB).
     A window's rate is over the moves that end in it, each from the move before.
     """
-    rows = np.asarray(moves, dtype=float)
+    # Records of older runs hold iteration, wall seconds and x only: their spheres and memory are unknown.
+    rows = np.full((len(moves), 5), np.nan)
+    for k, move in enumerate(moves):
+        rows[k, : len(move)] = move
     header = f"{'window':>6s} {'x (m)':>13s} {'moves':>5s} {'steps/s':>8s} {'spheres':>11s} {'MiB':>13s}"
     which = np.floor((rows[:, 2] - start_x) / window).astype(int)
     lines = [header]

@@ -198,13 +198,17 @@ def test_similar_stiffness_is_refused_where_the_grains_would_need_scaling_too(ti
         expand(tiny_config)
 
 
-def test_a_set_may_change_the_material_and_gets_its_own_packing(tiny_config):
+def test_a_set_may_change_the_material_and_a_changed_bed_gets_its_own_packing(tiny_config):
     tiny_config["vehicle"]["sets"][1]["material"] = {"grain_wheel": {"friction": 0.3}}
     c = expand(tiny_config)
     runs = {run["set"]: run for run in c.runs.values()}
     changed, reference = runs["heavy"]["material"], runs["1"]["material"]
     assert changed["grain_wheel"] == {**reference["grain_wheel"], "friction": 0.3}
     assert changed["grain"] == reference["grain"]
+    # The vehicle's material is not the bed's: the same bed, the same packing.
+    assert runs["heavy"]["bed_id"] == runs["1"]["bed_id"]
+    tiny_config["vehicle"]["sets"][1]["material"] = {"grain_grain": {"friction": 0.3}}
+    runs = {run["set"]: run for run in expand(tiny_config).runs.values()}
     assert runs["heavy"]["bed_id"] != runs["1"]["bed_id"]
     assert runs["heavy"]["bed_seed"] != runs["1"]["bed_seed"]
     tiny_config["vehicle"]["sets"][1]["material"] = {"grain_wheel": {"friction": -1}}

@@ -95,11 +95,15 @@ def test_error_table_recovers_the_planted_errors(tiny_config):
     assert table_ds["velocity_ratio_predicted"].sel(set="moon").values == pytest.approx([v_ratio] * 2)
     assert list(table_ds["sinkage_ok"].sel(set="moon").values) == [0, 0]
     assert list(table_ds["sinkage_ok"].sel(set="heavy").values) == [1, 1]
-    # Both seeds miss by exactly 5 %: no spread over the pairs. The runs' own 1 % errors are
-    # the within-run part: two pairs of independent 1 % errors, averaged.
-    assert float(table_ds["power_error_u"].sel(set="heavy", speed=1)) == pytest.approx(0.0, abs=1e-9)
+    # Both seeds miss by exactly 5 %: no spread over the pairs, so the uncertainty is the
+    # runs' own 1 % errors: two pairs of independent 1 % errors, averaged.
     expected_within = 100 * 1.05 * math.hypot(0.01, 0.01) / math.sqrt(2)
-    assert table_ds["power_error_within_u"].sel(set="heavy", speed=1) == pytest.approx(expected_within)
+    heavy = table_ds.sel(set="heavy", speed=1)
+    assert float(heavy["power_error_within_u"]) == pytest.approx(expected_within, rel=1e-4)
+    assert float(heavy["power_error_u"]) == pytest.approx(float(heavy["power_error_within_u"]))
+    # The table's columns are over the same seeds: its error is measured / predicted - 1.
+    ratio = table_ds["power_measured"] / table_ds["power_predicted"] - 1
+    np.testing.assert_allclose(100 * ratio.values, table_ds["power_error"].values, rtol=1e-12)
     assert table_ds["seeds_paired"].dtype == np.int32 and int(table_ds["seeds_paired"].min()) == 2
     assert int(table_ds["tolerance_met"].min()) == 1
     for var in table_ds.data_vars.values():
@@ -154,11 +158,15 @@ def test_the_error_interval_is_paired_over_seeds_and_unknown_with_one(tiny_confi
     three = errors.error_table(
         dataset.build_summary(table, summaries, PROVENANCE), sinkage_criterion_grains=10
     )
-    # Per seed e_k = 1.05 + spread_k - 1 (the reference's own seed effect cancels in the pairs).
-    per_seed = 100 * (0.05 + np.array(spread))
+    # The paired ratio estimate over the three seeds (the reference's seed effect 0.01 W a seed).
+    reference = 0.1 * 40 + 0.01 * np.arange(1, 4)
+    factor = float(three["power_ratio_predicted"].sel(set="heavy", speed=2))
+    measured = factor * reference * (1.05 + np.array(spread))
+    ratio = measured.mean() / reference.mean()
+    residuals = (measured - ratio * reference) / (factor * reference.mean())
     heavy = three.sel(set="heavy", speed=2)
-    assert float(heavy["power_error"]) == pytest.approx(per_seed.mean())
-    assert float(heavy["power_error_u"]) == pytest.approx(per_seed.std(ddof=1) / math.sqrt(3))
+    assert float(heavy["power_error"]) == pytest.approx(100 * (ratio / factor - 1))
+    assert float(heavy["power_error_u"]) == pytest.approx(100 * np.sqrt(np.sum(residuals**2) / 2 / 3))
     assert float(heavy["power_error_ci95"]) == pytest.approx(4.3027 * float(heavy["power_error_u"]), rel=1e-4)
     table, summaries = synthetic(copy.deepcopy(tiny_config), power_error=0.05, seeds=1)
     one = errors.error_table(dataset.build_summary(table, summaries, PROVENANCE), sinkage_criterion_grains=10)
@@ -291,3 +299,35 @@ def test_a_bihelix_campaign_says_which_sets_change_the_helix_angle(tiny_config):
     (note,) = helix_notes(ds)
     assert "set heavy x0.714" in note and "moon" not in note  # r = 1, s = 1.4
     assert helix_notes(dataset.build_summary(table, summaries, PROVENANCE)) == []
+
+
+def test_the_stiffness_effect_is_the_real_set_against_its_similar_twin(tiny_config, tmp_path):
+    from analysis import report
+
+    tiny_config["vehicle"]["sets"].append(
+        {"name": "moon-similar", "r": 1, "s": 1, "q": 1 / 6, "stiffness": "similar"}
+    )
+    table, summaries = synthetic(tiny_config)
+    for row in table.itertuples():
+        if row.set == "moon":  # the real material: 7 % more power than its twin, 1 % more on seed 2
+            summaries[row.run_id]["power_mean"] *= 1.07 + 0.01 * (row.seed - 1)
+    ds = dataset.build_summary(table, summaries, PROVENANCE)
+    assert list(ds["stiffness"].values) == ["material", "material", "similar", "material"]
+    rows = errors.stiffness_effects(ds)
+    power = [r for r in rows if r["quantity"] == "power"]
+    assert {(r["set"], r["similar_set"]) for r in rows} == {("moon", "moon-similar")} and len(power) == 2
+    twin = ds["power_mean"].sel(set="moon-similar", speed=1).values
+    real = twin * np.array([1.07, 1.08])
+    np.testing.assert_allclose(ds["power_mean"].sel(set="moon", speed=1).values, real)
+    ratio = real.mean() / twin.mean()
+    residuals = (real - ratio * twin) / twin.mean()
+    assert power[0]["effect"] == pytest.approx(100 * (ratio - 1)) and 7.4 < power[0]["effect"] < 7.6
+    spread_u = 100 * np.sqrt(np.sum(residuals**2) / 1 / 2)
+    assert power[0]["ci95"] == pytest.approx(12.7062 * max(spread_u, power[0]["u"]), rel=1e-4)
+    assert power[0]["u"] >= spread_u - 1e-12
+    velocity = [r for r in rows if r["quantity"] == "velocity"]
+    assert all(r["effect"] == pytest.approx(0.0, abs=1e-9) for r in velocity)
+    table_ds = errors.error_table(ds, sinkage_criterion_grains=10)
+    assert table_ds["stiffness"].sel(set="moon-similar").item() == "similar"
+    html = report._stiffness_html(ds)
+    assert "What the stiffness does" in html and "+7.5 ±" in html

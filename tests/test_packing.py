@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
 from analysis import config as config_module
-from analysis.clumps import mean_clump_volume, settled_height, split_kinds, top_up_count
+from analysis.clumps import gibbs_surface, mean_clump_volume, reference_levels, split_kinds, top_up_count
 from tests.conftest import TINY_CONFIG
 
 
@@ -31,13 +32,11 @@ def test_a_top_up_fills_a_short_bed_to_its_overfill_at_its_own_packing(height, p
     bed, clumps = tiny_bed()
     settled = height * bed["depth"]
     count = top_up_count(bed, clumps, height=settled, porosity=porosity)
-    solid_before = settled * (1 - porosity) * bed["length"] * bed["width"]
-    solid_after = solid_before + count * mean_clump_volume(clumps)
-    # The solid added packs, at the bed's porosity, to the whole overfill, by less than one clump over.
-    filled = settled_height(bed, solid_after, porosity)
-    assert filled >= bed["overfill"] * bed["depth"] - 1e-12
-    one_clump = settled_height(bed, mean_clump_volume(clumps), porosity)
-    assert filled < bed["overfill"] * bed["depth"] + one_clump
+    # Solid added at the bed's own solid fraction raises its mean surface by V / (phi A).
+    area = bed["length"] * bed["width"]
+    filled = settled + count * mean_clump_volume(clumps) / ((1 - porosity) * area)
+    one_clump = mean_clump_volume(clumps) / ((1 - porosity) * area)
+    assert bed["overfill"] * bed["depth"] - 1e-12 <= filled < bed["overfill"] * bed["depth"] + one_clump
 
 
 def test_a_top_up_keeps_the_recipes_mix():
@@ -45,7 +44,33 @@ def test_a_top_up_keeps_the_recipes_mix():
     assert counts == {"clumps": 101, "bispheres": 30, "tetraspheres": 71}
 
 
-def test_settled_height_is_the_solid_at_its_porosity():
-    bed, _ = tiny_bed()
-    volume = bed["length"] * bed["width"] * 0.04
-    assert settled_height(bed, volume * 0.45, 0.55) == pytest.approx(0.04)
+def lattice(layers: int, radius: float, columns: int) -> tuple[np.ndarray, np.ndarray]:
+    """Simple-cubic stacks: ``columns`` spheres a layer, ``layers`` layers from z = 0."""
+    z = np.repeat((2 * np.arange(layers) + 1) * radius, columns)
+    return z, np.full(z.shape, radius)
+
+
+def test_the_gibbs_surface_of_a_simple_cubic_stack_is_its_top():
+    radius, layers, columns = 0.002, 12, 25
+    z, r = lattice(layers, radius, columns)
+    area = columns * (2 * radius) ** 2
+    low, z_ref = reference_levels(2 * radius * layers, 4 * radius)  # a "grain" of two layers
+    assert (low, z_ref) == pytest.approx((8 * radius, 16 * radius))
+    phi, height = gibbs_surface(z, r, area, band_low=low, z_ref=z_ref)
+    assert phi == pytest.approx(np.pi / 6)
+    assert height == pytest.approx(2 * radius * layers)
+    # A cap of small spheres adds its solid at the bulk's fraction: r / 4 for half-radius ones.
+    z_cap = np.full(columns, 2 * radius * layers + radius / 2)
+    _, capped = gibbs_surface(
+        np.concatenate([z, z_cap]),
+        np.concatenate([r, np.full(columns, radius / 2)]),
+        area,
+        band_low=low,
+        z_ref=z_ref,
+    )
+    assert capped == pytest.approx(2 * radius * layers + radius / 4)
+
+
+def test_a_shallow_bed_is_measured_in_its_upper_half():
+    low, z_ref = reference_levels(0.06, 0.015)
+    assert (low, z_ref) == pytest.approx((0.015, 0.03))

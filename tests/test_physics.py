@@ -247,7 +247,8 @@ def test_sinkage_reference_is_the_beds_mean_surface_under_the_track(tmp_path):
         half_width=0.02,
         layers=layers,
         caps=caps,
-        bulk=[4 * radius, 8 * radius],
+        cell=2
+        * radius,  # a bin a column long; the bulk band: the second layer, two "grains" under the lowest top
     )
     mean = [2 * radius * n + (radius / 4 if cap else 0) for n, cap in zip(layers, caps, strict=True)]
     tops = [2 * radius * n + (radius if cap else 0) for n, cap in zip(layers, caps, strict=True)]

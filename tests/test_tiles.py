@@ -78,6 +78,8 @@ def test_a_bed_generated_too_thin_is_topped_up_from_its_own_packing(tmp_path):
     assert thin["surface_z"] == pytest.approx(good["surface_z"], abs=0.25 * grain)
     assert thin["porosity"] == pytest.approx(good["porosity"], abs=0.03)
     assert thin["packing_porosity"] == pytest.approx(good["packing_porosity"], abs=0.03)
+    assert thin["mean_surface_z"] == pytest.approx(good["mean_surface_z"], abs=0.25 * grain)
+    assert good["mean_surface_z"] < good["surface_z"]  # the highest tops stand above the mean surface
 
 
 def drive(tmp_path, config: dict) -> tuple[dict, dict]:
@@ -152,7 +154,8 @@ def test_a_fresh_tile_joins_on_without_setting_the_window_moving(tmp_path, later
 def test_a_plane_strain_slab_is_periodic_across_and_its_wheel_carries_its_share(tmp_path):
     config = copy.deepcopy(TINY_CONFIG)
     config["bed"].update(lateral="periodic", width=0.06)
-    config["simulation"]["drive"] = {"tau": 2.0}
+    # Time for the section to land whatever the packing (the tiny campaign's 2 tau can end it short).
+    config["simulation"].update(drive={"tau": 2.0}, lower_tau_max=5.0)
     run, summary = drive(tmp_path, config)
     grain = mean_grain_size(run["material"]["clumps"])
     result = run_check(tmp_path, "tile_joins", inputs={"bed": str(tmp_path / "tile.yade.gz")}, reach=grain)
@@ -163,5 +166,5 @@ def test_a_plane_strain_slab_is_periodic_across_and_its_wheel_carries_its_share(
     # The slab's wheel section, 0.06 / 0.025 of the wheel, carries that share of its weight
     # and reports the whole wheel's: the lowering ends with the weight carried.
     assert run["vehicle"]["section_fraction"] == pytest.approx(2.4)
-    assert 0.85 < summary["lowering_weight_ratio"] < 1.15
+    assert 0.85 < summary["lowering_weight_ratio"] < 1.15, summary["lowering_time"]
     assert summary["power_mean"] > 0 and summary["velocity_mean"] > 0

@@ -37,7 +37,9 @@ def test_fractional_degrees_of_freedom_fall_between_their_neighbours(df):
 
 
 def test_a_packing_effect_shared_by_both_sets_cancels_in_the_pairs():
-    """Beds that change both sets' power alike (common packings) leave the paired error exact."""
+    """Beds that change both sets' power alike (common packings) leave the paired error exact.
+
+    Run errors of zero: nothing else to the uncertainty."""
     packing = np.array([0.8, 1.0, 1.3])
     reference = 2.0 * packing
     measured = 1.4 * 1.05 * reference  # the law's ratio 1.4, a 5 % error
@@ -53,10 +55,10 @@ def test_the_paired_interval_covers_the_true_error_95_percent_of_the_time():
     rng = np.random.default_rng(20261214)
     trials, seeds, true_error, covered = 4000, 3, 0.05, 0
     for _ in range(trials):
+        # A packing effect both sets share, and each run's own noise, independent.
         packing = np.exp(rng.normal(0.0, 0.15, seeds))
         reference = 3.0 * packing * (1 + rng.normal(0.0, 0.04, seeds))
-        noise = 1 + rng.normal(0.0, 0.06, seeds)
-        measured = 0.7 * reference * (1 + true_error) * noise
+        measured = 0.7 * 3.0 * packing * (1 + true_error) * (1 + rng.normal(0.0, 0.06, seeds))
         se = np.full(seeds, 0.01)
         result = paired_error(measured, se, reference, se, factor=0.7)
         covered += abs(result.error - true_error) <= result.ci95
@@ -88,3 +90,26 @@ def test_the_interval_is_students_t_on_the_spread_of_the_pairs():
     assert result.error == pytest.approx(errors.mean())
     assert result.u == pytest.approx(errors.std(ddof=1) / math.sqrt(3))
     assert result.ci95 == pytest.approx(T_TABLE[2] * result.u, rel=1e-4)
+
+
+def test_the_error_is_measured_over_predicted_on_the_paired_seeds_and_never_surer_than_the_runs():
+    measured, reference = np.array([2.2, 1.8, 2.6]), np.array([1.0, 0.85, 1.3])
+    se = np.array([0.05, 0.05, 0.05])
+    result = paired_error(measured, se, reference, se, factor=2.0)
+    assert result.measured == pytest.approx(measured.mean()) and result.reference == pytest.approx(
+        reference.mean()
+    )
+    assert result.error == pytest.approx(measured.mean() / (2.0 * reference.mean()) - 1)
+    ratio = measured.mean() / reference.mean()
+    residuals = (measured - ratio * reference) / (2.0 * reference.mean())
+    assert result.u == pytest.approx(max(np.sqrt(np.sum(residuals**2) / 2 / 3), result.within_u))
+    # Three seeds that agree exactly: the bar is the runs' own noise, not zero.
+    agreeing = paired_error(2.0 * reference, se, reference, se, factor=2.0)
+    assert agreeing.error == pytest.approx(0.0, abs=1e-15) and agreeing.within_u > 0
+    assert agreeing.u == pytest.approx(agreeing.within_u)
+    assert agreeing.ci95 == pytest.approx(T_TABLE[2] * agreeing.within_u, rel=1e-4)
+
+
+def test_a_mean_near_zero_keeps_a_finite_within_run_uncertainty():
+    result = paired_error(np.array([0.0]), np.array([0.01]), np.array([1.0]), np.array([0.02]), factor=1.0)
+    assert result.error == pytest.approx(-1.0) and result.within_u == pytest.approx(0.01)

@@ -94,10 +94,8 @@ def start_run(params: dict, vehicle_class):
     track = params["track"]  # where the vehicle drives (analysis.clearance)
     reach = track["reach"]
     period = bed["width"] if lateral.is_periodic_across(bed) else None
-    # The bulk the mean surface is measured against: the bed's middle half in depth.
-    bulk = (0.25 * bed["depth"], 0.5 * bed["depth"])
     xs, surface, tops = surface_profile(
-        (track["y_min"], track["y_max"]), grain_size, bed["length"], bulk=bulk, period=period
+        (track["y_min"], track["y_max"]), grain_size, bed["length"], period=period
     )
     x0 = track["start_x"]  # clear of the rear wall or held rear tile
     under = np.abs(xs - x0) <= reach

@@ -17,6 +17,7 @@ import numpy as np
 from yade import O, Sphere
 
 from analysis import gsl, quantities
+from analysis.clumps import gibbs_surface, reference_levels, sphere_volume_below
 from yade_scripts.common import advance
 
 
@@ -82,33 +83,23 @@ def read_vehicle(vehicle, *, time: float, gravity: float, omega: float, surface_
     )
 
 
-def sphere_volume_below(level: np.ndarray, centre_z: np.ndarray, radius: np.ndarray) -> np.ndarray:
-    """Volume of each sphere below ``level`` (arrays broadcast): a spherical cap, exactly."""
-    below = np.clip(level - centre_z + radius, 0.0, 2 * radius)
-    return np.pi * below**2 * (3 * radius - below) / 3
-
-
 def surface_profile(
-    track: tuple[float, float],
-    cell: float,
-    length: float,
-    *,
-    bulk: tuple[float, float],
-    period: float | None = None,
+    track: tuple[float, float], cell: float, length: float, period: float | None = None
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The bed's surface along x under the vehicle's track ``(y_min, y_max)``, from its own grains.
 
     The track is cut into bins one grain size ``cell`` long across the whole track. In
     each, the mean surface is the Gibbs (equal-solid) dividing surface: the height a flat
-    top at the bed's bulk solid fraction would stand at with the bin's solid above the
-    level ``bulk[1]``, every sphere's part above that level summed exactly,
+    top at the bed's bulk solid fraction would stand at with the bin's solid above a
+    reference level ``z_ref`` (every sphere's part above it summed exactly),
 
         z_s = z_ref + V_above / (phi_bulk A_bin),
 
-    ``phi_bulk`` the solid fraction of the whole track band between ``bulk[0]`` and
-    ``bulk[1]`` (inside the bed, clear of its floor and its surface layer). The sinkage
-    reference. Also returned, the top envelope: per bin the mean over square cells
-    across the track of each cell's highest grain top, which stands 0.3-0.5 grain
+    ``phi_bulk`` the solid fraction of the whole track band in a layer two grains thick
+    under ``z_ref``, and ``z_ref`` two grains below the lowest bin's top envelope
+    (:func:`analysis.clumps.reference_levels`): the bulk right under the surface. The
+    sinkage reference. Also returned, the top envelope: per bin the mean over square
+    cells across the track of each cell's highest grain top, which stands 0.3-0.5 grain
     above the mean surface (where a vehicle can be placed without touching a grain).
     A symmetry bed's track is the half at ``y >= 0``, so that no cell straddles the
     plane half empty. ``period``: a scene periodic across the track of that width
@@ -117,7 +108,6 @@ def surface_profile(
     Returns the bins' centres, the mean surface and the top envelope.
     """
     low, high = track
-    z_low, z_ref = bulk
     rows = []
     for b in O.bodies:
         if b is None or not isinstance(b.shape, Sphere):
@@ -134,13 +124,14 @@ def surface_profile(
     for i, j, top in zip(ix, iy, z + radius, strict=True):
         if not top <= grid[i, j]:
             grid[i, j] = top
-    band = sphere_volume_below(z_ref, z, radius) - sphere_volume_below(z_low, z, radius)
-    phi_bulk = band.sum() / (length * (high - low) * (z_ref - z_low))
+    tops = np.nanmean(grid, axis=1)
+    band_low, z_ref = reference_levels(float(np.nanmin(tops)), cell)
+    phi_bulk, _ = gibbs_surface(z, radius, length * (high - low), band_low=band_low, z_ref=z_ref)
     above = 4 / 3 * np.pi * radius**3 - sphere_volume_below(z_ref, z, radius)
     solid_above = np.bincount(ix, weights=above, minlength=nx)
     mean_surface = z_ref + solid_above / (phi_bulk * (length / nx) * (high - low))
     centres = (np.arange(nx) + 0.5) * length / nx
-    return centres, mean_surface, np.nanmean(grid, axis=1)
+    return centres, mean_surface, tops
 
 
 def step(vehicle, steps: int) -> None:

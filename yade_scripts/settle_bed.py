@@ -20,7 +20,9 @@ from analysis import gsl, lateral
 from analysis.clumps import (
     clump_members,
     generated_clump_counts,
-    settled_height,
+    gibbs_surface,
+    mean_grain_size,
+    reference_levels,
     split_kinds,
     top_up_count,
 )
@@ -287,22 +289,27 @@ def clump_mass() -> float:
     return sum(O.bodies[int(i)].state.mass for i in ids_top)
 
 
-def bulk_porosity(bed: dict) -> float:
-    """Porosity of the settled bed below half its median clump top (the looser surface layer left out).
+def surface_top(tops: np.ndarray) -> float:
+    """The bed's top: the mean of its highest tenth of clump tops."""
+    return float(np.mean(np.sort(tops)[-max(1, tops.size // 10) :]))
 
-    The solid below that level is summed exactly, sphere by sphere (a clump's members
-    do not overlap), cutting the spheres the level crosses.
+
+def packing(bed: dict, grain: float) -> tuple[float, float]:
+    """The settled bed's bulk porosity under its surface and the height of its mean surface.
+
+    The porosity of a band two grains thick, two grains below the bed's top, every
+    sphere's part in it summed exactly; the mean surface is the equal-solid (Gibbs)
+    surface at that packing (:func:`analysis.clumps.gibbs_surface`).
     """
     _, tops = grain_tops()
-    level = 0.5 * float(np.median(tops))
-    solid = 0.0
-    for b in O.bodies:
-        if b is None or not isinstance(b.shape, Sphere):
-            continue
-        radius = b.shape.radius
-        below = min(max(level - b.state.pos[2] + radius, 0.0), 2 * radius)  # height of the part below
-        solid += math.pi * below**2 * (3 * radius - below) / 3
-    return 1.0 - solid / (bed["length"] * lateral.simulated_width(bed) * level)
+    low, z_ref = reference_levels(surface_top(tops), grain)
+    spheres = [
+        (b.state.pos[2], b.shape.radius) for b in O.bodies if b is not None and isinstance(b.shape, Sphere)
+    ]
+    z, radius = np.asarray(spheres, dtype=float).T
+    area = bed["length"] * lateral.simulated_width(bed)
+    phi, height = gibbs_surface(z, radius, area, band_low=low, z_ref=z_ref)
+    return 1.0 - phi, height
 
 
 # Top-ups a bed may need before its expected porosity is called wrong.
@@ -312,15 +319,13 @@ MAX_TOP_UPS = 3
 def top_up(params: dict, state: dict) -> int:
     """Add the clumps a settled bed lacks to stand its overfill above the depth; returns how many.
 
-    From the bed's own packing (:func:`bulk_porosity`), not ``bed.expected_porosity``:
+    From the bed's own packing (:func:`packing`), not ``bed.expected_porosity``:
     see :func:`analysis.clumps.top_up_count`. The clumps drop from a loose lattice just
     above the bed's top, from a random stream of their own (the bed's seed and the
     top-up's number), and the bed settles again.
     """
     bed, clumps = params["bed"], params["material"]["clumps"]
-    density = params["material"]["grain"]["density"]
-    porosity = bulk_porosity(bed)
-    height = settled_height(bed, clump_mass() / density, porosity)
+    porosity, height = packing(bed, mean_grain_size(clumps))
     count = top_up_count(bed, clumps, height=height, porosity=porosity)
     if not count:
         return 0
@@ -379,9 +384,11 @@ def main() -> None:
     if state["phase"] == "settling":
         state["fall"] = run_until_settled(bed, gravity, "settling", state, safe_point)
         while top_up(params, state):
+            state["earlier_falls"] = state.get("earlier_falls", 0.0) + state["fall"]["time"]
             state["settling"] = {"start": O.time, "iter": O.iter}
             safe_point()
             state["fall"] = run_until_settled(bed, gravity, "settling", state, safe_point)
+        state["fall"]["time"] += state.get("earlier_falls", 0.0)  # the settle time counts every fall
         state["removed"] = trim_above(bed["depth"])
         log(f"bed: removed {state['removed']} clumps above the nominal surface z = {bed['depth']} m")
         state.update(phase="resettling", resettling={"start": O.time, "iter": O.iter})
@@ -413,7 +420,8 @@ def main() -> None:
 
     ids_top, tops = grain_tops()
     solid_volume = clump_mass() / material["grain"]["density"]
-    surface = float(np.mean(np.sort(tops)[-max(1, tops.size // 10) :]))
+    surface = surface_top(tops)
+    packing_porosity, mean_surface = packing(bed, mean_grain_size(material["clumps"]))
     porosity = 1.0 - solid_volume / (bed["length"] * lateral.simulated_width(bed) * surface)
     kinetic = float(utils.kineticEnergy())
     meta = {
@@ -424,7 +432,8 @@ def main() -> None:
         "max_top_z": float(tops.max()),
         "surface_z": surface,
         "porosity": porosity,
-        "packing_porosity": bulk_porosity(bed),
+        "packing_porosity": packing_porosity,
+        "mean_surface_z": mean_surface,
         "top_ups": state.get("top_ups", []),
         "kinetic_energy": kinetic,
         "kinetic_over_potential": kinetic / state["potential_scale"],

@@ -382,7 +382,7 @@ def surface(params: dict) -> dict:
     # A tall grain outside the track must not count.
     O.bodies.append(utils.sphere((radius, 3 * half, 1.0), radius, fixed=True))
     length = 2 * radius * len(params["layers"])
-    xs, mean, tops = surface_profile((-half, half), 2 * radius, length, bulk=tuple(params["bulk"]))
+    xs, mean, tops = surface_profile((-half, half), params["cell"], length)
     return {"x": xs.tolist(), "mean": mean.tolist(), "tops": tops.tolist()}
 
 

@@ -1,0 +1,48 @@
+"""The benchmarks' own campaign designs (pure: what they would run, not running it)."""
+
+from __future__ import annotations
+
+import pytest
+
+from analysis import clearance
+from analysis.campaign import derive_sets, expand
+from analysis.clumps import mean_grain_size
+from analysis.config import DEFAULT_CONFIG_PATH, load_config
+from bench.pilot import MASS_GROUP, design_config
+
+
+@pytest.mark.parametrize("lateral", ["periodic", "symmetry"])
+def test_a_pilot_design_is_a_valid_campaign_of_the_asked_resolution(lateral):
+    base = load_config(DEFAULT_CONFIG_PATH)
+    config = design_config(
+        base,
+        grains_across=8,
+        grouser_grains=1,
+        lateral=lateral,
+        period_grains=4,
+        width_grains=6,
+        rpm=[20, 40],
+        window_turns=2,
+        seeds=3,
+    )
+    campaign = expand(config)  # every set clear of its boundaries, by the schema's clearances
+    grain = mean_grain_size(config["material"]["clumps"])
+    vehicle, bed = config["vehicle"], config["bed"]
+    assert vehicle["diameter"] == pytest.approx(8 * grain, abs=1e-4)
+    assert vehicle["outline"]["height"] == pytest.approx(grain, abs=1e-4)
+    assert vehicle["mass"] / (vehicle["width"] * vehicle["diameter"] ** 2) == pytest.approx(
+        MASS_GROUP, rel=1e-3
+    )
+    names = {s["name"] for s in vehicle["sets"]}
+    # A plane-strain slab makes the heavier wheel the reference's problem per unit width.
+    assert names == (
+        {"1", "moon", "moon-similar"} if lateral == "periodic" else {"1", "heavy", "moon", "moon-similar"}
+    )
+    assert len(campaign.runs) == len(names) * 2 * 3
+    assert config["simulation"]["steady_start"] == {"turns": 1.0} and config["simulation"]["drive"] == {
+        "turns": 3.0
+    }
+    # The shortest window the clearances allow: one tile fewer would be refused.
+    footprints = [s["footprint"] for s in derive_sets(config)]
+    tiles = round(bed["length"] / bed["tile_length"])
+    assert tiles == max(clearance.fewest_tiles(bed, f) for f in footprints)
