@@ -110,6 +110,11 @@ def gibbs_surface(
     return phi, z_ref + above / (phi * area)
 
 
+def top_up_level(bed: dict) -> float:
+    """The mean surface a settled bed must reach before its trim: half its overfill above the depth."""
+    return bed["depth"] * (1 + (bed["overfill"] - 1) / 2)
+
+
 def top_up_count(bed: dict, clumps: dict, *, height: float, porosity: float) -> int:
     """Clumps to add to a settled bed whose mean surface ``height`` fell short; 0 if it did not.
 
@@ -119,7 +124,7 @@ def top_up_count(bed: dict, clumps: dict, *, height: float, porosity: float) -> 
     the solid that fills it to the whole overfill at the ``porosity`` it packed to.
     """
     depth, overfill = bed["depth"], bed["overfill"]
-    if height >= depth * (1 + (overfill - 1) / 2):
+    if height >= top_up_level(bed):
         return 0
     solid = (overfill * depth - height) * (1 - porosity) * bed["length"] * lateral.simulated_width(bed)
     return int(math.ceil(solid / mean_clump_volume(clumps)))

@@ -25,6 +25,7 @@ from analysis.clumps import (
     reference_levels,
     split_kinds,
     top_up_count,
+    top_up_level,
 )
 from yade_scripts.checkpoint import Checkpointer
 from yade_scripts.common import (
@@ -65,11 +66,8 @@ def generate(params: dict, material_id: int) -> dict:
 
 def drop_clumps(
     params: dict, counts: dict, material_id: int, *, floor: float, rng: np.random.Generator
-) -> float:
-    """Stack ``counts``' clumps, shuffled and randomly turned, on a loose lattice from ``floor`` up.
-
-    Returns the height of the lattice's top.
-    """
+) -> None:
+    """Stack ``counts``' clumps, shuffled and randomly turned, on a loose lattice from ``floor`` up."""
     bed, clumps = params["bed"], params["material"]["clumps"]
     kinds = {"bisphere": clumps["bisphere_size"], "tetrasphere": clumps["tetrasphere_size"]}
     total, n_bi = counts["clumps"], counts["bispheres"]
@@ -95,7 +93,6 @@ def drop_clumps(
             for offset, radius in clump_members(kind, kinds[kind])
         ]
         O.bodies.appendClumped(members)
-    return floor + -(-total // (nx * ny)) * cell
 
 
 def add_box(bed: dict, ids: dict[str, int]) -> None:
@@ -115,10 +112,12 @@ def lattice(bed: dict, clumps: dict) -> tuple[float, int, int]:
     return cell, int(bed["length"] // cell), int(lateral.simulated_width(bed) // cell)
 
 
-def lattice_height(bed: dict, clumps: dict) -> float:
-    """Height of the loose lattice of a bed's generated clumps."""
+def lattice_height(bed: dict, clumps: dict, count: int | None = None) -> float:
+    """Height of the loose lattice of ``count`` clumps (by default the bed's generated ones)."""
     cell, nx, ny = lattice(bed, clumps)
-    return -(-generated_clump_counts(bed, clumps)["clumps"] // (nx * ny)) * cell
+    if count is None:
+        count = generated_clump_counts(bed, clumps)["clumps"]
+    return -(-count // (nx * ny)) * cell
 
 
 def add_periodic_box(bed: dict, clumps: dict, ids: dict[str, int], *, periodic_x: bool) -> None:
@@ -338,9 +337,8 @@ def top_up(params: dict, state: dict) -> int:
         )
     counts = split_kinds(count, clumps)
     _, tops = grain_tops()
-    cell, nx, ny = lattice(bed, clumps)
     floor = float(tops.max())
-    if O.periodic and floor + -(-count // (nx * ny)) * cell > O.cell.size[2] - cell:
+    if O.periodic and floor + lattice_height(bed, clumps, count) > O.cell.size[2] - lattice(bed, clumps)[0]:
         raise SystemExit(
             f"bed: a top-up of {count} clumps does not fit under the periodic cell's top "
             f"({O.cell.size[2]:.4g} m); lower bed.expected_porosity ({bed['expected_porosity']})"
@@ -352,7 +350,7 @@ def top_up(params: dict, state: dict) -> int:
         state["counts"][key] += counts[key]
     log(
         f"bed: settled to a mean surface of {height:.4g} m at porosity {porosity:.3f}, short of "
-        f"{bed['depth'] * (1 + (bed['overfill'] - 1) / 2):.4g} m: topped up with {count} clumps"
+        f"{top_up_level(bed):.4g} m: topped up with {count} clumps"
     )
     return count
 
