@@ -10,7 +10,7 @@ SNAKEMAKE := $(VENV)/bin/snakemake
 SNAKEMAKE_FLAGS := --configfile $(CONFIG) --cores $(CORES) --rerun-incomplete --keep-going --printshellcmds
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: campaign campaign-slurm status test lint bench bench-treadmill bench-modes pilot setup yade venv dry-run clean-results
+.PHONY: campaign campaign-slurm status test lint bench bench-treadmill bench-modes pilot verify setup yade venv dry-run clean-results
 
 setup: yade venv
 
@@ -82,3 +82,12 @@ bench-modes: setup
 # (PILOT_FLAGS, e.g. "--grains-across 10 --period-grains 3"; see bench/pilot.py).
 pilot: setup
 	$(VENV)/bin/python -m bench.pilot --configfile $(CONFIG) $(PILOT_FLAGS)
+
+# The verification campaign (issue 14): a campaign like any other (a second call resumes it),
+# timed, then its cost and its errors against the design's targets. Hours on 2 cores: run it
+# in the background (`nohup make verify > verify.log 2>&1 &`).
+VERIFY_CONFIG ?= config/verify.yaml
+verify: setup
+	@started=$$(date +%s); \
+	$(MAKE) --no-print-directory campaign CONFIG=$(VERIFY_CONFIG) && \
+	$(VENV)/bin/python -m bench.verify --configfile $(VERIFY_CONFIG) --wall-seconds $$(( $$(date +%s) - started ))

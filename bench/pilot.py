@@ -58,7 +58,7 @@ def design_config(
     rpm: list[float],
     window_turns: float,
     seeds: int,
-    tile_grains: float = 4.0,
+    tile_grains: float = 3.0,
 ) -> dict:
     """The candidate design as a campaign config (validated), from ``base``'s material."""
     config = copy.deepcopy(base)
@@ -68,7 +68,9 @@ def design_config(
     sets = [{"name": name, **scalars} for name, scalars in SETS.items()]
     if lateral == "periodic":
         sets = [s for s in sets if s["name"] not in SLAB_TRIVIAL]
-    config.update(campaign=f"pilot-{lateral}-{grains_across:g}", rpm=list(rpm), seeds=seeds)
+    across = period_grains if lateral == "periodic" else width_grains
+    name = f"pilot-{config['material']['name']}-{lateral}-{grains_across:g}-{across:g}".replace(".", "p")
+    config.update(campaign=name, rpm=list(rpm), seeds=seeds)
     config["vehicle"].update(
         diameter=diameter,
         width=width,
@@ -83,7 +85,7 @@ def design_config(
     )
     tile = round(tile_grains * grain, 4)
     config["bed"] = {"mode": "treadmill", "lateral": lateral, "tile_length": tile, "length": 3 * tile}
-    config["bed"]["depth"] = round(0.76 * (diameter / 2 + grouser_grains * grain) * 2, 4)
+    config["bed"]["depth"] = diameter
     # Walls a wheel width from the widest set's wheel (s r^-2 times the reference's, r = 1 here).
     widest = width * max(item["s"] for item in sets)
     config["bed"]["width"] = width if lateral == "periodic" else round(3 * widest + 2 * grain, 4)
@@ -91,6 +93,9 @@ def design_config(
     sim.update(drive={"turns": 1.0 + window_turns}, steady_start={"turns": 1.0})
     sim["early_stop"] = {"enabled": False}
     checked = validate(copy.deepcopy(config))
+    # As shallow and as short as the schema's clearances allow: the depth their fraction of the
+    # rim's diameter, the window the fewest tiles that keep every set's vehicle clear ahead.
+    config["bed"]["depth"] = math.ceil(1e4 * checked["bed"]["clearance"]["depth"] * diameter) / 1e4
     footprints = [s["footprint"] for s in derive_sets(checked)]
     tiles = max(clearance.fewest_tiles(checked["bed"], footprint) for footprint in footprints)
     config["bed"]["length"] = round(tiles * tile, 6)

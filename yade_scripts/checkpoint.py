@@ -11,11 +11,17 @@ trajectory then depends on the safe-point interval only (a physics
 parameter of the run), never on when checkpoints were written or whether
 the job was killed and resumed.
 
-At a safe point the job's own state (its phase, loop variables and samples
-so far) goes into ``O.tags`` as JSON, so the scene file holds everything,
-and once ``minutes`` of wall time have passed since the last checkpoint the
-scene is written to the checkpoint file atomically. A checkpoint is used only
-when its key (a hash of the job's parameters and inputs) matches the job's.
+At a safe point the job's own state (its phase and loop variables) goes into
+``O.tags`` as JSON, so the scene file holds it. A run's samples do not: held
+there, they would be written as JSON into the scene and copied through its
+in-memory round trip at every safe point, and the job's memory would grow with
+the distance driven. They live in an :class:`analysis.series_io.Series` (a numpy buffer) that is
+written beside the checkpoint file (``<checkpoint>.series.npy``) just before it,
+while the state records how many rows the safe point had; a resumed job keeps
+those rows of the file and drops any written after its safe point. Once
+``minutes`` of wall time have passed since the last checkpoint the scene is
+written to the checkpoint file atomically. A checkpoint is used only when its
+key (a hash of the job's parameters and inputs) matches the job's.
 
 A job told to stop (SIGTERM: a cluster's time limit, ``max_wall_minutes``;
 SIGINT: Ctrl-C) writes the scene of its last safe point, still in memory, as
@@ -37,9 +43,12 @@ import yade
 from yade import O
 
 from analysis import quantities
+from analysis.series_io import Series
 from yade_scripts.common import log, save_scene_atomic
 
 KEY_TAG, STATE_TAG = "gsl_checkpoint_key", "gsl_state"
+# The state's record of how many rows of the series its safe point had.
+SERIES_ROWS = "series_rows"
 # Parameters that do not change what the job computes.
 NOT_IN_KEY = ("outputs", "git_revision", "checkpoint", "config_hash", "campaign_config", "test_fault")
 
@@ -78,6 +87,9 @@ class Checkpointer:
         self.last_write = time.time()
         self.written = 0
         self.holds_safe_point = False  # whether O's temporary scene is a safe point of this attempt
+        # The run's samples, saved beside the checkpoint (set by the job once it samples).
+        self.series: Series | None = None
+        self.series_path = f"{self.path}.series.npy" if self.path else None
         for stop_signal in (signal.SIGTERM, signal.SIGINT):
             signal.signal(stop_signal, self._stop)
 
@@ -88,7 +100,7 @@ class Checkpointer:
         name = signal.Signals(signum).name
         if self.path and self.holds_safe_point:
             O.loadTmp("safe_point")
-            save_scene_atomic(self.path)
+            self._write()
             log(f"{name}: wrote the last safe point (iteration {O.iter}) to {self.path}; stopping")
         else:
             log(f"{name}: no safe point since this attempt started, nothing new to save; stopping")
@@ -115,6 +127,13 @@ class Checkpointer:
             return None
         self.last_iter = O.iter
         loaded = json.loads(state)
+        if loaded.get(SERIES_ROWS) is not None:
+            try:
+                self.series = Series.load(self.series_path, loaded[SERIES_ROWS], len(quantities.SERIES_NAMES))
+            except (OSError, ValueError) as error:
+                log(f"checkpoint {self.path}: its samples are unreadable ({error}): starting over")
+                self.discard()
+                return None
         log(f"resumed from checkpoint {self.path} at iteration {O.iter}, t = {O.time:.6g} s")
         return loaded
 
@@ -122,26 +141,36 @@ class Checkpointer:
         """At a safe point (``safe_point_steps`` steps since the last one), round-trip the scene.
 
         Returns True when the scene was reloaded: the caller's body handles
-        are then stale (``vehicle.rebind()``).
+        are then stale (``vehicle.rebind()``). The series' row count goes into
+        ``state`` (:data:`SERIES_ROWS`).
         """
         if O.iter - self.last_iter < self.every:
             return False
         self.last_iter = O.iter
+        if self.series is not None:
+            state[SERIES_ROWS] = len(self.series)
         O.tags[KEY_TAG] = self.key
         O.tags[STATE_TAG] = json.dumps(state)
         O.saveTmp("safe_point")
         self.holds_safe_point = True
         O.loadTmp("safe_point")
         if self.path and time.time() - self.last_write >= self.period:
-            save_scene_atomic(self.path)
+            self._write()
             self.last_write = time.time()
             self.written += 1
         return True
 
+    def _write(self) -> None:
+        """Write the series, then the scene: the file's rows are never fewer than the scene's state counts."""
+        if self.series is not None:
+            self.series.save(self.series_path)
+        save_scene_atomic(self.path)
+
     def discard(self) -> None:
-        """Remove the checkpoint file (no error if there is none)."""
-        if self.path and os.path.exists(self.path):
-            os.remove(self.path)
+        """Remove the checkpoint file and its samples (no error if there are none)."""
+        for path in (self.path, self.series_path):
+            if path and os.path.exists(path):
+                os.remove(path)
 
     def finish(self) -> None:
         """The job's outputs are written: remove the checkpoint unless it is to be kept."""

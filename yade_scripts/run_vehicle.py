@@ -26,7 +26,8 @@ import numpy as np
 from yade import O
 from yade.minieigenHP import Vector3
 
-from analysis import gsl, kinds, lateral, run_summary, series_io
+from analysis import gsl, kinds, lateral, quantities, run_summary, series_io
+from analysis.series_io import Series
 from yade_scripts import treadmill
 from yade_scripts.checkpoint import Checkpointer
 from yade_scripts.common import (
@@ -192,9 +193,7 @@ def main() -> None:
         )
         vehicle.drive(omega)
         drive_wall_start = time.time()
-        state.update(
-            phase="driving", landing=landing, driving={"t_start": O.time, "iter_start": O.iter, "rows": []}
-        )
+        state.update(phase="driving", landing=landing, driving={"t_start": O.time, "iter_start": O.iter})
     landing = state["landing"]
     xs, zs = np.asarray(state["surface"]["x"]), np.asarray(state["surface"]["z"], dtype=float)
     moving = state.get("treadmill")
@@ -213,7 +212,9 @@ def main() -> None:
     x_stop = math.inf if moving else params["track"]["stop_x"]
     stop_rule = drive["early_stop"]
     check_every = max(1, int(round(stop_rule["check_every_tau"] / drive["sample_interval_tau"])))
-    rows: list[list[float]] = state["driving"]["rows"]
+    if checkpoint.series is None:
+        checkpoint.series = Series(len(quantities.SERIES_NAMES))
+    rows = checkpoint.series
     t_start, iter_start = state["driving"]["t_start"], state["driving"]["iter_start"]
     progress = Progress("driving", t_drive)
     reason = "duration"
@@ -224,9 +225,10 @@ def main() -> None:
             vehicle.bodies[0].state.vel = Vector3(math.nan, 0.0, math.nan)
         t = O.time - t_start
         reading = read_vehicle(vehicle, time=t, gravity=gravity, omega=omega, surface_at=surface_at)
-        rows.append(sample_row(reading))
-        if not all(math.isfinite(value) for value in rows[-1]):
-            raise SystemExit(f"run: non-finite sample at t = {t:.4f} s: {rows[-1]}")
+        row = sample_row(reading)
+        if not all(math.isfinite(value) for value in row):
+            raise SystemExit(f"run: non-finite sample at t = {t:.4f} s: {row}")
+        rows.append(row)
         x, z = reading.position[0], reading.position[2]
         if z < 0 or z > bed["depth"] + 10 * vehicle.reach:
             raise SystemExit(f"run: vehicle left the bed (z = {z:.4f} m at t = {t:.4f} s)")
@@ -252,7 +254,7 @@ def main() -> None:
         if (
             stop_rule["enabled"]
             and len(rows) % check_every == 0
-            and run_summary.is_converged(np.asarray(rows), drive)
+            and run_summary.is_converged(rows.array(), drive)
         ):
             reason = "converged"
             log(f"driving: mean power and velocity known to {stop_rule['tolerance']:.0%}, t = {t:.4f} s")
@@ -260,7 +262,7 @@ def main() -> None:
         safe_point()
     progress(force=True)
 
-    series = np.asarray(rows)
+    series = rows.array()
     series_io.write_series(params["outputs"]["series"], series)
     summary = run_summary.summarize(series, params)
     summary.update(

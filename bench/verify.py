@@ -1,0 +1,79 @@
+"""``make verify``: what the verification campaign cost and what its errors say.
+
+``make verify`` runs ``config/verify.yaml`` like any campaign (resumable: a second
+call runs only what is missing), then this prints the wall seconds of that call, the
+CPU and wall time of all its YADE jobs (over every attempt, from the runs' summaries
+and the beds' benchmarks), and per compared set and speed the power and velocity
+prediction errors with their standard uncertainties, the seeds paired, whether both
+runs met their tolerance, and the two checks of the design: a standard uncertainty of
+at most ``--target-u`` percent, and for a ``stiffness: similar`` set an error
+consistent with zero (within twice its uncertainty).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+import pandas as pd
+import xarray as xr
+
+from analysis import errors, quantities
+from analysis.config import load_config
+
+ROOT = Path(__file__).resolve().parents[1]
+DEFAULT = ROOT / "config" / "verify.yaml"
+
+
+def job_seconds(results: Path) -> dict[str, float]:
+    """Wall seconds of the campaign's YADE jobs (one thread each): runs over every attempt, beds' last."""
+    with xr.open_dataset(results / "summary.nc") as summary:
+        runs_wall = float(summary["wall_time_s"].sum())
+    beds = [pd.read_csv(p, sep="\t") for p in sorted((results / "benchmarks" / "beds").glob("*.tsv"))]
+    beds_wall = float(sum(frame["s"].sum() for frame in beds))
+    return {"runs_wall": runs_wall, "beds_wall": beds_wall}
+
+
+def verdicts(frame: pd.DataFrame, quantities: tuple[str, ...], target_u: float) -> list[str]:
+    """One line per compared set and speed: errors, uncertainties and the design's checks."""
+    lines = []
+    for row in frame.itertuples(index=False):
+        row = row._asdict()
+        parts = [f"set {row['set']:>14} at {row['reference_rpm']:g} rpm ({row['stiffness']} stiffness):"]
+        for q in quantities:
+            error, u = row[f"{q}_error"], row[f"{q}_error_u"]
+            checks = ["u <= target" if u <= target_u else "u ABOVE target"]
+            if row["stiffness"] == "similar":
+                checks.append("consistent with 0" if abs(error) <= 2 * u else "NOT consistent with 0")
+            parts.append(f"{q} {error:+.2f} +- {u:.2f} % ({', '.join(checks)})")
+        parts.append(f"{row['seeds_paired']} seeds, tolerance {'met' if row['tolerance_met'] else 'NOT met'}")
+        lines.append(" ".join(parts))
+    return lines
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Print the verification campaign's cost and verdicts."""
+    parser = argparse.ArgumentParser(prog="make verify")
+    parser.add_argument("--configfile", default=str(DEFAULT))
+    parser.add_argument("--wall-seconds", type=float, help="wall seconds of this make call")
+    parser.add_argument("--target-u", type=float, default=3.0, help="largest standard uncertainty, percent")
+    args = parser.parse_args(argv)
+    config = load_config(args.configfile)
+    results = ROOT / "results" / config["campaign"]
+    spent = job_seconds(results)
+    if args.wall_seconds is not None:
+        print(f"this call: {args.wall_seconds:.0f} s wall ({args.wall_seconds / 3600:.2f} h)")
+    print(
+        f"YADE jobs: runs {spent['runs_wall'] / 3600:.2f} core-hours over every attempt, "
+        f"beds {spent['beds_wall'] / 60:.1f} core-minutes"
+    )
+    with xr.open_dataset(results / "errors.nc") as table:
+        frame = errors.error_frame(table.load())
+    names = tuple(q.name for q in quantities.COMPARED)
+    print("\n".join(verdicts(frame, names, args.target_u)))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
