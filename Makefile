@@ -67,16 +67,16 @@ lint: setup
 # bench-modes has run so far (it runs nothing: `make bench-modes` runs them, for hours).
 bench: setup
 	$(VENV)/bin/python -m bench.campaign --configfile $(CONFIG) --cores 2
-	$(VENV)/bin/python -m bench.modes --configfile $(CONFIG) --report --modes $(BENCH_MODES)
+	$(VENV)/bin/python -m bench.modes --report --modes $(BENCH_MODES)
 
 BENCH_MODES ?= fixed-walls fixed-symmetry treadmill-walls treadmill-symmetry treadmill-slab6 treadmill-slab9 treadmill-slab12
 
 # A treadmill run's spheres, DEM throughput and memory against distance driven (10 windows).
 bench-treadmill: setup
-	$(VENV)/bin/python -m bench.treadmill --configfile $(CONFIG)
+	$(VENV)/bin/python -m bench.treadmill
 
 bench-modes: setup
-	$(VENV)/bin/python -m bench.modes --configfile $(CONFIG)
+	$(VENV)/bin/python -m bench.modes
 
 # One run a speed of a candidate verification design: its cost and standard errors per turn
 # (PILOT_FLAGS, e.g. "--grains-across 10 --period-grains 3"; see bench/pilot.py).

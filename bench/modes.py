@@ -1,6 +1,7 @@
 """``make bench-modes``: the bed modes side by side on one case, and whether they agree.
 
-The default campaign's reference wheel at its highest speed, driven for a
+The reference wheel of ``bench/modes-case.yaml`` (the default campaign of issue 13's
+sessions) at its highest speed, driven for a
 ``--transient`` plus a ``--window`` in turns (early stop off, so every mode
 averages the same window), on ``--seeds`` bed replicates in each of:
 
@@ -34,12 +35,14 @@ import numpy as np
 from analysis import clearance, cost
 from analysis.campaign import derive_sets, expand
 from analysis.clumps import mean_grain_size
-from analysis.config import DEFAULT_CONFIG_PATH, load_config, validate
+from analysis.config import load_config, validate
 from analysis.uncertainty import student_t_quantile
 from bench.jobs import job
 
 ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "bench" / "out-modes"
+# The case the modes are measured on (the default campaign of issue 13's sessions).
+CASE = ROOT / "bench" / "modes-case.yaml"
 # Mode name: bed mode, lateral mode and, for a plane-strain slab, its period in mean grain sizes.
 MODES = {
     "fixed-walls": ("fixed", "walls", None),
@@ -53,7 +56,7 @@ MODES.update({f"treadmill-slab{n}": ("treadmill", "periodic", n) for n in (6, 9,
 RUN_ID = "set1_speed1_seed{seed}"
 
 
-# The bed every mode shares: the schema's clearances for the default campaign's wheels (a
+# The bed every mode shares: the schema's clearances for the case's wheels (a
 # wheel width to the side walls, 0.75 diameters deep), except that the half wheel against
 # a symmetry plane is let be 1.3 grains wide (bed.clearance.section): this coarse case is
 # the symmetry mode's worst.
@@ -169,7 +172,7 @@ def table(summaries: dict[str, list[dict]]) -> list[str]:
 def main(argv: list[str] | None = None) -> int:
     """Run every mode's jobs and print the table."""
     parser = argparse.ArgumentParser(prog="make bench-modes")
-    parser.add_argument("--configfile", default=str(DEFAULT_CONFIG_PATH))
+    parser.add_argument("--configfile", default=str(CASE))
     parser.add_argument("--modes", nargs="+", default=DEFAULT_MODES, choices=list(MODES))
     parser.add_argument("--seeds", type=int, default=3)
     parser.add_argument("--transient", type=float, default=0.5, help="turns before the window")

@@ -1,6 +1,6 @@
 """``make bench-treadmill``: a treadmill run holds its spheres, speed and memory however far it drives.
 
-Drives the default campaign's reference wheel at its highest speed on a treadmill
+Drives the reference wheel of ``bench/modes-case.yaml`` at its highest speed on a treadmill
 bed (``bed.mode: treadmill``, the fewest tiles its clearances allow; by default
 against a symmetry plane, the cheapest lateral mode) for ``--windows`` window
 lengths of travel, in ``bench/out-treadmill/``, and prints per window length
@@ -24,9 +24,9 @@ import numpy as np
 from analysis import clearance, cost
 from analysis.campaign import derive_sets, expand
 from analysis.clumps import mean_grain_size
-from analysis.config import DEFAULT_CONFIG_PATH, load_config, validate
+from analysis.config import load_config, validate
 from bench.jobs import job
-from bench.modes import BED
+from bench.modes import BED, CASE
 
 ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "bench" / "out-treadmill"
@@ -45,7 +45,7 @@ def treadmill_config(base: dict, *, tile_grains: float, lateral_mode: str, windo
     tile = round(tile_grains * mean_grain_size(config["material"]["clumps"]), 4)
     config.update(campaign="bench-treadmill", rpm=[max(config["rpm"])], seeds=1)
     config["vehicle"]["sets"] = config["vehicle"]["sets"][:2]  # a campaign has a scaled set too
-    # bench-modes' half track (the default wheel's half is 1.3 grains wide) on the campaign's own bed.
+    # bench-modes' half track (the case wheel's half is 1.3 grains wide) on the case's own bed.
     config["bed"].update(mode="treadmill", lateral=lateral_mode, tile_length=tile, length=3 * tile)
     config["bed"].setdefault("clearance", {})["section"] = BED["clearance"]["section"]
     config["simulation"]["early_stop"]["enabled"] = False
@@ -86,7 +86,7 @@ def per_window(moves: list[list[float]], start_x: float, window: float) -> list[
 def main(argv: list[str] | None = None) -> int:
     """Run the treadmill benchmark and print its figures."""
     parser = argparse.ArgumentParser(prog="make bench-treadmill")
-    parser.add_argument("--configfile", default=str(DEFAULT_CONFIG_PATH))
+    parser.add_argument("--configfile", default=str(CASE))
     parser.add_argument("--windows", type=float, default=10.0, help="window lengths to drive")
     parser.add_argument("--tile-grains", type=float, default=4.0, help="tile length in mean grain sizes")
     parser.add_argument("--lateral", default="symmetry", choices=["walls", "symmetry"])

@@ -1,11 +1,18 @@
-# Default campaign: small enough for a laptop (minutes on 2 cores), yet a real
-# scaling-law test. A reference wheel (set 1), a heavier and wider wheel at
-# Earth gravity (s = 1.25), and the reference wheel in lunar gravity (q = 1/6),
-# each at two speeds. See README.md for what its coarse resolution can and
-# cannot show.
+# Default campaign (`make campaign`): the shortest cut of the verification campaign's
+# design (config/verify.yaml, README) that still shows something true, in about ten
+# minutes on 2 cores. The same material, wheel (8 mean grain sizes across, 12 straight
+# grousers 1.1 grains high), plane-strain treadmill slab and runs (a turn of transient,
+# then a window of two turns); one speed and one seed instead of two and three, and
+# half the schema's clearances (the window's held end tiles and the floor are closer
+# than the verification campaign allows, so they are part of what is measured).
+# Sets: the Earth reference ("1"), the Moon with the real material (moon: the gravity
+# law's error, here the stiffness effect), and the Moon with the stiffness scaled by
+# q (moon-similar: the reference's own dimensionless problem, whose error must be
+# consistent with zero). With one seed the seed-to-seed spread is unknown: the
+# report says so beside every error.
 campaign: default
 gravity: 9.81
-rpm: [20, 40]
+rpm: [80]
 seeds: 1
 material:
   name: BP-1-coarse
@@ -22,36 +29,29 @@ material:
     tetrasphere_fraction: 0.5
     bisphere_size: 0.014
     tetrasphere_size: 0.017
-# Every set starts and stops a vehicle length from the end walls (the schema's
-# bed.clearance.ends); to stay a few minutes' work the side walls (0.65 of the heavy
-# wheel's width away) and the bottom (0.6 diameters down) are closer than the schema's
-# clearances, so they are part of what is measured. A symmetry bed would halve the
-# spheres, but half of this wheel is 1.3 grains wide (bed.clearance.section).
 bed:
-  length: 0.5
-  width: 0.115
-  depth: 0.06
-  clearance: {sides: 0.65, depth: 0.6}
+  mode: treadmill
+  lateral: periodic
+  tile_length: 0.0465
+  length: 0.465
+  width: 0.0465
+  depth: 0.062
+  # Half the schema's clearances: a window of 10 tiles instead of 14, half the depth.
+  clearance: {ends: 0.5, depth: 0.5}
 vehicle:
   kind: wheel
-  diameter: 0.10
-  width: 0.04
-  mass: 3.0
-  outline: {type: straight_grousers, count: 12, height: 0.005, thickness: 0.002}
+  diameter: 0.124
+  width: 0.0465
+  # The mass per w D^2 of the earlier default wheel (3 kg on 0.04 m x (0.1 m)^2).
+  mass: 5.3624
+  outline: {type: straight_grousers, count: 12, height: 0.017, thickness: 0.0023}
   sets:
     - {name: "1", r: 1, s: 1, q: 1}
-    - {name: heavy, r: 1, s: 1.25, q: 1}
-    - {name: lunar, r: 1, s: 1, q: 0.16667}
+    - {name: moon, r: 1, s: 1, q: 0.16667}
+    - {name: moon-similar, r: 1, s: 1, q: 0.16667, stiffness: similar}
 simulation:
   timestep_safety: 0.5
   threads: 1
-  # In t sqrt(g/l), not in turns (the schema's default): 7 tau is 0.12-0.24 of a turn
-  # here, all this bed's 0.5 m leaves room for between its clearances; windows of turns
-  # need a longer bed or a treadmill (bed.mode).
-  drive: {tau: 7.0}             # the longest drive; runs stop earlier once converged
-  steady_start: {tau: 2.5}
-  # Coarse grains make noisy signals: stop a run once its mean power and velocity
-  # are known to 10 % (the schema default, 2 %, is for fine beds) on 20 effective
-  # samples. Within 7 tau these runs' velocities reach only 3-7 effective samples, so
-  # they run to the maximum: the report says so run by run (README, default campaign).
-  early_stop: {tolerance: 0.1, min_window: {tau: 3.0}, check_every: {tau: 0.5}}
+  drive: {turns: 3.0}
+  steady_start: {turns: 1.0}
+  early_stop: {enabled: false}

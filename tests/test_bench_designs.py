@@ -46,3 +46,46 @@ def test_a_pilot_design_is_a_valid_campaign_of_the_asked_resolution(lateral):
     footprints = [s["footprint"] for s in derive_sets(config)]
     tiles = round(bed["length"] / bed["tile_length"])
     assert tiles == max(clearance.fewest_tiles(bed, f) for f in footprints)
+
+
+def test_the_verification_verdicts_check_the_uncertainty_target_and_the_similar_sets_zero():
+    import pandas as pd
+
+    from bench.verify import verdicts
+
+    frame = pd.DataFrame(
+        [
+            # A similar set 1.5 uncertainties from zero, a real one with too wide a bar.
+            {
+                "set": "moon-similar",
+                "reference_rpm": 40.0,
+                "stiffness": "similar",
+                "power_error": 3.0,
+                "power_error_u": 2.0,
+                "seeds_paired": 3,
+                "tolerance_met": 1,
+            },
+            {
+                "set": "moon",
+                "reference_rpm": 40.0,
+                "stiffness": "material",
+                "power_error": 30.0,
+                "power_error_u": 4.0,
+                "seeds_paired": 3,
+                "tolerance_met": 0,
+            },
+            {
+                "set": "moon-similar",
+                "reference_rpm": 80.0,
+                "stiffness": "similar",
+                "power_error": -5.0,
+                "power_error_u": 2.0,
+                "seeds_paired": 2,
+                "tolerance_met": 1,
+            },
+        ]
+    )
+    similar, real, off = verdicts(frame, ("power",), target_u=3.0)
+    assert "u <= target" in similar and "consistent with 0" in similar and "NOT" not in similar
+    assert "u ABOVE target" in real and "consistent" not in real and "tolerance NOT met" in real
+    assert "NOT consistent with 0" in off and "2 seeds" in off

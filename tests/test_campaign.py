@@ -229,8 +229,8 @@ def test_report_options_do_not_change_run_parameters(tiny_config):
     assert expand(tiny_config).runs == before
 
 
-def test_default_and_paper_configs_are_valid():
-    for name in ("config.yaml", "paper-gsl.yaml"):
+def test_default_verify_and_paper_configs_are_valid():
+    for name in ("config.yaml", "verify.yaml", "paper-gsl.yaml"):
         c = campaign.load(ROOT / "config" / name)
         assert c.runs and c.beds
 

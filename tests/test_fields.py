@@ -1,0 +1,111 @@
+"""Coarse-grained fields from grains (analysis/fields.py), against answers known exactly."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from analysis import fields
+
+
+def _rotation(angles: tuple[float, float, float]) -> np.ndarray:
+    a, b, c = angles
+    rx = np.array([[1, 0, 0], [0, np.cos(a), -np.sin(a)], [0, np.sin(a), np.cos(a)]])
+    ry = np.array([[np.cos(b), 0, np.sin(b)], [0, 1, 0], [-np.sin(b), 0, np.cos(b)]])
+    rz = np.array([[np.cos(c), -np.sin(c), 0], [np.sin(c), np.cos(c), 0], [0, 0, 1]])
+    return rz @ ry @ rx
+
+
+def test_equal_contacts_along_three_axes_are_a_pressure_compression_positive():
+    force, branch, volume = 2.0, 0.01, 1e-6
+    axes = np.eye(3)
+    # A repulsive contact pushes each grain away from its neighbour: force against the branch.
+    sigma = fields.love_weber_stress(-force * axes, branch * axes, volume)
+    np.testing.assert_allclose(sigma, force * branch / volume * np.eye(3))
+    found = fields.invariants(sigma)
+    assert found.pressure == pytest.approx(force * branch / volume)
+    assert found.deviatoric == pytest.approx(0, abs=1e-9) and found.mobilised_friction == pytest.approx(
+        0, abs=1e-12
+    )
+
+
+@settings(max_examples=50, deadline=None)
+@given(st.tuples(*[st.floats(-3.1, 3.1)] * 3), st.floats(0.1, 10), st.floats(0.0, 5))
+def test_the_stress_turns_with_the_contacts_and_its_invariants_do_not(angles, major, minor):
+    rotation = _rotation(angles)
+    branches = np.array([[0.01, 0, 0], [0, 0.01, 0], [0, 0, 0.01]])
+    forces = -np.diag([major, minor, minor]) @ np.eye(3) * 1.0
+    sigma = fields.love_weber_stress(forces, branches, 1.0)
+    turned = fields.love_weber_stress(forces @ rotation.T, branches @ rotation.T, 1.0)
+    np.testing.assert_allclose(turned, rotation @ sigma @ rotation.T, atol=1e-12)
+    a, b = fields.invariants(sigma), fields.invariants(turned)
+    # Triaxial: p = (s1 + 2 s3) / 3, q = |s1 - s3|.
+    assert b.pressure == pytest.approx(0.01 * (major + 2 * minor) / 3)
+    assert b.deviatoric == pytest.approx(0.01 * abs(major - minor), abs=1e-12)
+    np.testing.assert_allclose(b.principal, a.principal, atol=1e-12)
+    if major > minor + 0.1:  # the major axis is the turned x axis
+        assert abs(b.directions[:, 0] @ rotation[:, 0]) == pytest.approx(1.0)
+
+
+def test_uniaxial_stress_mobilises_a_friction_of_three_and_tension_none():
+    found = fields.invariants(np.diag([3.0, 0.0, 0.0]))
+    assert (found.pressure, found.deviatoric, found.mobilised_friction) == pytest.approx((1.0, 3.0, 3.0))
+    assert np.isnan(fields.invariants(-np.eye(3)).mobilised_friction)
+
+
+def test_mismatched_contact_arrays_are_refused():
+    with pytest.raises(ValueError, match="must both be"):
+        fields.love_weber_stress(np.zeros((3, 3)), np.zeros((2, 3)), 1.0)
+
+
+def test_cells_average_their_points_and_mask_the_sparse_ones():
+    grid = fields.Grid.spanning((0.0, 0.3), (-0.1, 0.0), 0.1)
+    assert grid.shape == (3, 1)
+    sums = fields.FieldSums(grid, components=2)
+    x = np.array([0.05, 0.06, 0.15, 0.5])  # the last is off the grid
+    z = np.array([-0.05, -0.02, -0.05, -0.05])
+    sums.add(x, z, np.array([[1.0, 2.0], [3.0, 4.0], [5.0, 6.0], [7.0, 8.0]]))
+    means = sums.means(min_count=2)
+    np.testing.assert_allclose(means[0, 0], [2.0, 3.0])
+    assert means.mask[1, 0].all() and means.mask[2, 0].all()
+    np.testing.assert_array_equal(sums.count[:, 0], [2, 1, 0])
+
+
+def _grid_velocity(function, n: int = 7, spacing: float = 0.01):
+    x, z = np.meshgrid(spacing * np.arange(n), -spacing * np.arange(n), indexing="ij")
+    vx, vz = function(x, z)
+    return fields.strain_rates(vx, vz, spacing, -spacing, min_shear_rate=1e-9)
+
+
+@pytest.mark.parametrize(
+    "motion",
+    [lambda x, z: (0.3 + 0 * x, -0.1 + 0 * z), lambda x, z: (2.0 * z, -2.0 * x)],
+    ids=["translation", "rotation"],
+)
+def test_a_rigid_motion_has_no_strain_rate(motion):
+    rates = _grid_velocity(motion)
+    for component in (rates.xx, rates.zz, rates.xz, rates.volumetric, rates.shear):
+        np.testing.assert_allclose(component, 0.0, atol=1e-12)
+    assert np.isnan(rates.dilatancy).all()
+
+
+def test_simple_shear_is_isochoric_at_its_rate_and_a_dilation_has_a_ratio_of_root_three():
+    shear = _grid_velocity(lambda x, z: (5.0 * z, 0 * x))
+    np.testing.assert_allclose(shear.volumetric, 0.0, atol=1e-12)
+    np.testing.assert_allclose(shear.shear, 5.0)
+    np.testing.assert_allclose(shear.dilatancy, 0.0, atol=1e-12)
+    dilation = _grid_velocity(lambda x, z: (0.5 * x, 0.5 * z))
+    np.testing.assert_allclose(dilation.volumetric, 1.0)
+    # D = diag(a, 0, a): deviator a/3 (1, -2, 1), shear rate sqrt(2 * 6 a^2 / 9) = 2a / sqrt(3).
+    np.testing.assert_allclose(dilation.dilatancy, np.sqrt(3.0))
+
+
+def test_a_masked_cell_spoils_only_its_neighbours_rates():
+    x, z = np.meshgrid(0.01 * np.arange(6), 0.01 * np.arange(6), indexing="ij")
+    vx = np.ma.masked_array(3.0 * z, mask=np.zeros_like(z, dtype=bool))
+    vx.mask[2, 2] = True
+    rates = fields.strain_rates(vx, 0 * x, 0.01, 0.01)
+    assert np.isnan(rates.shear[2, 1]) and np.isnan(rates.shear[1, 2])
+    assert rates.shear[5, 5] == pytest.approx(3.0)
