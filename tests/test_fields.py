@@ -8,6 +8,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from analysis import fields
+from analysis.clumps import mean_grain_size
+from tests.conftest import yade_available
+from tests.test_physics import run_check
+from tests.test_tiles import settle, treadmill_config
 
 
 def _rotation(angles: tuple[float, float, float]) -> np.ndarray:
@@ -109,3 +113,26 @@ def test_a_masked_cell_spoils_only_its_neighbours_rates():
     rates = fields.strain_rates(vx, 0 * x, 0.01, 0.01)
     assert np.isnan(rates.shear[2, 1]) and np.isnan(rates.shear[1, 2])
     assert rates.shear[5, 5] == pytest.approx(3.0)
+
+
+@pytest.mark.yade
+@pytest.mark.skipif(not yade_available(), reason="YADE not installed")
+def test_a_bed_at_rest_carries_the_weight_above_each_layer_in_its_coarse_grained_stress(tmp_path):
+    config = treadmill_config(0.1, 5)
+    # Periodic along x (a tile) and across (a slab): no wall carries any of the weight.
+    config["bed"].update(lateral="periodic", width=0.06, depth=0.14)
+    spec = settle(tmp_path, config)
+    grain = mean_grain_size(spec["material"]["clumps"])
+    result = run_check(
+        tmp_path, "rest_stress", inputs={"bed": str(tmp_path / "tile.yade.gz")}, layer=2 * grain, gravity=9.81
+    )
+    z, sigma_zz, overburden = (np.array(result[k]) for k in ("z", "sigma_zz", "overburden"))
+    # Layers two grains thick (a grain's moment is binned whole at its centre), below the
+    # top two grain layers and clear of the floor's: the overburden within 5 %.
+    deep = (z < result["top"] - 3 * grain) & (z > 2 * grain)
+    assert deep.sum() >= 1, result
+    np.testing.assert_allclose(sigma_zz[deep], overburden[deep], rtol=0.05)
+    # Compression positive, and the horizontal stress a fraction of the vertical (K0, reported).
+    ratio = (np.array(result["sigma_xx"])[deep] + np.array(result["sigma_yy"])[deep]) / (2 * sigma_zz[deep])
+    assert (sigma_zz[deep] > 0).all() and ((ratio > 0.1) & (ratio < 2)).all(), ratio
+    print("K0 =", ratio)

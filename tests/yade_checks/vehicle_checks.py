@@ -433,6 +433,48 @@ def treadmill_join(params: dict) -> dict:
     return {"moved": moved, "before": before, "after": after, "tiles": len(state["tiles"])}
 
 
+def rest_stress(params: dict) -> dict:
+    """A settled bed at rest: its coarse-grained stress in layers a grain thick, and the weight above.
+
+    The bed is loaded as it was saved (its contacts and their forces with it) and stepped
+    once, since a loaded scene's contact geometry (the overlaps) is only recomputed by a
+    step. Per layer (the whole bed across, one cell along x): the Love-Weber stress
+    from the grains whose centres are in it, and the weight per area of the grains whose
+    centres are above the layer's middle.
+    """
+    from analysis import fields
+    from yade_scripts.common import material_ids
+    from yade_scripts.fields_sampler import grain_moments, grain_states
+
+    O.load(params["inputs"]["bed"])
+    O.step()
+    grain = material_ids()["grain"]
+    ids, centres, _, volumes = grain_states(grain)
+    moments = grain_moments(grain, {clump: row for row, clump in enumerate(ids)})
+    size = O.cell.size
+    area = float(size[0] * size[1])
+    layer = params["layer"]
+    layers = fields.Grid.spanning((0.0, 1.0), (0.0, float(centres[:, 2].max()) + layer), layer).z_edges
+    grid = fields.Grid(np.array([0.0, float(size[0])]), layers)
+    sums = fields.FieldSums(grid, components=9)
+    # One cell along x: wrap the unwrapped positions into the cell.
+    sums.add(np.mod(centres[:, 0], float(size[0])), centres[:, 2], moments.reshape(-1, 9))
+    sigma = sums.total[0].reshape(-1, 3, 3) / (area * layer)
+    _, z_mid = grid.centres
+    density = O.bodies[ids[0]].state.mass / volumes[0]
+    above = [float(params["gravity"] * density * volumes[centres[:, 2] > z].sum() / area) for z in z_mid]
+    return {
+        "z": z_mid.tolist(),
+        "grains": sums.count[0].tolist(),
+        "sigma_zz": sigma[:, 2, 2].tolist(),
+        "sigma_xx": sigma[:, 0, 0].tolist(),
+        "sigma_yy": sigma[:, 1, 1].tolist(),
+        "sigma_xz": sigma[:, 0, 2].tolist(),
+        "overburden": above,
+        "top": float(centres[:, 2].max()),
+    }
+
+
 def registries(params: dict) -> dict:
     """What the YADE side registers: its vehicle classes by kind and its samplers by quantity."""
     from yade_scripts.sampling import SAMPLERS
@@ -443,6 +485,7 @@ def registries(params: dict) -> dict:
 
 CHECKS = {
     "registries": registries,
+    "rest_stress": rest_stress,
     "tile_joins": tile_joins,
     "treadmill_join": treadmill_join,
     "free_fall": free_fall,
