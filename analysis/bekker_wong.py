@@ -86,15 +86,28 @@ class WheelForces:
 
 
 def integrate(
-    theta: np.ndarray, sigma: np.ndarray, tau: np.ndarray, *, radius: float, width: float
+    theta: np.ndarray,
+    sigma: np.ndarray,
+    tau: np.ndarray,
+    *,
+    radius: float,
+    width: float,
+    bin_widths: np.ndarray | None = None,
 ) -> WheelForces:
     """Load, drawbar pull and torque: ``r b int (sigma cos + tau sin)``, ``r b int (tau cos - sigma sin)``,
-    ``r^2 b int tau`` over ``theta``."""
-    theta = np.asarray(theta, dtype=float)
+    ``r^2 b int tau`` over ``theta``: by the trapezoid rule over samples of a smooth distribution, or,
+    given ``bin_widths``, as sums over bins centred on ``theta`` (binned rim stresses)."""
+    theta, sigma, tau = (np.asarray(a, dtype=float) for a in (theta, sigma, tau))
+
+    def integral(values: np.ndarray) -> float:
+        if bin_widths is not None:
+            return float(np.sum(values * bin_widths))
+        return float(np.sum(0.5 * (values[1:] + values[:-1]) * np.diff(theta)))
+
     return WheelForces(
-        load=radius * width * float(np.trapezoid(sigma * np.cos(theta) + tau * np.sin(theta), theta)),
-        drawbar_pull=radius * width * float(np.trapezoid(tau * np.cos(theta) - sigma * np.sin(theta), theta)),
-        torque=radius**2 * width * float(np.trapezoid(tau, theta)),
+        load=radius * width * integral(sigma * np.cos(theta) + tau * np.sin(theta)),
+        drawbar_pull=radius * width * integral(tau * np.cos(theta) - sigma * np.sin(theta)),
+        torque=radius**2 * width * integral(tau),
     )
 
 

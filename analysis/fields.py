@@ -160,3 +160,47 @@ def strain_rates(
     with np.errstate(divide="ignore", invalid="ignore"):
         dilatancy = np.where(shear > min_shear_rate, volumetric / shear, np.nan)
     return StrainRates(xx=xx, zz=zz, xz=xz, volumetric=volumetric, shear=shear, dilatancy=dilatancy)
+
+
+@dataclass(frozen=True)
+class RimStresses:
+    """Normal and shear stress on a wheel's rim per angular bin (Pa), from its contact forces.
+
+    ``theta``: bin centres from the bottom dead centre, positive towards the front (rad).
+    ``normal``: the soil's push on the rim towards the axle; ``shear``: the soil's pull on
+    the rim against its motion (forward at the bottom of a wheel driven forward), both per
+    area ``r b dtheta`` of the rim circle. Their integrals (``analysis.bekker_wong.integrate``)
+    are the contact forces' load and drawbar pull (exactly for contacts at the bins' centres,
+    to within the bins' width otherwise), and ``r`` times the shear force is the
+    torque the forces resist the drive with at the rim's radius (a grouser's contact, further
+    out, resists with its own longer lever; contact rolling moments are not stresses).
+    """
+
+    edges: np.ndarray
+    theta: np.ndarray
+    normal: np.ndarray
+    shear: np.ndarray
+
+
+def rim_stresses(
+    theta: np.ndarray,
+    force_x: np.ndarray,
+    force_z: np.ndarray,
+    *,
+    edges: np.ndarray,
+    radius: float,
+    width: float,
+) -> RimStresses:
+    """Bin contact forces on the rim (at angles ``theta``, forces on the wheel) into rim stresses."""
+    theta, force_x, force_z = (np.asarray(a, dtype=float) for a in (theta, force_x, force_z))
+    edges = np.asarray(edges, dtype=float)
+    # Towards the axle (-r_hat) and against the rim's motion, at each contact's own angle.
+    normal = -np.sin(theta) * force_x + np.cos(theta) * force_z
+    shear = np.cos(theta) * force_x + np.sin(theta) * force_z
+    area = radius * width * np.diff(edges)
+    return RimStresses(
+        edges=edges,
+        theta=0.5 * (edges[1:] + edges[:-1]),
+        normal=np.histogram(theta, edges, weights=normal)[0] / area,
+        shear=np.histogram(theta, edges, weights=shear)[0] / area,
+    )

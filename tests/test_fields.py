@@ -136,3 +136,50 @@ def test_a_bed_at_rest_carries_the_weight_above_each_layer_in_its_coarse_grained
     ratio = (np.array(result["sigma_xx"])[deep] + np.array(result["sigma_yy"])[deep]) / (2 * sigma_zz[deep])
     assert (sigma_zz[deep] > 0).all() and ((ratio > 0.1) & (ratio < 2)).all(), ratio
     print("K0 =", ratio)
+
+
+@pytest.mark.yade
+@pytest.mark.skipif(not yade_available(), reason="YADE not installed")
+def test_a_bed_in_rigid_translation_has_a_uniform_velocity_field_and_no_strain_rate(tmp_path):
+    spec = settle(tmp_path, treadmill_config(0.1, 5))
+    grain = mean_grain_size(spec["material"]["clumps"])
+    velocity = [0.3, 0.0, -0.1]
+    result = run_check(
+        tmp_path,
+        "rigid_fields",
+        inputs={"bed": str(tmp_path / "tile.yade.gz")},
+        velocity=velocity,
+        cell=grain,
+        min_count=1,
+    )
+    assert result["cells_with_rates"] > 0 and result["cells_kept"] <= result["cells"]
+    assert result["vx"] == pytest.approx([0.3, 0.3], abs=1e-12)
+    assert result["vz"] == pytest.approx([-0.1, -0.1], abs=1e-12)
+    assert result["largest_rate"] < 1e-9  # round-off of the central differences of a constant
+
+
+def test_rim_stresses_of_contacts_at_their_bins_centres_integrate_back_to_the_forces():
+    from analysis import bekker_wong
+
+    edges = np.linspace(-np.pi / 2, np.pi / 2, 37)
+    centres = 0.5 * (edges[1:] + edges[:-1])
+    rng = np.random.default_rng(4)
+    theta = rng.choice(centres, 200)
+    force_x, force_z = rng.normal(0.1, 0.5, 200), rng.uniform(0.0, 1.0, 200)
+    rim = fields.rim_stresses(theta, force_x, force_z, edges=edges, radius=0.05, width=0.02)
+    forces = bekker_wong.integrate(
+        rim.theta, rim.normal, rim.shear, radius=0.05, width=0.02, bin_widths=np.diff(edges)
+    )
+    assert forces.load == pytest.approx(force_z.sum(), rel=1e-12)
+    assert forces.drawbar_pull == pytest.approx(force_x.sum(), rel=1e-12)
+    # Torque at the rim's radius: r times the forces' components against the rim's motion.
+    shear = np.cos(theta) * force_x + np.sin(theta) * force_z
+    assert forces.torque == pytest.approx(0.05 * shear.sum(), rel=1e-12)
+    # A push straight up at the bottom dead centre is all normal stress; a forward pull all shear.
+    up = fields.rim_stresses(
+        np.array([0.0]), np.array([0.0]), np.array([1.0]), edges=edges, radius=0.05, width=0.02
+    )
+    ahead = fields.rim_stresses(
+        np.array([0.0]), np.array([1.0]), np.array([0.0]), edges=edges, radius=0.05, width=0.02
+    )
+    assert up.normal.sum() > 0 and up.shear.sum() == 0 and ahead.shear.sum() > 0 and ahead.normal.sum() == 0

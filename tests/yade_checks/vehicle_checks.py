@@ -475,6 +475,44 @@ def rest_stress(params: dict) -> dict:
     }
 
 
+def rigid_fields(params: dict) -> dict:
+    """A settled bed given one rigid translation: its binned velocity field and strain rates.
+
+    Every grain gets the velocity ``params["velocity"]`` (no spin) and the scene is not
+    stepped; the grains are binned on an x-z grid of ``params["cell"]`` as a run bins them.
+    """
+    from analysis import fields
+    from yade_scripts.common import material_ids
+    from yade_scripts.fields_sampler import grain_states
+
+    O.load(params["inputs"]["bed"])
+    grain = material_ids()["grain"]
+    ids, *_ = grain_states(grain)
+    for clump in ids:
+        O.bodies[clump].state.vel = Vector3(*params["velocity"])
+        O.bodies[clump].state.angVel = Vector3(0, 0, 0)
+    _, centres, velocities, _ = grain_states(grain)
+    cell = params["cell"]
+    grid = fields.Grid.spanning(
+        (float(centres[:, 0].min()), float(centres[:, 0].max())), (0.0, float(centres[:, 2].max())), cell
+    )
+    sums = fields.FieldSums(grid, components=2)
+    sums.add(centres[:, 0], centres[:, 2], velocities[:, [0, 2]])
+    means = sums.means(min_count=params["min_count"])
+    rates = fields.strain_rates(means[..., 0], means[..., 1], cell, cell)
+    finite = np.isfinite(rates.shear)
+    return {
+        "cells": int(means.mask[..., 0].size),
+        "cells_kept": int((~means.mask[..., 0]).sum()),
+        "cells_with_rates": int(finite.sum()),
+        "vx": [float(means[..., 0].min()), float(means[..., 0].max())],
+        "vz": [float(means[..., 1].min()), float(means[..., 1].max())],
+        "largest_rate": float(
+            max(np.nanmax(np.abs(r)) for r in (rates.xx, rates.zz, rates.xz, rates.volumetric, rates.shear))
+        ),
+    }
+
+
 def registries(params: dict) -> dict:
     """What the YADE side registers: its vehicle classes by kind and its samplers by quantity."""
     from yade_scripts.sampling import SAMPLERS
@@ -486,6 +524,7 @@ def registries(params: dict) -> dict:
 CHECKS = {
     "registries": registries,
     "rest_stress": rest_stress,
+    "rigid_fields": rigid_fields,
     "tile_joins": tile_joins,
     "treadmill_join": treadmill_join,
     "free_fall": free_fall,
