@@ -115,16 +115,24 @@ def test_a_masked_cell_spoils_only_its_neighbours_rates():
     assert rates.shear[5, 5] == pytest.approx(3.0)
 
 
-@pytest.mark.yade
-@pytest.mark.skipif(not yade_available(), reason="YADE not installed")
-def test_a_bed_at_rest_carries_the_weight_above_each_layer_in_its_coarse_grained_stress(tmp_path):
+@pytest.fixture(scope="module")
+def slab_tile(tmp_path_factory):
+    """A settled tile periodic along x (a tile) and across (a slab), nine grains deep: (folder, spec)."""
+    if not yade_available():
+        pytest.skip("YADE not installed")
+    where = tmp_path_factory.mktemp("slab-tile")
     config = treadmill_config(0.1, 5)
-    # Periodic along x (a tile) and across (a slab): no wall carries any of the weight.
     config["bed"].update(lateral="periodic", width=0.06, depth=0.14)
-    spec = settle(tmp_path, config)
+    return where, settle(where, config)
+
+
+@pytest.mark.yade
+def test_a_bed_at_rest_carries_the_weight_above_each_layer_in_its_coarse_grained_stress(tmp_path, slab_tile):
+    # No wall carries any of the weight: the slab is periodic along x and across.
+    bed, spec = slab_tile
     grain = mean_grain_size(spec["material"]["clumps"])
     result = run_check(
-        tmp_path, "rest_stress", inputs={"bed": str(tmp_path / "tile.yade.gz")}, layer=2 * grain, gravity=9.81
+        tmp_path, "rest_stress", inputs={"bed": str(bed / "tile.yade.gz")}, layer=2 * grain, gravity=9.81
     )
     z, sigma_zz, overburden = (np.array(result[k]) for k in ("z", "sigma_zz", "overburden"))
     # Layers two grains thick (a grain's moment is binned whole at its centre), below the
@@ -139,15 +147,14 @@ def test_a_bed_at_rest_carries_the_weight_above_each_layer_in_its_coarse_grained
 
 
 @pytest.mark.yade
-@pytest.mark.skipif(not yade_available(), reason="YADE not installed")
-def test_a_bed_in_rigid_translation_has_a_uniform_velocity_field_and_no_strain_rate(tmp_path):
-    spec = settle(tmp_path, treadmill_config(0.1, 5))
+def test_a_bed_in_rigid_translation_has_a_uniform_velocity_field_and_no_strain_rate(tmp_path, slab_tile):
+    bed, spec = slab_tile
     grain = mean_grain_size(spec["material"]["clumps"])
     velocity = [0.3, 0.0, -0.1]
     result = run_check(
         tmp_path,
         "rigid_fields",
-        inputs={"bed": str(tmp_path / "tile.yade.gz")},
+        inputs={"bed": str(bed / "tile.yade.gz")},
         velocity=velocity,
         cell=grain,
         min_count=1,
