@@ -134,13 +134,14 @@ def main(argv: list[str] | None = None) -> int:
         f"{bed['depth']} m (treadmill of {bed['tile_length']} m tiles), sets "
         f"{', '.join(s['name'] for s in vehicle['sets'])}, {len(campaign.runs)} runs"
     )
-    ratios, lines = [], []
+    ratios, rates, lines = [], [], []
     for speed in range(1, len(args.rpm) + 1):
         run_id = f"set1_speed{speed}_seed1"
         started = time.time()
         summary = job(config, run_id, OUT / config["campaign"] / run_id, f"pilot-{run_id}")
         turns = summary["window_revolutions"]
         ratios.append(summary["sphere_steps_total"] / cost.run_sphere_steps(campaign.runs[run_id]))
+        rates.append(summary["sphere_steps_total"] / summary["wall_time_s"])
         lines.append(
             f"{args.rpm[speed - 1]:5.1f} rpm: {summary['spheres']} spheres, "
             f"{summary['sphere_steps_total']:.3g} sphere-steps, {summary['wall_time_s']:.0f} s wall "
@@ -154,11 +155,13 @@ def main(argv: list[str] | None = None) -> int:
         )
     measured_over_model = sum(ratios) / len(ratios)
     work = sum(cost.run_sphere_steps(run) for run in campaign.runs.values()) * measured_over_model
-    rate = 1.3e6  # sphere-steps/s a core, measured on this machine for beds of a few thousand spheres
+    # The runs' own throughput (sphere-steps over wall seconds, lowering included), not a
+    # machine constant: it falls with the scene's size and with what else runs.
+    rate = sum(rates) / len(rates)
     lines.append(
         f"whole design: {work:.3g} sphere-steps (the cost model's bound times {measured_over_model:.2f}, "
-        f"the runs' measured share of it), {work / rate / 3600:.2f} core-hours at {rate:.2g} "
-        f"sphere-steps/s, {work / rate / 3600 / 2:.2f} h of wall on 2 cores"
+        f"the runs' measured share of it), {work / rate / 3600:.2f} core-hours at the runs' {rate:.2g} "
+        f"sphere-steps/s a core, {work / rate / 3600 / 2:.2f} h of wall on 2 cores"
     )
     print("\n".join(lines))
     return 0

@@ -40,11 +40,12 @@ def verdicts(frame: pd.DataFrame, quantities: tuple[str, ...], target_u: float) 
     lines = []
     for row in frame.itertuples(index=False):
         row = row._asdict()
-        parts = [f"set {row['set']:>14} at {row['reference_rpm']:g} rpm ({row['stiffness']} stiffness):"]
+        stiffness = row.get("stiffness", "material")
+        parts = [f"set {row['set']:>14} at {row['reference_rpm']:g} rpm ({stiffness} stiffness):"]
         for q in quantities:
             error, u = row[f"{q}_error"], row[f"{q}_error_u"]
             checks = ["u <= target" if u <= target_u else "u ABOVE target"]
-            if row["stiffness"] == "similar":
+            if stiffness == "similar":
                 checks.append("consistent with 0" if abs(error) <= 2 * u else "NOT consistent with 0")
             parts.append(f"{q} {error:+.2f} +- {u:.2f} % ({', '.join(checks)})")
         parts.append(f"{row['seeds_paired']} seeds, tolerance {'met' if row['tolerance_met'] else 'NOT met'}")
