@@ -60,6 +60,9 @@ def job_key(params: dict) -> str:
     # The layout of the samples a run's state holds: a checkpoint written with other columns
     # would be resumed with rows of two layouts.
     parts["series_columns"] = list(quantities.SERIES_NAMES)
+    # Where the samples are kept: a checkpoint that held them in its state (before the side
+    # file) would resume with its earlier samples silently dropped.
+    parts["series_storage"] = "side-file"
     meta = params.get("inputs", {}).get("meta")
     if meta:
         with open(meta, "rb") as handle:
