@@ -6,6 +6,8 @@ PYTHON ?= python3
 VENV := .venv
 CONFIG ?= config/config.yaml
 CORES ?= all
+# pytest-xdist workers of `make test` (tests that share a campaign stay on one worker).
+TEST_WORKERS ?= 2
 SNAKEMAKE := $(VENV)/bin/snakemake
 SNAKEMAKE_FLAGS := --configfile $(CONFIG) --cores $(CORES) --rerun-incomplete --keep-going --printshellcmds
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
@@ -56,7 +58,7 @@ status: setup
 
 test: setup
 	$(VENV)/bin/ruff check .
-	$(VENV)/bin/python -m pytest
+	$(VENV)/bin/python -m pytest -n $(TEST_WORKERS) --dist loadgroup
 
 lint: setup
 	$(VENV)/bin/ruff check .

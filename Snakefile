@@ -17,8 +17,10 @@ localrules:
     all,
     run_table,
     collect,
+    collect_fields,
     errors,
     report,
+    fields_report,
 
 
 rule all:
@@ -26,6 +28,8 @@ rule all:
     input:
         f"{RESULTS}/summary.nc",
         f"{RESULTS}/timeseries.nc",
+        f"{RESULTS}/fields.nc",
         f"{RESULTS}/errors.nc",
         f"{RESULTS}/errors.csv",
         f"{RESULTS}/report/index.html",
+        f"{RESULTS}/report/fields.html",

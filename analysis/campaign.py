@@ -13,10 +13,11 @@ import copy
 import dataclasses
 import hashlib
 import json
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from analysis import clearance, config_checks, gsl, lateral
+from analysis import clearance, config_checks, fields, gsl, lateral
 from analysis.clumps import mean_grain_size, smallest_member_radius
 from analysis.config import load_config
 
@@ -220,6 +221,59 @@ def _drive(sim: dict, *, omega: float, gravity: float, length: float) -> dict:
     }
 
 
+# The files a run writes in its folder, by the name its parameters' ``outputs`` give them.
+RUN_OUTPUTS = {"series": "timeseries.csv", "summary": "summary.json", "fields": "fields.npz"}
+
+
+def run_outputs(folder) -> dict[str, str]:
+    """A run's ``outputs`` parameters for a run written into ``folder``."""
+    return {name: str(Path(folder) / file) for name, file in RUN_OUTPUTS.items()}
+
+
+def _fields(config: dict, s: dict, *, omega: float, length: float, grain: float) -> dict:
+    """A run's field-sampling parameters (``fields`` of the config, in metres and samples).
+
+    The grid is laid out in the law's length ``length``, so that with ``spacing`` in
+    vehicle lengths every set's grid is the same in ``x / l`` and ``z / l``.
+    """
+    spec, bed, sim = config["fields"], config["bed"], config["simulation"]
+    every_tau = duration_tau(spec["every"], omega=omega, gravity=s["gravity"], length=length)
+    ((unit, size),) = spec["spacing"].items()
+    grid = fields.Grid.spanning(
+        (spec["x"][0] * length, spec["x"][1] * length),
+        (spec["z"][0] * length, spec["z"][1] * length),
+        size * (length if unit == "lengths" else grain),
+    )
+    band_width = spec["band_grains"] * grain
+    screw = config["vehicle"]["kind"] == "screw"
+    # Through the middle of a pontoon (the pair straddles y = 0) or of the wheel.
+    centre = s["shape"]["separation"] / 2 if screw else 0.0
+    if lateral.is_periodic_across(bed):
+        band, band_width = None, lateral.simulated_width(bed)
+    elif bed["lateral"] == "symmetry" and not screw:
+        band = (0.0, band_width)  # next to the plane, the stress paper's glass wall
+    else:
+        band = (centre - band_width / 2, centre + band_width / 2)
+    rim = None
+    if not screw:
+        rim = {
+            "edges": [-math.pi + 2 * math.pi * k / spec["rim_bins"] for k in range(spec["rim_bins"] + 1)],
+            "radius": s["diameter"] / 2,
+            "width": s["width"] * lateral.section_fraction(bed, s["footprint"].width),
+        }
+    return {
+        "enabled": spec["enabled"],
+        "every_samples": max(1, round(every_tau / sim["sample_interval_tau"])),
+        "x_edges": grid.x_edges.tolist(),
+        "z_edges": grid.z_edges.tolist(),
+        "band": band,
+        "band_width": band_width,
+        "min_samples": spec["min_samples"],
+        "length": length,
+        "rim": rim,
+    }
+
+
 def expand(config: dict) -> Campaign:
     """Expand a validated config into beds and runs; raises :class:`analysis.config.ConfigError`."""
     config_checks.check_sets(config)
@@ -231,6 +285,7 @@ def expand(config: dict) -> Campaign:
     sets = derive_sets(config)
     config_checks.check_design(config, sets)
     config_checks.check_box(config, sets, grain)
+    config_checks.check_fields(config, sets)
 
     campaign = Campaign(config=config, name=config["campaign"], sets=sets)
     bed_common = {
@@ -282,6 +337,7 @@ def expand(config: dict) -> Campaign:
                         "section_fraction": lateral.section_fraction(config["bed"], s["footprint"].width),
                     },
                     "drive": _drive(sim, omega=omega, gravity=s["gravity"], length=s[law.length_key]),
+                    "fields": _fields(config, s, omega=omega, length=s[law.length_key], grain=grain),
                     "track": dataclasses.asdict(clearance.track(config["bed"], s["footprint"])),
                 }
     return campaign

@@ -178,3 +178,19 @@ def check_lateral(config: dict, grain: float) -> None:
             f"config key bed.width: the slab's period {bed['width']} m is under three grain sizes "
             f"({grain:.3g} m)"
         )
+
+
+def check_fields(config: dict, sets: list[dict]) -> None:
+    """The fields' grid is one grid in the law's variables: its extent ordered, its spacing comparable."""
+    spec = config["fields"]
+    for key in ("x", "z"):
+        low, high = spec[key]
+        if not low < high:
+            raise ConfigError(f"config key fields.{key}: [{low}, {high}] must run from low to high")
+    length_key = vehicle_kind(config).law.length_key
+    lengths = {s["name"]: s[length_key] for s in sets}
+    if "grains" in spec["spacing"] and len({round(v, 12) for v in lengths.values()}) > 1:
+        raise ConfigError(
+            "config key fields.spacing: {grains: n} makes a different grid in x/l for sets of "
+            f"different {length_key} ({lengths}); give the spacing in vehicle lengths, {{lengths: x}}"
+        )

@@ -119,7 +119,8 @@ def clear(results: Path, run_ids: list[str], bed_ids: Sequence[str] = ()) -> dic
         _move_aside(results / "beds" / bed_id, "bed.json", "bed.yade.gz")
     failed = failed_summaries(results, run_ids)
     for run_id in failed:
-        _move_aside(results / "runs" / run_id, "summary.json", "timeseries.csv")
+        _move_aside(results / "runs" / run_id, "summary.json", "timeseries.csv", "fields.npz")
     if failed:
         (results / "summary.nc").unlink(missing_ok=True)
+        (results / "fields.nc").unlink(missing_ok=True)
     return failed

@@ -149,6 +149,9 @@ def strain_rates(
     """
     vx = np.ma.filled(np.ma.asarray(vx, dtype=float), np.nan)
     vz = np.ma.filled(np.ma.asarray(vz, dtype=float), np.nan)
+    if min(vx.shape) < 2:  # no neighbour to difference with
+        nan = np.full(vx.shape, np.nan)
+        return StrainRates(xx=nan, zz=nan, xz=nan, volumetric=nan, shear=nan, dilatancy=nan)
     dvx_dx, dvx_dz = np.gradient(vx, spacing_x, spacing_z)
     dvz_dx, dvz_dz = np.gradient(vz, spacing_x, spacing_z)
     xx, zz, xz = dvx_dx, dvz_dz, 0.5 * (dvx_dz + dvz_dx)
@@ -203,4 +206,392 @@ def rim_stresses(
         theta=0.5 * (edges[1:] + edges[:-1]),
         normal=np.histogram(theta, edges, weights=normal)[0] / area,
         shear=np.histogram(theta, edges, weights=shear)[0] / area,
+    )
+
+
+# ------------------------------------------------------------- a scene as arrays
+# What a sample of a run's fields needs from the YADE scene, read once per sample into
+# arrays (``yade_scripts.fields_sampler.read_scene``) so that everything after the read
+# is vectorised: a Python loop over a bed's contacts costs tens of DEM steps a sample.
+
+
+@dataclass(frozen=True)
+class SceneArrays:
+    """A scene's real contacts and its bodies, as arrays.
+
+    Contacts: ``id1``, ``id2`` (body ids), ``force`` on the second body (its opposite acts
+    on the first; YADE's ``normalForce + shearForce``), ``normal`` from the first body to
+    the second, ``overlap`` (penetration depth). Bodies, indexed by body id (rows of
+    absent ids hold ``clump = -1``, ``material = -1``): ``clump`` (the clump a member
+    belongs to, -1 for others), ``material`` id (-1 for clumps), sphere ``radius`` (0 for
+    other shapes), ``mass``, ``position`` and ``velocity``.
+    """
+
+    id1: np.ndarray
+    id2: np.ndarray
+    force: np.ndarray
+    normal: np.ndarray
+    overlap: np.ndarray
+    clump: np.ndarray
+    material: np.ndarray
+    radius: np.ndarray
+    mass: np.ndarray
+    position: np.ndarray
+    velocity: np.ndarray
+
+    @classmethod
+    def from_rows(cls, contacts: list[tuple], bodies: list[tuple]) -> SceneArrays:
+        """From rows ``(id1, id2, fx, fy, fz, nx, ny, nz, overlap)`` and
+        ``(id, clump, material, radius, mass, x, y, z, vx, vy, vz)``."""
+        c = np.array(contacts, dtype=float).reshape(-1, 9)
+        b = np.array(bodies, dtype=float).reshape(-1, 11)
+        ids = b[:, 0].astype(int)
+        size = int(ids.max()) + 1 if len(ids) else 0
+
+        def per_id(values: np.ndarray, fill: float) -> np.ndarray:
+            out = np.full((size, *values.shape[1:]), fill, dtype=values.dtype)
+            out[ids] = values
+            return out
+
+        return cls(
+            id1=c[:, 0].astype(int),
+            id2=c[:, 1].astype(int),
+            force=c[:, 2:5],
+            normal=c[:, 5:8],
+            overlap=c[:, 8],
+            clump=per_id(b[:, 1].astype(int), -1),
+            material=per_id(b[:, 2].astype(int), -1),
+            radius=per_id(b[:, 3], 0.0),
+            mass=per_id(b[:, 4], 0.0),
+            position=per_id(b[:, 5:8], 0.0),
+            velocity=per_id(b[:, 8:11], 0.0),
+        )
+
+
+@dataclass(frozen=True)
+class Grains:
+    """The grains of a scene (clumps of grain-material spheres): ids, centres, velocities, volumes."""
+
+    ids: np.ndarray
+    centres: np.ndarray
+    velocities: np.ndarray
+    volumes: np.ndarray
+
+    def rows(self, size: int) -> np.ndarray:
+        """Row of each body id's grain (-1 for ids that are no grain), ``size`` ids long."""
+        rows = np.full(size, -1)
+        rows[self.ids] = np.arange(len(self.ids))
+        return rows
+
+
+def grains(scene: SceneArrays, grain_material: int, density: float) -> Grains:
+    """The scene's grains: clumps whose members are of ``grain_material`` (of ``density`` kg/m^3)."""
+    members = scene.material == grain_material
+    ids = np.unique(scene.clump[members & (scene.clump >= 0)])
+    return Grains(
+        ids=ids,
+        centres=scene.position[ids],
+        velocities=scene.velocity[ids],
+        volumes=scene.mass[ids] / density,
+    )
+
+
+def grain_moments(scene: SceneArrays, grain_material: int, rows: np.ndarray, count: int) -> np.ndarray:
+    """Per grain row, ``-sum_c f (x_c - X)`` over its members' contacts, ``(count, 3, 3)``.
+
+    ``f`` is the force on the grain, ``X`` the grain's centre and ``x_c`` the contact
+    point, taken from the member sphere's own centre along the normal
+    (``R - overlap / 2``), never from the other body's position, so that contacts across
+    a periodic cell's boundary need no image shift. Summed over a cell's grains and
+    divided by its volume this is the cell's Love-Weber stress, compression positive.
+    """
+    moments = np.zeros((count, 3, 3))
+    for body, on_body, towards_other in (
+        (scene.id1, -scene.force, scene.normal),
+        (scene.id2, scene.force, -scene.normal),
+    ):
+        grain_member = (scene.material[body] == grain_material) & (scene.clump[body] >= 0)
+        member = body[grain_member]
+        row = rows[scene.clump[member]]
+        kept = row >= 0
+        member, row = member[kept], row[kept]
+        lever = (scene.radius[member] - 0.5 * scene.overlap[grain_member][kept])[:, None]
+        contact = scene.position[member] + towards_other[grain_member][kept] * lever
+        branch = contact - scene.position[scene.clump[member]]
+        np.add.at(moments, row, -np.einsum("ci,cj->cij", on_body[grain_member][kept], branch))
+    return moments
+
+
+@dataclass(frozen=True)
+class VehicleContacts:
+    """A vehicle's contacts: the force on the vehicle, the contact point and the normal, ``(n, 3)`` each."""
+
+    force: np.ndarray
+    point: np.ndarray
+    normal: np.ndarray
+
+
+def vehicle_contacts(scene: SceneArrays, members: np.ndarray) -> VehicleContacts:
+    """The contacts of the bodies ``members`` (the vehicle's facets) with anything not in it.
+
+    The contact point is taken from the other body's sphere, ``R - overlap / 2`` along the
+    normal towards the vehicle; the force is the one on the vehicle.
+    """
+    is_member = np.zeros(len(scene.clump), dtype=bool)
+    is_member[members] = True
+    first = is_member[scene.id1] & ~is_member[scene.id2]
+    second = is_member[scene.id2] & ~is_member[scene.id1]
+    other = np.concatenate([scene.id2[first], scene.id1[second]])
+    # The normal points from the first body to the second: from the vehicle to the grain
+    # when the vehicle is first. ``towards`` points from the grain to the vehicle.
+    towards = np.concatenate([-scene.normal[first], scene.normal[second]])
+    overlap = np.concatenate([scene.overlap[first], scene.overlap[second]])
+    point = scene.position[other] + towards * (scene.radius[other] - 0.5 * overlap)[:, None]
+    force = np.concatenate([-scene.force[first], scene.force[second]])
+    return VehicleContacts(force=force, point=point, normal=towards)
+
+
+# ------------------------------------------------------- a run's steady fields
+# Per grain sample: ground-frame velocity (x, z), volume, and the moment's in-plane and
+# out-of-plane components (the Love-Weber stress of a cell is their sum over its grains
+# over the cell's volume).
+GRAIN_VALUES = ("vx", "vz", "volume", "m_xx", "m_yy", "m_zz", "m_xz", "m_zx")
+_MOMENT_INDEX = {"m_xx": (0, 0), "m_yy": (1, 1), "m_zz": (2, 2), "m_xz": (0, 2), "m_zx": (2, 0)}
+# Per rim bin, summed over samples: contacts, and the contact forces on the wheel resolved
+# towards the axle (normal) and against the rim's motion (shear), their x and z
+# components, and their torque about the axle (+y).
+RIM_VALUES = ("contacts", "normal", "shear", "force_x", "force_z", "torque")
+# Per sample, summed: the vehicle's measured contact force (x, z) and drive torque.
+MEASURED_VALUES = ("force_x", "force_z", "drive_torque")
+
+
+@dataclass(frozen=True)
+class FieldLayout:
+    """Where a run's fields are binned, in metres.
+
+    ``x_edges`` relative to the axle along travel, ``z_edges`` relative to the undisturbed
+    mean surface (up positive); ``band`` the grains' ``y`` range binned (``None``: the
+    whole width, a periodic slab's) and ``band_width`` its width, the cells' depth across;
+    ``rim_edges`` the rim's angle bins from the bottom dead centre (rad, positive
+    forward) with the rim's ``rim_radius`` and simulated ``rim_width`` (``None``: no rim,
+    a screw); a cell is reported where at least ``min_samples`` grain samples fell.
+    """
+
+    x_edges: np.ndarray
+    z_edges: np.ndarray
+    band: tuple[float, float] | None
+    band_width: float
+    rim_edges: np.ndarray | None
+    rim_radius: float
+    rim_width: float
+    min_samples: int
+
+    @classmethod
+    def from_params(cls, fields: dict) -> FieldLayout:
+        """From a run's ``fields`` parameters (``analysis.campaign``)."""
+        rim = fields.get("rim")
+        return cls(
+            x_edges=np.asarray(fields["x_edges"], dtype=float),
+            z_edges=np.asarray(fields["z_edges"], dtype=float),
+            band=tuple(fields["band"]) if fields["band"] is not None else None,
+            band_width=float(fields["band_width"]),
+            rim_edges=np.asarray(rim["edges"], dtype=float) if rim else None,
+            rim_radius=float(rim["radius"]) if rim else 0.0,
+            rim_width=float(rim["width"]) if rim else 0.0,
+            min_samples=int(fields["min_samples"]),
+        )
+
+    @property
+    def grid(self) -> Grid:
+        return Grid(self.x_edges, self.z_edges)
+
+    @property
+    def cell_volumes(self) -> np.ndarray:
+        """Each cell's volume, ``(nx, nz)`` m^3."""
+        return np.outer(np.diff(self.x_edges), np.diff(self.z_edges)) * self.band_width
+
+
+class SteadyFields:
+    """The sums a run's steady fields are made of, sample by sample (memory fixed by the grid).
+
+    :meth:`add` bins one sample: the grains in the band by their centre relative to the
+    axle and the surface, and the vehicle's rim contacts (not its side faces: contacts
+    whose normal lies within 60 degrees of the axle are left out) by their angle about
+    the axle. :meth:`arrays` and :meth:`from_arrays` are what a checkpoint and the run's
+    output hold.
+    """
+
+    def __init__(self, layout: FieldLayout) -> None:
+        self.layout = layout
+        self.samples = 0
+        self.grains = FieldSums(layout.grid, len(GRAIN_VALUES))
+        bins = 0 if layout.rim_edges is None else len(layout.rim_edges) - 1
+        self.rim = np.zeros((bins, len(RIM_VALUES)))
+        self.measured = np.zeros(len(MEASURED_VALUES))
+        self.axle_velocity = np.zeros(2)
+        self.axle_height = np.zeros(1)  # the axle above the undisturbed mean surface, m
+
+    def add(
+        self,
+        scene: SceneArrays,
+        *,
+        grain_material: int,
+        density: float,
+        axle: np.ndarray,
+        axle_velocity: np.ndarray,
+        surface_z: float,
+        members: np.ndarray | None,
+        measured: tuple[float, float, float],
+    ) -> None:
+        """Bin one sample: the vehicle's axle at ``axle``, the bed's mean surface at ``surface_z``."""
+        found = grains(scene, grain_material, density)
+        keep = np.ones(len(found.ids), dtype=bool)
+        if self.layout.band is not None:
+            low, high = self.layout.band
+            keep = (found.centres[:, 1] >= low) & (found.centres[:, 1] < high)
+        ids = found.ids[keep]
+        rows = np.full(len(scene.clump), -1)
+        rows[ids] = np.arange(len(ids))
+        moments = grain_moments(scene, grain_material, rows, len(ids))
+        values = np.empty((len(ids), len(GRAIN_VALUES)))
+        values[:, 0] = found.velocities[keep, 0]
+        values[:, 1] = found.velocities[keep, 2]
+        values[:, 2] = found.volumes[keep]
+        for column, name in enumerate(GRAIN_VALUES[3:], start=3):
+            values[:, column] = moments[:, _MOMENT_INDEX[name][0], _MOMENT_INDEX[name][1]]
+        centres = found.centres[keep]
+        self.grains.add(centres[:, 0] - axle[0], centres[:, 2] - surface_z, values)
+        if self.layout.rim_edges is not None and members is not None:
+            self.rim += rim_sums(vehicle_contacts(scene, members), axle, self.layout.rim_edges)
+        self.measured += np.asarray(measured, dtype=float)
+        self.axle_velocity += np.asarray(axle_velocity, dtype=float)[[0, 2]]
+        self.axle_height += axle[2] - surface_z
+        self.samples += 1
+
+    def arrays(self) -> dict[str, np.ndarray]:
+        """The sums as named arrays (a checkpoint's side file, the run's fields output)."""
+        return {
+            "samples": np.array(self.samples),
+            "grain_count": self.grains.count,
+            "grain_total": self.grains.total,
+            "grain_squares": self.grains.squares,
+            "rim": self.rim,
+            "measured": self.measured,
+            "axle_velocity": self.axle_velocity,
+            "axle_height": self.axle_height,
+        }
+
+    @classmethod
+    def from_arrays(cls, layout: FieldLayout, arrays: dict[str, np.ndarray]) -> SteadyFields:
+        """Sums saved by :meth:`arrays` (of the same layout: shapes are checked)."""
+        fields = cls(layout)
+        for name, target in (
+            ("grain_count", fields.grains.count),
+            ("grain_total", fields.grains.total),
+            ("grain_squares", fields.grains.squares),
+            ("rim", fields.rim),
+            ("measured", fields.measured),
+            ("axle_velocity", fields.axle_velocity),
+            ("axle_height", fields.axle_height),
+        ):
+            source = np.asarray(arrays[name])
+            if source.shape != target.shape:
+                raise ValueError(f"saved fields' {name} is {source.shape}, the layout's {target.shape}")
+            target[...] = source
+        fields.samples = int(arrays["samples"])
+        return fields
+
+
+def rim_sums(contacts: VehicleContacts, axle: np.ndarray, edges: np.ndarray) -> np.ndarray:
+    """One sample's rim contacts binned by angle, ``(bins, len(RIM_VALUES))`` (see :data:`RIM_VALUES`)."""
+    on_rim = np.abs(contacts.normal[:, 1]) < 0.5
+    offset = contacts.point[on_rim] - axle
+    force = contacts.force[on_rim]
+    theta = np.arctan2(offset[:, 0], -offset[:, 2])
+    normal = -np.sin(theta) * force[:, 0] + np.cos(theta) * force[:, 2]
+    shear = np.cos(theta) * force[:, 0] + np.sin(theta) * force[:, 2]
+    # About +y, the drive's axis: the torque the contact forces put on the wheel (the
+    # soil's resistance to a forward drive is negative).
+    torque = offset[:, 2] * force[:, 0] - offset[:, 0] * force[:, 2]
+    columns = (np.ones_like(theta), normal, shear, force[:, 0], force[:, 2], torque)
+    return np.column_stack([np.histogram(theta, edges, weights=w)[0] for w in columns])
+
+
+def mean_rim_stresses(fields: SteadyFields) -> RimStresses:
+    """The window's mean rim stresses (Pa) from a run's sums: per bin, the mean over samples per area."""
+    layout = fields.layout
+    if layout.rim_edges is None or fields.samples == 0:
+        raise ValueError("no rim stresses: the vehicle has no rim or no field sample was taken")
+    area = layout.rim_radius * layout.rim_width * np.diff(layout.rim_edges)
+    per_sample = fields.rim / fields.samples
+    return RimStresses(
+        edges=layout.rim_edges,
+        theta=0.5 * (layout.rim_edges[1:] + layout.rim_edges[:-1]),
+        normal=per_sample[:, RIM_VALUES.index("normal")] / area,
+        shear=per_sample[:, RIM_VALUES.index("shear")] / area,
+    )
+
+
+@dataclass(frozen=True)
+class FieldMaps:
+    """A run's mean fields on its grid, ``(nx, nz)`` each, NaN where a cell saw too few grains.
+
+    Velocities in the ground frame (m/s; the axle's mean velocity ``axle_velocity`` gives
+    the follower frame), the grains' volume fraction, the Love-Weber stress (Pa,
+    compression positive) with its invariants, and the strain rates of the mean velocity.
+    """
+
+    x: np.ndarray
+    z: np.ndarray
+    grain_samples: np.ndarray
+    vx: np.ndarray
+    vz: np.ndarray
+    volume_fraction: np.ndarray
+    sigma: np.ndarray  # (nx, nz, 3, 3)
+    pressure: np.ndarray
+    deviatoric: np.ndarray
+    mobilised_friction: np.ndarray
+    rates: StrainRates
+    axle_velocity: np.ndarray
+    axle_height: float
+
+
+def mean_fields(fields: SteadyFields, *, min_shear_rate: float = 0.0) -> FieldMaps:
+    """The window's mean fields of a run's sums (cells with under ``min_samples`` grain samples: NaN)."""
+    layout = fields.layout
+    if fields.samples == 0:
+        raise ValueError("no field sample was taken")
+    sums = fields.grains
+    means = sums.means(layout.min_samples)
+    kept = ~np.ma.getmaskarray(means[..., 0])
+    per_sample = sums.total / fields.samples / layout.cell_volumes[..., None]
+    sigma = np.zeros((*layout.grid.shape, 3, 3))
+    for name, (i, j) in _MOMENT_INDEX.items():
+        sigma[..., i, j] = per_sample[..., GRAIN_VALUES.index(name)]
+    sigma[..., 2, 0] = sigma[..., 0, 2] = 0.5 * (sigma[..., 0, 2] + sigma[..., 2, 0])
+    sigma[~kept] = np.nan
+    stress = invariants(np.where(kept[..., None, None], sigma, 0.0))
+    volume_fraction = np.where(kept, per_sample[..., GRAIN_VALUES.index("volume")], np.nan)
+    vx, vz = (np.ma.filled(means[..., GRAIN_VALUES.index(k)], np.nan) for k in ("vx", "vz"))
+    x, z = layout.grid.centres
+    return FieldMaps(
+        x=x,
+        z=z,
+        grain_samples=sums.count,
+        vx=vx,
+        vz=vz,
+        volume_fraction=volume_fraction,
+        sigma=sigma,
+        pressure=np.where(kept, stress.pressure, np.nan),
+        deviatoric=np.where(kept, stress.deviatoric, np.nan),
+        mobilised_friction=np.where(kept, stress.mobilised_friction, np.nan),
+        rates=strain_rates(
+            vx,
+            vz,
+            float(np.diff(layout.x_edges)[0]),
+            float(np.diff(layout.z_edges)[0]),
+            min_shear_rate=min_shear_rate,
+        ),
+        axle_velocity=fields.axle_velocity / fields.samples,
+        axle_height=float(fields.axle_height[0] / fields.samples),
     )

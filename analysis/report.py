@@ -207,9 +207,11 @@ Time series: <a href="runs.html">runs.html</a>.</p>
 <h2>Error against speed</h2><img src="{images["error_vs_rpm"]}" alt="error vs rpm">
 <h2>Power and velocity against speed</h2>
 <img src="{images["power_velocity_vs_rpm"]}" alt="power and velocity">
-<p>Per-run time series: <a href="runs.html">runs.html</a>. Figures as PNG and PDF in <code>figures/</code>;
+<p>Per-run time series: <a href="runs.html">runs.html</a>. Fields under the vehicle (velocity, stress,
+dilatancy, rim stresses, the field-level test of the law): <a href="fields.html">fields.html</a>.
+Figures as PNG and PDF in <code>figures/</code>;
 data in <code>summary.nc</code>, <code>errors.nc</code>, <code>errors.csv</code>,
-<code>timeseries.nc</code>.</p>
+<code>timeseries.nc</code>, <code>fields.nc</code>.</p>
 </body></html>
 """
     run_sections = []

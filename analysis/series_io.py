@@ -86,3 +86,19 @@ def read_series(path: str | Path):
     frame.columns = names
     frame.attrs["units"] = units
     return frame
+
+
+def write_arrays(path: str | os.PathLike, arrays: dict[str, np.ndarray]) -> None:
+    """Named arrays as an uncompressed ``.npz``, written atomically (a run's fields, their checkpoint)."""
+    path = os.fspath(path)
+    head, tail = os.path.split(path)
+    tmp = os.path.join(head, f".tmp{os.getpid()}.{tail}")
+    with open(tmp, "wb") as handle:
+        np.savez(handle, **arrays)
+    os.replace(tmp, path)
+
+
+def read_arrays(path: str | os.PathLike) -> dict[str, np.ndarray]:
+    """The named arrays of an ``.npz`` written by :func:`write_arrays`."""
+    with np.load(os.fspath(path)) as data:
+        return {name: data[name] for name in data.files}

@@ -10,7 +10,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from analysis.campaign import expand
+from analysis.campaign import expand, run_outputs
 from workflows.yade_launch import run_yade
 
 
@@ -22,7 +22,7 @@ def job(config: dict, run_id: str, where: Path, label: str) -> dict:
     bed = {"bed": str(where / "bed.yade.gz"), "meta": str(where / "bed.json")}
     if not Path(bed["meta"]).exists():
         _yade("settle_bed.py", {**campaign.beds[run["bed_id"]], "outputs": bed}, where / "bed", label)
-    outputs = {"series": str(where / "timeseries.csv"), "summary": str(where / "summary.json")}
+    outputs = run_outputs(where)
     if not Path(outputs["summary"]).exists():
         _yade("run_vehicle.py", {**run, "inputs": bed, "outputs": outputs}, where / "run", label)
     return json.loads(Path(outputs["summary"]).read_text())

@@ -50,7 +50,35 @@ TINY_CONFIG = {
         # stop is replayed and checked in tests/test_workflow.py.
         "early_stop": {"tolerance": 0.3, "min_window": {"tau": 0.5}, "check_every": {"tau": 0.25}},
     },
+    # Twenty field samples in a 2-tau window (a few grains a cell each: the maps test the
+    # machinery, not the physics).
+    "fields": {"every": {"tau": 0.1}, "min_samples": 5},
 }
+
+
+# Fixtures that run a campaign or settle a bed once and share it. Under pytest-xdist
+# (`make test` runs two workers) every worker would build its own copy, so the tests
+# that share one are kept on one worker (``--dist loadgroup``); the rest spread freely.
+# The two session campaigns share one group: a test uses both, and together they and
+# their tests take about half of the suite, the other worker's share.
+SHARED_SESSION_FIXTURES = ("tiny_campaign", "tiny_screw_campaign")
+
+
+def pytest_collection_modifyitems(config, items) -> None:
+    """Give each test that shares an expensive fixture the xdist group of that fixture."""
+    for item in items:
+        names = getattr(item, "fixturenames", ())
+        shared = [name for name in SHARED_SESSION_FIXTURES if name in names]
+        module_shared = [
+            name
+            for name in names
+            if (definition := item._fixtureinfo.name2fixturedefs.get(name))
+            and definition[-1].scope == "module"
+        ]
+        if shared:
+            item.add_marker(pytest.mark.xdist_group("session-campaigns"))
+        elif module_shared:
+            item.add_marker(pytest.mark.xdist_group(item.module.__name__))
 
 
 @pytest.fixture

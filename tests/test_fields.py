@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -190,3 +192,196 @@ def test_rim_stresses_of_contacts_at_their_bins_centres_integrate_back_to_the_fo
         np.array([0.0]), np.array([1.0]), np.array([0.0]), edges=edges, radius=0.05, width=0.02
     )
     assert up.normal.sum() > 0 and up.shear.sum() == 0 and ahead.shear.sum() > 0 and ahead.normal.sum() == 0
+
+
+def _slab_config() -> dict:
+    """The config the module's slab tile was settled from (``slab_tile``)."""
+    config = treadmill_config(0.1, 5)
+    config["bed"].update(lateral="periodic", width=0.06, depth=0.14)
+    return config
+
+
+@pytest.mark.yade
+def test_a_smooth_wheels_rim_stresses_integrate_to_its_measured_contact_force_and_torque(tmp_path, slab_tile):
+    """Driven on the slab, a smooth wheel's binned rim stresses give back what the wheel felt.
+
+    A smooth wheel of many facets (its contacts at the rim's radius to 0.1 %) without
+    rolling resistance on its contacts (so that its drive torque is the torque of its
+    contact forces alone), sampled through the window: the Wong-Reece integrals of the
+    mean rim stresses (``analysis.bekker_wong.integrate`` over the bins) against the
+    mean measured contact force and drive torque of the same samples, within 1 %.
+    """
+    from analysis import bekker_wong
+    from analysis import config as config_module
+    from analysis.campaign import expand, run_outputs
+    from analysis.series_io import read_arrays
+    from workflows.yade_launch import run_yade
+
+    bed, _ = slab_tile
+    config = _slab_config()
+    config["vehicle"].update(outline={"type": "smooth"}, segments=72)
+    config["material"]["grain_wheel"] = {"restitution": 0.8, "friction": 0.57, "rolling_friction": 0.0}
+    config["simulation"].update(drive={"tau": 2.5}, steady_start={"tau": 1.0})
+    config["simulation"]["early_stop"]["enabled"] = False
+    config["fields"] = {"every": {"tau": 0.05}, "rim_bins": 180}
+    run = expand(config_module.validate(config)).runs["set1_speed1_seed1"]
+    params = {
+        **run,
+        "job_id": "rim",
+        "inputs": {"bed": str(bed / "tile.yade.gz"), "meta": str(bed / "tile.json")},
+        "outputs": run_outputs(tmp_path),
+        "checkpoint": {"path": str(tmp_path / "checkpoint.yade.gz"), "minutes": 60},
+    }
+    (tmp_path / "params.json").write_text(json.dumps(params))
+    run_yade("run_vehicle.py", tmp_path / "params.json", threads=1, log_path=tmp_path / "run.log")
+    sums = fields.SteadyFields.from_arrays(
+        fields.FieldLayout.from_params(run["fields"]), read_arrays(tmp_path / "fields.npz")
+    )
+    assert sums.samples >= 25
+    rim = fields.mean_rim_stresses(sums)
+    layout = sums.layout
+    forces = bekker_wong.integrate(
+        rim.theta,
+        rim.normal,
+        rim.shear,
+        radius=layout.rim_radius,
+        width=layout.rim_width,
+        bin_widths=np.diff(rim.edges),
+    )
+    force_x, force_z, drive_torque = sums.measured / sums.samples
+    assert force_z > 0 and drive_torque > 0
+    assert forces.load == pytest.approx(force_z, rel=0.01)
+    assert abs(forces.drawbar_pull - force_x) < 0.01 * force_z  # a driven wheel's pull is near zero
+    assert forces.torque == pytest.approx(drive_torque, rel=0.01)
+    # The soil is ahead of and under the wheel: stress on the front half of the rim.
+    assert rim.normal[rim.theta > 0].sum() > rim.normal[rim.theta < 0].sum()
+
+
+@pytest.mark.yade
+def test_on_a_slab_the_recorded_torque_is_the_sum_over_contacts_which_yades_own_is_not(tmp_path, slab_tile):
+    """In a periodic cell YADE's contact law puts a sphere's lever on a facet's torque.
+
+    The wheel's recorded torque (YADE's sum over its facets, corrected in a periodic
+    cell: ``vehicles.periodic_torque_correction``) against the sum over its contacts of
+    lever times force plus moments, on the plane-strain slab; YADE's uncorrected sum is
+    reported to be off by more than 2 %.
+    """
+    from analysis import config as config_module
+    from analysis.campaign import expand
+
+    bed, _ = slab_tile
+    run = expand(config_module.validate(_slab_config())).runs["set1_speed1_seed1"]
+    keys = ("material", "timestep_safety", "rolling_radius", "gravity", "drive", "bed", "vehicle")
+    result = run_check(
+        tmp_path,
+        "bed_torque",
+        **{key: run[key] for key in keys},
+        inputs={"bed": str(bed / "tile.yade.gz"), "meta": str(bed / "tile.json")},
+        samples=20,
+        sample_every=20,
+    )
+    assert result["periodic"] and result["mean_torque_norm"] > 0
+    assert result["max_relative_mismatch"] < 1e-3
+    assert result["max_relative_mismatch_of_yade_sum"] > 0.02
+
+
+def _column_scene(force: float) -> fields.SceneArrays:
+    """Two one-sphere grains stacked on z (clumps 0 and 1, spheres 2 and 3 of radius 0.5, grain
+    material 7) pushed apart by ``force``, and a facet (id 4, of a wheel whose axle is at z = 0.6)
+    pressing on the upper grain from above."""
+    density = 1000.0
+    volume = 4 / 3 * np.pi * 0.5**3
+    bodies = [
+        (0, -1, -1, 0.0, density * volume, 0, 0, -0.5, 0.1, 0, 0),
+        (1, -1, -1, 0.0, density * volume, 0, 0, 0.5, 0.3, 0, 0),
+        (2, 0, 7, 0.5, density * volume, 0, 0, -0.5, 0.1, 0, 0),
+        (3, 1, 7, 0.5, density * volume, 0, 0, 0.5, 0.3, 0, 0),
+        (4, 5, 9, 0.0, 1.0, 0, 0, 1.0, 0, 0, 0),
+        (5, -1, -1, 0.0, 1.0, 0, 0, 1.6, 0, 0, 0),
+    ]
+    contacts = [
+        # Sphere 2 to 3: normal +z, the force on the second (3) upwards.
+        (2, 3, 0, 0, force, 0, 0, 1, 0.0),
+        # Facet 4 to sphere 3: normal from the facet down to the sphere, the sphere pushed down.
+        (4, 3, 0, 0, -force / 2, 0, 0, -1, 0.0),
+    ]
+    return fields.SceneArrays.from_rows(contacts, bodies)
+
+
+def _column_layout() -> fields.FieldLayout:
+    return fields.FieldLayout(
+        x_edges=np.array([-1.0, 1.0]),
+        z_edges=np.array([-1.0, 1.0]),
+        band=None,
+        band_width=1.0,
+        rim_edges=np.linspace(-np.pi, np.pi, 9),
+        rim_radius=0.5,
+        rim_width=0.2,
+        min_samples=1,
+    )
+
+
+def test_two_grains_pushed_apart_carry_the_stress_of_their_contact_and_the_wheel_its_rim_load():
+    force = 6.0
+    scene = _column_scene(force)
+    found = fields.grains(scene, 7, 1000.0)
+    assert list(found.ids) == [0, 1]
+    np.testing.assert_allclose(found.volumes, 4 / 3 * np.pi * 0.5**3)
+    moments = fields.grain_moments(scene, 7, found.rows(len(scene.clump)), 2)
+    # Each grain: -f (x_c - X), its own half-lever of 0.5: 0.5 F zz from the pair; the upper
+    # one also 0.5 (F/2) from the facet above it.
+    assert moments[0][2, 2] == pytest.approx(0.5 * force)
+    assert moments[1][2, 2] == pytest.approx(0.5 * force + 0.25 * force)
+    assert np.count_nonzero(moments) == 2
+    sums = fields.SteadyFields(_column_layout())
+    for _ in range(3):
+        sums.add(
+            scene,
+            grain_material=7,
+            density=1000.0,
+            axle=np.array([0.0, 0.0, 1.6]),
+            axle_velocity=np.array([0.2, 0.0, 0.0]),
+            surface_z=0.0,
+            members=np.array([4]),
+            measured=(0.0, force / 2, 0.0),
+        )
+    maps = fields.mean_fields(sums)
+    assert maps.sigma[0, 0, 2, 2] == pytest.approx(1.25 * force / 4)  # over the cell's 4 m^3
+    assert maps.pressure[0, 0] == pytest.approx(1.25 * force / 12)
+    assert maps.vx[0, 0] == pytest.approx(0.2) and maps.axle_velocity[0] == pytest.approx(0.2)
+    assert maps.volume_fraction[0, 0] == pytest.approx(2 * 4 / 3 * np.pi * 0.125 / 4)
+    assert maps.axle_height == pytest.approx(1.6)
+    # The facet pushes the grain down, so the grain pushes the rim up, straight at the bottom.
+    rim = fields.mean_rim_stresses(sums)
+    bottom = np.argmin(np.abs(rim.theta - np.pi / 8))  # the bin from 0 to 45 degrees
+    assert rim.normal[bottom] == pytest.approx((force / 2) / (0.5 * 0.2 * np.pi / 4))
+    assert rim.normal.sum() == rim.normal[bottom] and not rim.shear.any()
+    # A round trip through the arrays a checkpoint and the run's output keep.
+    again = fields.SteadyFields.from_arrays(_column_layout(), sums.arrays())
+    assert again.samples == 3 and np.array_equal(again.grains.total, sums.grains.total)
+    with pytest.raises(ValueError, match="grain_count"):
+        other = fields.FieldLayout(**{**_column_layout().__dict__, "z_edges": np.array([-1.0, 0.0, 1.0])})
+        fields.SteadyFields.from_arrays(other, sums.arrays())
+
+
+def test_the_field_difference_of_a_scaled_field_is_its_scale_and_noise_is_measured_by_the_seeds():
+    import xarray as xr
+
+    from analysis.fields_dataset import field_differences
+
+    rng = np.random.default_rng(3)
+    reference = rng.uniform(1.0, 2.0, size=(2, 1, 3, 4, 5))  # (set, speed, seed, x, z)
+    reference[1] = reference[0] * 1.1
+    reference[0, 0, 0, 0, 0] = np.nan  # a masked cell is left out, not filled
+    dims = ("set", "speed", "seed", "x", "z")
+    ds = xr.Dataset(
+        {name: (dims, reference) for name in ("pressure_number", "velocity_x_number")},
+        coords={"set": ["1", "2"], "speed": [1], "seed": [1, 2, 3]},
+    )
+    (row,) = field_differences(ds, "1")
+    assert row["set"] == "2" and row["pressure_number_seeds"] == 3
+    assert row["pressure_number_difference"] == pytest.approx(0.1)
+    assert row["pressure_number_se"] == pytest.approx(0.0, abs=1e-12)
+    # Independent seeds of the reference differ by their own noise: about the spread of
+    # U(1, 2) over its root-mean-square, sqrt(2 / 12) / sqrt(7 / 3).
+    assert 0.1 < row["pressure_number_reference_spread"] < 0.5

@@ -16,6 +16,7 @@ import psutil
 import pytest
 import xarray as xr
 
+from analysis.campaign import run_outputs
 from tests.conftest import (
     ROOT,
     SNAKEMAKE,
@@ -181,7 +182,7 @@ def test_eight_runs_started_at_once_all_succeed_and_none_listens_on_a_port(tmp_p
         run_dir.mkdir()
         params = {
             **source,
-            "outputs": {"series": str(run_dir / "timeseries.csv"), "summary": str(run_dir / "summary.json")},
+            "outputs": run_outputs(run_dir),
             "checkpoint": {"path": str(run_dir / "checkpoint.yade.gz"), "minutes": 0},
         }
         (run_dir / "params.json").write_text(json.dumps(params))

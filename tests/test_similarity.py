@@ -15,7 +15,9 @@ import json
 
 import numpy as np
 import pytest
+import xarray as xr
 
+from analysis.fields_dataset import COMPARED_FIELDS, field_differences
 from analysis.series_io import read_series
 from tests.conftest import TINY_CONFIG, TINY_SCREW_CONFIG, snakemake, write_config, yade_available
 
@@ -55,6 +57,7 @@ def test_a_similar_set_at_a_quarter_gravity_is_the_reference_bit_for_bit(tmp_pat
             "symmetry"  # half the screw bed's cost, and the plane's material checked too
         )
     config["simulation"]["early_stop"]["enabled"] = False
+    config["fields"] = {"every": {"tau": 0.1}}
     result = snakemake(tmp_path, write_config(tmp_path / "similar.yaml", config))
     assert result.returncode == 0, result.stderr[-3000:]
     results = tmp_path / "results" / "similar"
@@ -79,3 +82,15 @@ def test_a_similar_set_at_a_quarter_gravity_is_the_reference_bit_for_bit(tmp_pat
     for key in ("porosity", "surface_z", "max_top_z", "iterations", "clumps", "packing_porosity"):
         assert beds["similar"][key] == beds["1"][key], key
     assert beds["similar"]["settle_time"] == Q**-0.5 * beds["1"]["settle_time"]
+    # The fields under the vehicle in the law's variables: the same numbers, and a field-level
+    # difference of exactly zero.
+    with xr.open_dataset(results / "fields.nc") as fields:
+        fields = fields.load()
+    assert int(fields["field_samples"].min()) >= 5
+    for name in ("pressure_number", "deviatoric_number", "velocity_x_number", "velocity_z_number"):
+        assert np.isfinite(fields[name].sel(set="1").values).sum() > 10, name
+        np.testing.assert_array_equal(
+            fields[name].sel(set="similar").values, fields[name].sel(set="1").values
+        )
+    for row in field_differences(fields, "1"):
+        assert all(row[f"{field}_difference"] == 0.0 for field in COMPARED_FIELDS), row

@@ -10,6 +10,7 @@ import pytest
 
 from analysis import campaign
 from analysis import config as config_module
+from analysis.campaign import run_outputs
 from analysis.clumps import mean_grain_size
 from analysis.series_io import read_series
 from tests.conftest import TINY_CONFIG, yade_available
@@ -91,7 +92,7 @@ def drive(tmp_path, config: dict) -> tuple[dict, dict]:
         **run,
         "job_id": "run",
         "inputs": {"bed": str(tmp_path / "tile.yade.gz"), "meta": str(tmp_path / "tile.json")},
-        "outputs": {"series": str(tmp_path / "timeseries.csv"), "summary": str(tmp_path / "summary.json")},
+        "outputs": run_outputs(tmp_path),
         "checkpoint": {"path": str(tmp_path / "checkpoint.yade.gz"), "minutes": 60},
     }
     (tmp_path / "params.json").write_text(json.dumps(params))

@@ -11,6 +11,7 @@ import pytest
 import xarray as xr
 
 from analysis import gsl
+from analysis.campaign import run_outputs
 from tests.conftest import module, snakemake, yade_available
 
 pytestmark = [pytest.mark.yade, pytest.mark.skipif(not yade_available(), reason="YADE not installed")]
@@ -68,6 +69,26 @@ def test_report_is_self_contained(tiny_campaign):
     assert "seth" not in index or "heavy" in index
     runs = (results / "report" / "runs.html").read_text()
     assert runs.count("<img") == 2
+
+
+def test_the_campaign_bins_its_fields_into_a_cf_dataset_and_a_fields_page(tiny_campaign):
+    _, _, results = tiny_campaign
+    with xr.open_dataset(results / "fields.nc") as ds:
+        ds = ds.load()
+    assert ds.attrs["Conventions"] == "CF-1.8" and ds.attrs["config_hash"]
+    for name, variable in ds.variables.items():
+        if name != "set":
+            assert variable.attrs.get("units") and variable.attrs.get("long_name"), name
+    assert ds["field_samples"].dtype == np.int32 and (ds["field_samples"] >= 15).all()
+    assert dict(ds.sizes)["x"] > 4 and dict(ds.sizes)["angle"] == 72
+    pressure = ds["mean_pressure"].values
+    assert np.isfinite(pressure).sum() > 10 and np.nanmedian(pressure) > 0  # compression positive
+    # The rim carries the wheel's load but for what its side faces carry.
+    np.testing.assert_allclose(ds["rim_load"], ds["measured_load"], rtol=0.1)
+    assert (ds["measured_load"] > 0).all()
+    page = (results / "report" / "fields.html").read_text()
+    assert "Field-level test of the law" in page and "data:image/png;base64" in page
+    assert (results / "report" / "figures" / "fields" / "maps_speed1.pdf").exists()
 
 
 def test_runs_log_progress_and_provenance(tiny_campaign):
@@ -174,10 +195,7 @@ def test_a_tiny_run_stops_early_by_the_rule(tiny_campaign, tmp_path):
     # (this packing's power is steady and known to 35 % after about 9 tau).
     params["drive"]["drive_tau"] = 14.0
     params["drive"]["early_stop"].update(tolerance=0.35, min_effective_samples=3, min_window_tau=1.0)
-    params["outputs"] = {
-        "series": str(tmp_path / "timeseries.csv"),
-        "summary": str(tmp_path / "summary.json"),
-    }
+    params["outputs"] = run_outputs(tmp_path)
     params["checkpoint"]["path"] = str(tmp_path / "checkpoint.yade.gz")
     (tmp_path / "params.json").write_text(json.dumps(params))
     run_yade("run_vehicle.py", tmp_path / "params.json", threads=1, log_path=tmp_path / "run.log")
@@ -192,10 +210,7 @@ def test_a_run_repeated_with_the_same_inputs_gives_the_same_summary(tiny_campaig
     _, _, results = tiny_campaign
     run_dir = results / "runs" / "setheavy_speed1_seed1"
     params = json.loads((run_dir / "params.json").read_text())
-    params["outputs"] = {
-        "series": str(tmp_path / "timeseries.csv"),
-        "summary": str(tmp_path / "summary.json"),
-    }
+    params["outputs"] = run_outputs(tmp_path)
     path = tmp_path / "params.json"
     path.write_text(json.dumps(params))
     run_yade("run_vehicle.py", path, threads=1, log_path=tmp_path / "repeat.log")

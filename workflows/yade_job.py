@@ -44,14 +44,17 @@ def write_params(job) -> Path:
     return params_path
 
 
-def leave_failure_record(job_id: str, record: dict, *, data: str, record_path: str, what: str) -> None:
-    """Outputs that say the job failed: an empty data file and the record in place of its summary."""
+def leave_failure_record(
+    job_id: str, record: dict, *, data: str | list[str], record_path: str, what: str
+) -> None:
+    """Outputs that say the job failed: empty data files and the record in place of its summary."""
     print(f"{job_id} {what}: {record['reason']}", file=sys.stderr)
-    write_text_atomic(data, "")
+    for path in [data] if isinstance(data, str) else data:
+        write_text_atomic(path, "")
     write_json_atomic(record_path, record)
 
 
-def run(job, script: str, params_path: Path, *, data: str, record_path: str) -> None:
+def run(job, script: str, params_path: Path, *, data: str | list[str], record_path: str) -> None:
     """Run ``yade_scripts/<script>`` on the job's ``params_path``; on failure leave its failure record."""
     job_id = params_path.parent.name
     with open(job.log[0], "a") as log:  # a resumed job's log says where it resumed

@@ -20,7 +20,10 @@ written beside the checkpoint file (``<checkpoint>.series.npy``) just before it,
 while the state records how many rows the safe point had; a resumed job keeps
 those rows of the file and drops any written after its safe point. Once
 ``minutes`` of wall time have passed since the last checkpoint the scene is
-written to the checkpoint file atomically. A checkpoint is used only when its
+written to the checkpoint file atomically. A run's field sums
+(``analysis.fields.SteadyFields``) go the same way: copied at each safe point
+(the state records how many field samples they hold) and written beside the
+checkpoint (``<checkpoint>.fields.npz``) from that copy. A checkpoint is used only when its
 key (a hash of the job's parameters and inputs) matches the job's.
 
 A job told to stop (SIGTERM: a cluster's time limit, ``max_wall_minutes``;
@@ -43,12 +46,14 @@ import yade
 from yade import O
 
 from analysis import quantities
-from analysis.series_io import Series
+from analysis.series_io import Series, read_arrays, write_arrays
 from yade_scripts.common import log, save_scene_atomic
 
 KEY_TAG, STATE_TAG = "gsl_checkpoint_key", "gsl_state"
 # The state's record of how many rows of the series its safe point had.
 SERIES_ROWS = "series_rows"
+# ... and how many field samples its field sums held.
+FIELD_SAMPLES = "field_samples"
 # Parameters that do not change what the job computes.
 NOT_IN_KEY = ("outputs", "git_revision", "checkpoint", "config_hash", "campaign_config", "test_fault")
 
@@ -93,6 +98,12 @@ class Checkpointer:
         # The run's samples, saved beside the checkpoint (set by the job once it samples).
         self.series: Series | None = None
         self.series_path = f"{self.path}.series.npy" if self.path else None
+        # The run's field sums (set by the job once it bins fields), their copy at the last
+        # safe point, and on resume the arrays the checkpoint held.
+        self.fields = None
+        self.fields_at_safe_point: dict | None = None
+        self.resumed_fields: dict | None = None
+        self.fields_path = f"{self.path}.fields.npz" if self.path else None
         for stop_signal in (signal.SIGTERM, signal.SIGINT):
             signal.signal(stop_signal, self._stop)
 
@@ -137,6 +148,17 @@ class Checkpointer:
                 log(f"checkpoint {self.path}: its samples are unreadable ({error}): starting over")
                 self.discard()
                 return None
+        if loaded.get(FIELD_SAMPLES) is not None:
+            try:
+                arrays = read_arrays(self.fields_path)
+                if int(arrays["samples"]) != loaded[FIELD_SAMPLES]:
+                    held, wanted = int(arrays["samples"]), loaded[FIELD_SAMPLES]
+                    raise ValueError(f"{held} field samples, the state {wanted}")
+            except (OSError, KeyError, ValueError) as error:
+                log(f"checkpoint {self.path}: its field sums do not fit ({error}): starting over")
+                self.discard()
+                return None
+            self.resumed_fields = self.fields_at_safe_point = arrays
         log(f"resumed from checkpoint {self.path} at iteration {O.iter}, t = {O.time:.6g} s")
         return loaded
 
@@ -152,6 +174,9 @@ class Checkpointer:
         self.last_iter = O.iter
         if self.series is not None:
             state[SERIES_ROWS] = len(self.series)
+        if self.fields is not None:
+            state[FIELD_SAMPLES] = self.fields.samples
+            self.fields_at_safe_point = {k: v.copy() for k, v in self.fields.arrays().items()}
         O.tags[KEY_TAG] = self.key
         O.tags[STATE_TAG] = json.dumps(state)
         O.saveTmp("safe_point")
@@ -164,14 +189,16 @@ class Checkpointer:
         return True
 
     def _write(self) -> None:
-        """Write the series, then the scene: the file's rows are never fewer than the scene's state counts."""
+        """Write the series and field sums, then the scene: side files never hold less than its state."""
         if self.series is not None:
             self.series.save(self.series_path)
+        if self.fields_at_safe_point is not None:
+            write_arrays(self.fields_path, self.fields_at_safe_point)
         save_scene_atomic(self.path)
 
     def discard(self) -> None:
         """Remove the checkpoint file and its samples (no error if there are none)."""
-        for path in (self.path, self.series_path):
+        for path in (self.path, self.series_path, self.fields_path):
             if path and os.path.exists(path):
                 os.remove(path)
 

@@ -52,6 +52,17 @@ from analysis.lateral import SYMMETRY_MATERIAL
 # rolling moment within a few degrees of relative rotation, soft enough that the
 # rotational time scale sqrt(I / k_r) stays above the translational time step.
 ROLLING_STIFFNESS_FACTOR = 0.25
+# Rolling friction given to YADE for a coefficient of 0. Its Hertz-Mindlin law caps the
+# rolling moment at ``maxBendPl |Fn|`` only where that cap is positive: a cap of zero
+# means no cap at all, an elastic rolling moment without limit, the opposite of no
+# rolling resistance. This floor caps it at a billionth of the grain's radius times
+# the normal force instead.
+ROLLING_FRICTION_FLOOR = 1e-9
+
+
+def rolling_limit(rolling_friction: float) -> float:
+    """The rolling coefficient YADE is given for ``rolling_friction`` (0 becomes a negligible cap)."""
+    return max(float(rolling_friction), ROLLING_FRICTION_FLOOR)
 
 
 def log(message: str) -> None:
@@ -251,7 +262,7 @@ def contact_functor(
         en=pairs("restitution"),
         es=pairs("restitution"),
         frictAngle=pairs("friction", math.atan, at_plane=0.0),
-        eta=float(gg["rolling_friction"]),
+        eta=rolling_limit(gg["rolling_friction"]),
         # No twisting stiffness (ktwist left at 0): a symmetry plane's mirror forbids a twisting
         # moment, so a twisting law would have to leave the plane's contacts out.
         krot=contact_description(material, grain_radius)["contact_rolling_stiffness"],

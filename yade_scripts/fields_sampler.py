@@ -1,13 +1,11 @@
-"""What the fields under a vehicle are made of, read from the YADE scene: grains and their contact moments.
+"""What the fields under a vehicle are made of, read from the YADE scene in one pass.
 
-A grain is a clump of spheres of the grain material. Per grain: its centre, velocity
-and volume, and the sum over its contacts (with other grains, the vehicle's facets, the
-floor and walls) of ``-f (x_c - X)``, the force on it times the branch from its centre
-``X`` to the contact point ``x_c``: summed over the grains of a cell and divided by the
-cell's volume, that is the cell's Love-Weber stress, compression positive
-(``analysis.fields``). The contact point is taken from the member sphere's own centre
-along the contact normal (``R - overlap / 2``), never from the other body's position, so
-that contacts across a periodic cell's boundary need no image shift.
+:func:`read_scene` turns the scene's real contacts and its bodies into the arrays of
+``analysis.fields.SceneArrays``; everything after that (grains, their contact
+moments, the vehicle's rim contacts, the binning) is vectorised numpy in
+``analysis.fields``. A Python loop over the contacts that did the arithmetic per
+contact cost about 50 DEM steps a sample on a 10,000-sphere bed; one read into
+arrays costs about 15.
 
 YADE's force convention: an interaction's ``normalForce + shearForce`` acts on its second
 body and its opposite on the first; ``geom.normal`` points from the first to the second.
@@ -18,43 +16,80 @@ from __future__ import annotations
 import numpy as np
 from yade import O
 
-
-def grain_states(grain_material: int) -> tuple[list[int], np.ndarray, np.ndarray, np.ndarray]:
-    """The grains' clump ids, centres ``(n, 3)``, velocities ``(n, 3)`` and volumes ``(n,)`` (m^3)."""
-    ids, centres, velocities, volumes = [], [], [], []
-    seen = set()
-    for body in O.bodies:
-        if body is None or not body.isClumpMember or body.mat.id != grain_material or body.clumpId in seen:
-            continue
-        seen.add(body.clumpId)
-        clump = O.bodies[body.clumpId]
-        ids.append(clump.id)
-        centres.append(tuple(clump.state.pos))
-        velocities.append(tuple(clump.state.vel))
-        volumes.append(clump.state.mass / body.mat.density)
-    return ids, np.array(centres).reshape(-1, 3), np.array(velocities).reshape(-1, 3), np.array(volumes)
+from analysis.fields import FieldLayout, SceneArrays, SteadyFields
+from analysis.series_io import write_arrays
 
 
-def grain_moments(grain_material: int, index_of: dict[int, int]) -> np.ndarray:
-    """Per grain (in the order of ``index_of``: clump id -> row), ``-sum_c f (x_c - X)`` as ``(n, 3, 3)``."""
-    moments = np.zeros((len(index_of), 3, 3))
-    for interaction in O.interactions:
-        if not interaction.isReal:
-            continue
-        force = np.array(interaction.phys.normalForce + interaction.phys.shearForce)
-        normal = np.array(interaction.geom.normal)
-        overlap = interaction.geom.penetrationDepth
-        for body_id, on_body, towards_other in (
-            (interaction.id1, -force, normal),
-            (interaction.id2, force, -normal),
-        ):
-            member = O.bodies[body_id]
-            if not member.isClumpMember or member.mat.id != grain_material:
-                continue
-            row = index_of.get(member.clumpId)
-            if row is None:
-                continue
-            contact = np.array(member.state.pos) + towards_other * (member.shape.radius - 0.5 * overlap)
-            branch = contact - np.array(O.bodies[member.clumpId].state.pos)
-            moments[row] -= np.outer(on_body, branch)
-    return moments
+def read_scene() -> SceneArrays:
+    """The scene's real contacts and its bodies as arrays (a loaded scene needs one step first:
+    its contact geometry is only recomputed by a step)."""
+    contacts = [
+        (i.id1, i.id2, *(i.phys.normalForce + i.phys.shearForce), *i.geom.normal, i.geom.penetrationDepth)
+        for i in O.interactions
+        if i.isReal
+    ]
+    bodies = [
+        (
+            b.id,
+            b.clumpId if b.isClumpMember else -1,
+            -1 if b.isClump else b.mat.id,
+            getattr(b.shape, "radius", 0.0),
+            b.state.mass,
+            *b.state.pos,
+            *b.state.vel,
+        )
+        for b in O.bodies
+        if b is not None
+    ]
+    return SceneArrays.from_rows(contacts, bodies)
+
+
+class RunFields:
+    """A run's steady fields: which samples of the window bin them, and the sums they go into.
+
+    Every ``every_samples``-th sample of the drive from the window's start (``steady_start``)
+    on bins the scene (``analysis.fields.SteadyFields``). The sums live in the run's
+    checkpointer, which saves them at safe points; a resumed run continues the sums its
+    checkpoint held.
+    """
+
+    def __init__(
+        self, params: dict, checkpoint, *, window_start: float, surface_z: float, grain_material: int
+    ) -> None:
+        spec = params["fields"]
+        self.every = int(spec["every_samples"])
+        self.window_start = window_start
+        self.surface_z = surface_z
+        self.grain_material = grain_material
+        self.density = float(O.materials[grain_material].density)
+        layout = FieldLayout.from_params(spec)
+        resumed = checkpoint.resumed_fields
+        self.sums = SteadyFields.from_arrays(layout, resumed) if resumed else SteadyFields(layout)
+        checkpoint.fields = self.sums
+
+    def due(self, samples: int, t: float) -> bool:
+        """Whether the drive's ``samples``-th sample, at ``t`` s into the drive, bins the fields."""
+        return t >= self.window_start and samples % self.every == 0
+
+    def record(self, vehicle, reading) -> None:
+        """Bin the scene now (``reading``: the vehicle's sample at this step)."""
+        fraction = vehicle.fraction
+        self.sums.add(
+            read_scene(),
+            grain_material=self.grain_material,
+            density=self.density,
+            axle=np.asarray(reading.position, dtype=float),
+            axle_velocity=np.asarray(reading.velocity, dtype=float),
+            surface_z=self.surface_z,
+            members=np.asarray(vehicle.members, dtype=int) if vehicle.kind == "wheel" else None,
+            # The simulated section's, as the sums are.
+            measured=(
+                reading.force[0] * fraction,
+                reading.force[2] * fraction,
+                reading.drive_torque * fraction,
+            ),
+        )
+
+    def write(self, path: str) -> None:
+        """The sums as the run's fields output (``.npz``)."""
+        write_arrays(path, self.sums.arrays())

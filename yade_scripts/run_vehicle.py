@@ -49,6 +49,7 @@ from yade_scripts.common import (
     wheel_material,
     write_json_atomic,
 )
+from yade_scripts.fields_sampler import RunFields
 from yade_scripts.lowering import fresh_lowering, lower
 from yade_scripts.sampling import read_vehicle, sample_row, step, surface_profile
 from yade_scripts.vehicles import attach_vehicle, build_vehicle, vehicle_class
@@ -215,6 +216,17 @@ def main() -> None:
     if checkpoint.series is None:
         checkpoint.series = Series(len(quantities.SERIES_NAMES))
     rows = checkpoint.series
+    recorder = None
+    if params["fields"]["enabled"]:
+        recorder = RunFields(
+            params,
+            checkpoint,
+            window_start=gsl.time_from_dimensionless(
+                tau=drive["steady_start_tau"], gravity=gravity, length=vehicle.length
+            ),
+            surface_z=float(np.nanmean(zs)),
+            grain_material=material_ids()["grain"],
+        )
     t_start, iter_start = state["driving"]["t_start"], state["driving"]["iter_start"]
     progress = Progress("driving", t_drive)
     reason = "duration"
@@ -229,6 +241,8 @@ def main() -> None:
         if not all(math.isfinite(value) for value in row):
             raise SystemExit(f"run: non-finite sample at t = {t:.4f} s: {row}")
         rows.append(row)
+        if recorder is not None and recorder.due(len(rows), t):
+            recorder.record(vehicle, reading)
         x, z = reading.position[0], reading.position[2]
         if z < 0 or z > bed["depth"] + 10 * vehicle.reach:
             raise SystemExit(f"run: vehicle left the bed (z = {z:.4f} m at t = {t:.4f} s)")
@@ -264,6 +278,10 @@ def main() -> None:
 
     series = rows.array()
     series_io.write_series(params["outputs"]["series"], series)
+    if recorder is not None:
+        recorder.write(params["outputs"]["fields"])
+    else:
+        series_io.write_arrays(params["outputs"]["fields"], {"samples": np.array(0)})
     summary = run_summary.summarize(series, params)
     summary.update(
         {
@@ -296,6 +314,7 @@ def main() -> None:
             "treadmill_moves": moving.get("moves", []) if moving else [],
             # Each move's released tile: its largest kinetic energy over M g h after the join.
             "treadmill_join_kinetic_ratios": moving.get("join_kinetic_ratios", []) if moving else [],
+            "field_samples": recorder.sums.samples if recorder is not None else 0,
             **contact,
             **provenance(params, started, earlier),
         }

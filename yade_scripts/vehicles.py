@@ -16,6 +16,7 @@ from yade import O, utils
 from yade.minieigenHP import Vector3
 
 from analysis.outlines import outer_radius
+from yade_scripts.common import rolling_limit
 from yade_scripts.geometry import SECTIONS, screw_mesh, wheel_mesh
 
 
@@ -79,6 +80,37 @@ def _force_and_torque(body) -> tuple[np.ndarray, np.ndarray]:
     return np.array(O.forces.f(body.id, sync=True)), np.array(O.forces.t(body.id, sync=True))
 
 
+def periodic_torque_correction(members: list[int]) -> np.ndarray:
+    """What a periodic scene's contact law gets wrong of the torque on a clump of facets (N m).
+
+    Outside a periodic cell YADE's Hertz-Mindlin law applies each contact force at its
+    contact point. In a periodic cell it does not (positions are not wrapped there):
+    it puts ``(R_i - overlap / 2) n x f`` on each body ``i``, the torque of a sphere of
+    radius ``R_i``. For the grain that is exact; for a facet, whose reference radius is
+    a pseudo-radius of twice the grain's, it is not: the torque of a force on a facet
+    about the facet's own position is ``(x_c - X_f) x f``. On a plane-strain slab the
+    wrong lever put a spurious ``2 r`` lever on every tangential force, some 20 % of
+    the drive torque of a wheel 8 grains across. Returns the sum over the members'
+    contacts of the true torque minus the one the law applied.
+    """
+    correction = Vector3(0, 0, 0)
+    for member in members:
+        position = O.bodies[member].state.pos
+        for inter in O.interactions.withBody(member):
+            if not inter.isReal:
+                continue
+            geom, phys = inter.geom, inter.phys
+            on_first = -(phys.normalForce + phys.shearForce)
+            if inter.id1 == member:
+                applied = (geom.refR1 - 0.5 * geom.penetrationDepth) * geom.normal.cross(on_first)
+                force = on_first
+            else:
+                applied = (geom.refR2 - 0.5 * geom.penetrationDepth) * geom.normal.cross(on_first)
+                force = -on_first
+            correction += (geom.contactPoint - position).cross(force) - applied
+    return np.array(correction)
+
+
 class _Vehicle:
     """What every vehicle shares: its bodies by id, and the per-pair rolling resistance of its contacts.
 
@@ -123,7 +155,7 @@ class _Vehicle:
             for inter in O.interactions.withBody(member):
                 if inter.isReal:
                     geom = inter.geom
-                    inter.phys.maxBendPl = self.rolling_friction * min(geom.refR1, geom.refR2)
+                    inter.phys.maxBendPl = rolling_limit(self.rolling_friction) * min(geom.refR1, geom.refR2)
 
 
 class Wheel(_Vehicle):
@@ -208,6 +240,8 @@ class Wheel(_Vehicle):
     def force_and_drive_torque(self) -> tuple[np.ndarray, float]:
         """Contact force on the vehicle and the driving torque (minus the contact torque about the axle)."""
         force, torque = _force_and_torque(self.body)
+        if O.periodic:
+            torque = torque + periodic_torque_correction(self.members)
         return force / self.fraction, -torque[1] / self.fraction
 
     def set_vertical_force(self, force: float) -> None:

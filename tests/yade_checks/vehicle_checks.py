@@ -23,7 +23,7 @@ from yade_scripts.common import (
 from yade_scripts.lowering import lower
 from yade_scripts.run_vehicle import load_bed_scene
 from yade_scripts.sampling import step
-from yade_scripts.vehicles import _force_and_torque, build_vehicle, vehicle_class
+from yade_scripts.vehicles import _force_and_torque, build_vehicle, periodic_torque_correction, vehicle_class
 
 
 def free_fall(params: dict) -> dict:
@@ -197,11 +197,14 @@ def bed_torque(params: dict) -> dict:
     body, members = wheel.body, set(wheel.members)
     wheel.drive(spec["omega"])
     step(wheel, int(0.05 / O.dt))
-    mismatch, norms = [], []
+    mismatch, raw_mismatch, norms = [], [], []
     for _ in range(params["samples"]):
         step(wheel, params["sample_every"])
-        _, tq = _force_and_torque(body)
+        _, raw = _force_and_torque(body)
+        # What the vehicle reports: YADE's sum, corrected in a periodic cell.
+        tq = raw + periodic_torque_correction(wheel.members) if O.periodic else raw
         mismatch.append(contact_torque_mismatch(body, members, tq))
+        raw_mismatch.append(contact_torque_mismatch(body, members, raw))
         norms.append(float(np.linalg.norm(tq)))
 
     def eta(inter, radius) -> float:
@@ -217,6 +220,8 @@ def bed_torque(params: dict) -> dict:
     ]
     return {
         "max_relative_mismatch": float(np.max(np.array(mismatch) / np.array(norms))),
+        "max_relative_mismatch_of_yade_sum": float(np.max(np.array(raw_mismatch) / np.array(norms))),
+        "periodic": bool(O.periodic),
         "mean_torque_norm": float(np.mean(norms)),
         "wheel_contact_eta": sorted({round(v, 12) for v in on_wheel}),
         "bed_contact_eta": sorted({round(v, 12) for v in in_bed}),
@@ -444,13 +449,15 @@ def rest_stress(params: dict) -> dict:
     """
     from analysis import fields
     from yade_scripts.common import material_ids
-    from yade_scripts.fields_sampler import grain_moments, grain_states
+    from yade_scripts.fields_sampler import read_scene
 
     O.load(params["inputs"]["bed"])
     O.step()
     grain = material_ids()["grain"]
-    ids, centres, _, volumes = grain_states(grain)
-    moments = grain_moments(grain, {clump: row for row, clump in enumerate(ids)})
+    scene = read_scene()
+    found = fields.grains(scene, grain, O.materials[grain].density)
+    centres, volumes = found.centres, found.volumes
+    moments = fields.grain_moments(scene, grain, found.rows(len(scene.clump)), len(found.ids))
     size = O.cell.size
     area = float(size[0] * size[1])
     layer = params["layer"]
@@ -461,7 +468,7 @@ def rest_stress(params: dict) -> dict:
     sums.add(np.mod(centres[:, 0], float(size[0])), centres[:, 2], moments.reshape(-1, 9))
     sigma = sums.total[0].reshape(-1, 3, 3) / (area * layer)
     _, z_mid = grid.centres
-    density = O.bodies[ids[0]].state.mass / volumes[0]
+    density = O.materials[grain].density
     above = [float(params["gravity"] * density * volumes[centres[:, 2] > z].sum() / area) for z in z_mid]
     return {
         "z": z_mid.tolist(),
@@ -483,15 +490,16 @@ def rigid_fields(params: dict) -> dict:
     """
     from analysis import fields
     from yade_scripts.common import material_ids
-    from yade_scripts.fields_sampler import grain_states
+    from yade_scripts.fields_sampler import read_scene
 
     O.load(params["inputs"]["bed"])
     grain = material_ids()["grain"]
-    ids, *_ = grain_states(grain)
-    for clump in ids:
-        O.bodies[clump].state.vel = Vector3(*params["velocity"])
-        O.bodies[clump].state.angVel = Vector3(0, 0, 0)
-    _, centres, velocities, _ = grain_states(grain)
+    density = O.materials[grain].density
+    for clump in fields.grains(read_scene(), grain, density).ids:
+        O.bodies[int(clump)].state.vel = Vector3(*params["velocity"])
+        O.bodies[int(clump)].state.angVel = Vector3(0, 0, 0)
+    found = fields.grains(read_scene(), grain, density)
+    centres, velocities = found.centres, found.velocities
     cell = params["cell"]
     grid = fields.Grid.spanning(
         (float(centres[:, 0].min()), float(centres[:, 0].max())), (0.0, float(centres[:, 2].max())), cell

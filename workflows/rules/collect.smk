@@ -27,3 +27,19 @@ rule collect:
         f"{RESULTS}/logs/collect.log",
     script:
         "../scripts/collect.py"
+
+
+rule collect_fields:
+    input:
+        table=f"{RESULTS}/campaign/runs.csv",
+        summaries=expand(f"{RESULTS}/runs/{{run_id}}/summary.json", run_id=RUN_IDS),
+        fields=expand(f"{RESULTS}/runs/{{run_id}}/fields.npz", run_id=RUN_IDS),
+    output:
+        f"{RESULTS}/fields.nc",
+    params:
+        specs=run_field_specs,
+        provenance=campaign_provenance,
+    log:
+        f"{RESULTS}/logs/collect_fields.log",
+    script:
+        "../scripts/collect_fields.py"

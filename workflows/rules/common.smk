@@ -93,6 +93,18 @@ def report_options(wildcards):
     return CAMPAIGN.config["report"]
 
 
+def run_field_specs(wildcards):
+    # What fields.nc needs of each run's parameters: its grid, gravity and grain density.
+    return {
+        run_id: {
+            "fields": run["fields"],
+            "gravity": run["gravity"],
+            "material": {"grain": {"density": run["material"]["grain"]["density"]}},
+        }
+        for run_id, run in CAMPAIGN.runs.items()
+    }
+
+
 def campaign_provenance(wildcards):
     return {
         "campaign": CAMPAIGN.name,

@@ -31,3 +31,17 @@ rule report:
         f"{RESULTS}/logs/report.log",
     script:
         "../scripts/report.py"
+
+
+rule fields_report:
+    input:
+        fields=f"{RESULTS}/fields.nc",
+        summary=f"{RESULTS}/summary.nc",
+    output:
+        html=f"{RESULTS}/report/fields.html",
+    params:
+        options=report_options,
+    log:
+        f"{RESULTS}/logs/fields_report.log",
+    script:
+        "../scripts/fields_report.py"

@@ -7,6 +7,7 @@ rule vehicle_run:
     output:
         series=f"{RESULTS}/runs/{{run_id}}/timeseries.csv",
         summary=f"{RESULTS}/runs/{{run_id}}/summary.json",
+        fields=f"{RESULTS}/runs/{{run_id}}/fields.npz",
     params:
         spec=run_spec,
     log:

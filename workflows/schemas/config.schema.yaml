@@ -270,6 +270,35 @@ properties:
           keep: {type: boolean, default: false, description: "keep a job's checkpoint after its outputs are written; changing it re-runs nothing"}
           safe_point_steps: {type: integer, minimum: 100, default: 4000, description: "DEM steps between safe points, where the scene passes through YADE's serialisation and a checkpoint may be written (part of the physics: changing it re-runs the jobs)"}
       min_window_samples: {type: integer, minimum: 20, default: 40}
+  fields:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: >
+      steady fields under the vehicle (issue 15): during the averaging window, grains binned
+      on an x-z grid that moves with the axle (grain velocity, volume fraction, Love-Weber
+      stress) and the wheel's rim contacts binned by angle; results/<campaign>/fields.nc
+    properties:
+      enabled: {type: boolean, default: true}
+      every:
+        $ref: "#/$defs/duration"
+        default: {turns: 0.02}
+        description: "time between field samples in the window, {turns: n} or {tau: t} (rounded to a whole number of the run's samples); each costs about as much as 15 DEM steps"
+      x: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [-1.0, 1.0], description: "grid extent along travel relative to the axle, vehicle lengths (the law's length: wheel diameter, screw pitch)"}
+      z: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [-0.75, 0.25], description: "grid extent relative to the undisturbed mean surface (up positive), vehicle lengths"}
+      spacing:
+        type: object
+        additionalProperties: false
+        minProperties: 1
+        maxProperties: 1
+        default: {lengths: 0.125}
+        description: "cell size, {lengths: x} (vehicle lengths: one dimensionless grid for every set; the default is a grain across on a wheel 8 grains across, cells of a grain or more: a cell bins grains whole at their centres) or {grains: n} (mean grain diameters: only when every set has the reference's length)"
+        properties:
+          lengths: {$ref: "#/$defs/positive"}
+          grains: {$ref: "#/$defs/positive"}
+      band_grains: {$ref: "#/$defs/positive", default: 3, description: "width across of the band binned, grain diameters: about the wheel's mid-plane (walls), next to the symmetry plane (symmetry, the stress paper's glass wall), about a pontoon's mid-plane (screws); a periodic slab bins its whole width"}
+      min_samples: {type: integer, minimum: 1, default: 10, description: "grain samples a cell needs over the window to be reported (others are masked, never filled)"}
+      rim_bins: {type: integer, minimum: 4, default: 72, description: "angular bins of the wheel's rim stresses over the whole turn"}
   cluster:
     type: object
     additionalProperties: false

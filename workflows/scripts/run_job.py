@@ -15,7 +15,7 @@ from analysis import failures  # noqa: E402
 from workflows import yade_job  # noqa: E402
 
 job = snakemake  # noqa: F821
-outputs = {"data": job.output.series, "record_path": job.output.summary}
+outputs = {"data": [job.output.series, job.output.fields], "record_path": job.output.summary}
 params_path = yade_job.write_params(job)  # a run that never starts still says what it was to run
 bed_record = json.loads(Path(job.input.meta).read_text())
 if failures.is_failed(bed_record):

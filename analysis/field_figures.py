@@ -1,0 +1,192 @@
+"""The report's fields page: maps under the vehicle, rim stresses, stress-dilatancy, the field-level test.
+
+Reads ``fields.nc`` (:mod:`analysis.fields_dataset`); every map is in the law's variables
+(``x / l``, ``z / l``), the seed mean of a set at one speed, so that the sets' maps can be
+laid side by side. Writes ``report/fields.html`` and its figures.
+"""
+
+from __future__ import annotations
+
+import html
+import math
+from collections.abc import Sequence
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import xarray as xr  # noqa: E402
+
+from analysis import fields_dataset  # noqa: E402
+from analysis.figures import MARKERS, save  # noqa: E402
+
+# The maps drawn per set and speed: variable, colour-bar label, colour map.
+MAPS = (
+    ("pressure_number", "p / (rho_bulk g l)", "viridis"),
+    ("mobilised_friction", "q / p", "magma"),
+    ("dilatancy_ratio", "dilatancy (tr D / shear rate)", "coolwarm"),
+    ("volume_fraction", "volume fraction", "cividis"),
+)
+
+
+def _seed_mean(ds: xr.Dataset, name: str, **where) -> np.ndarray:
+    values = ds[name].sel(**where)
+    with np.errstate(all="ignore"):
+        return values.mean("seed", skipna=True).values if "seed" in values.dims else values.values
+
+
+def maps_figure(ds: xr.Dataset, speed: int):
+    """Rows of sets, columns of :data:`MAPS`; arrows: the grains' velocity relative to the axle."""
+    sets = [str(s) for s in ds["set"].values]
+    fig, axes = plt.subplots(len(sets), len(MAPS), figsize=(4.2 * len(MAPS), 2.6 * len(sets)), squeeze=False)
+    x, z = ds["x"].values, ds["z"].values
+    for row, name in enumerate(sets):
+        where = {"set": name, "speed": speed}
+        u = _seed_mean(ds, "velocity_x_number", **where)
+        w = _seed_mean(ds, "velocity_z_number", **where)
+        height = float(np.nanmean(ds["axle_height"].sel(**where).values))
+        for column, (variable, label, cmap) in enumerate(MAPS):
+            ax = axes[row][column]
+            values = _seed_mean(ds, variable, **where)
+            finite = values[np.isfinite(values)]
+            if variable == "dilatancy_ratio" and finite.size:
+                bound = float(np.nanpercentile(np.abs(finite), 95)) or 1.0
+                limits = {"vmin": -bound, "vmax": bound}
+            else:
+                limits = {}
+            mesh = ax.pcolormesh(x, z, values.T, shading="nearest", cmap=cmap, **limits)
+            fig.colorbar(mesh, ax=ax, label=label)
+            if column == 0:
+                ax.quiver(x, z, u.T, w.T, color="white", scale=None, width=0.004)
+                ax.set_ylabel(f"set {name}\nz / l")
+            if math.isfinite(height):
+                ax.add_patch(plt.Circle((0.0, height), 0.5, fill=False, color="k", lw=0.8))
+            ax.set_aspect("equal")
+            ax.set_xlim(x[0], x[-1])
+            ax.set_ylim(z[0], z[-1])
+            if row == len(sets) - 1:
+                ax.set_xlabel("x / l (travel to the right)")
+    fig.suptitle(f"speed {speed}: seed means in the law's variables (circle: the rim at its mean height)")
+    fig.tight_layout()
+    return fig
+
+
+def rim_figure(ds: xr.Dataset):
+    """Rim normal and shear stress over rho_bulk g l against the angle from the bottom dead centre."""
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    degrees = np.degrees(ds["angle"].values)
+    for k, name in enumerate(str(s) for s in ds["set"].values):
+        for speed in ds["speed"].values:
+            where = {"set": name, "speed": speed}
+            for ax, variable in zip(axes, ("rim_normal_number", "rim_shear_number"), strict=True):
+                ax.plot(
+                    degrees,
+                    _seed_mean(ds, variable, **where),
+                    marker=MARKERS[k % len(MARKERS)],
+                    markersize=3,
+                    label=f"set {name}, speed {int(speed)}",
+                )
+    for ax, label in zip(
+        axes, ("normal stress / (rho_bulk g l)", "shear stress / (rho_bulk g l)"), strict=True
+    ):
+        ax.set_xlabel("angle from the bottom dead centre (deg, positive forward)")
+        ax.set_ylabel(label)
+        ax.set_xlim(-90, 90)
+        ax.axvline(0, color="0.7", lw=0.8)
+    axes[0].legend(fontsize=7)
+    fig.tight_layout()
+    return fig
+
+
+def stress_dilatancy_figure(ds: xr.Dataset):
+    """Mobilised friction against dilatancy ratio, cell by cell (the relation the stress paper relies on)."""
+    fig, ax = plt.subplots(figsize=(5.5, 4.5))
+    for k, name in enumerate(str(s) for s in ds["set"].values):
+        a = ds["dilatancy_ratio"].sel(set=name).values.ravel()
+        b = ds["mobilised_friction"].sel(set=name).values.ravel()
+        keep = np.isfinite(a) & np.isfinite(b)
+        ax.scatter(a[keep], b[keep], s=6, marker=MARKERS[k % len(MARKERS)], alpha=0.5, label=f"set {name}")
+    ax.set_xlabel("dilatancy ratio tr D / shear rate")
+    ax.set_ylabel("mobilised friction q / p")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    return fig
+
+
+def _percent(value: float, ci: float) -> str:
+    if not math.isfinite(value):
+        return "–"
+    return f"{100 * value:.1f} ± {100 * ci:.1f} %" if math.isfinite(ci) else f"{100 * value:.1f} % (one seed)"
+
+
+def differences_html(rows: list[dict]) -> str:
+    """The field-level test as an HTML table."""
+    head = (
+        "<tr><th>set</th><th>speed</th>"
+        + "".join(
+            f"<th>{html.escape(label)}: difference</th><th>reference seeds' own</th>"
+            for label in fields_dataset.COMPARED_FIELDS.values()
+        )
+        + "</tr>"
+    )
+    body = []
+    for row in rows:
+        cells = [html.escape(row["set"]), str(row["speed"])]
+        for field in fields_dataset.COMPARED_FIELDS:
+            cells.append(_percent(row[f"{field}_difference"], row[f"{field}_ci95"]))
+            spread = row[f"{field}_reference_spread"]
+            cells.append(f"{100 * spread:.1f} %" if math.isfinite(spread) else "–")
+        body.append("<tr>" + "".join(f"<td>{c}</td>" for c in cells) + "</tr>")
+    return f"<table>{head}{''.join(body)}</table>"
+
+
+def write_fields_page(
+    ds: xr.Dataset,
+    reference: str,
+    out_dir: str | Path,
+    *,
+    formats: Sequence[str] = ("png", "pdf"),
+    style: str = "",
+) -> Path:
+    """Write ``fields.html`` and its figures into ``out_dir`` (the report's folder); returns its path."""
+    out = Path(out_dir)
+    figures = out / "figures" / "fields"
+    sampled = int((ds["field_samples"] > 0).sum())
+    sections = []
+    if sampled == 0:
+        sections.append(
+            "<p>No run sampled fields (<code>fields.enabled</code> off, or no run completed).</p>"
+        )
+    else:
+        for speed in ds["speed"].values:
+            uri = save(maps_figure(ds, int(speed)), figures, f"maps_speed{int(speed)}", formats)
+            sections.append(f"<h2>Speed {int(speed)}</h2><img src='{uri}' alt='maps at speed {int(speed)}'>")
+        if "angle" in ds.dims:
+            uri = save(rim_figure(ds), figures, "rim_stresses", formats)
+            sections.append(f"<h2>Rim stresses</h2><img src='{uri}' alt='rim stresses'>")
+        uri = save(stress_dilatancy_figure(ds), figures, "stress_dilatancy", formats)
+        sections.append(f"<h2>Stress and dilatancy</h2><img src='{uri}' alt='stress-dilatancy'>")
+    rows = fields_dataset.field_differences(ds, reference) if sampled else []
+    campaign = html.escape(str(ds.attrs.get("campaign")))
+    page = f"""<!DOCTYPE html><html><head><meta charset="utf-8"><title>Fields</title><style>{style}</style>
+</head><body><h1>Fields under the vehicle, campaign <code>{campaign}</code></h1>
+<p><a href="index.html">back to the report</a>. Grains binned during the averaging window on a grid that
+moves with the axle ({sampled} runs sampled): x along travel from the axle, z from the undisturbed mean
+surface, both over the vehicle length l; velocities relative to the axle over sqrt(g l); stresses
+(Love-Weber, compression positive) over rho_bulk g l. Cells with too few grain samples are left blank.
+Data: <code>fields.nc</code>.</p>
+<h2>Field-level test of the law</h2>
+<p>Per scaled set and speed, the relative root-mean-square difference of its dimensionless field from the
+reference set's (<code>{html.escape(reference)}</code>) over the cells both report, seed by seed on the bed
+they share, then over seeds ± the half-width of a 95 % Student-t interval. The law says zero; a norm is
+never negative and noise alone makes it positive: "reference seeds' own" is the same norm between the
+reference set's own seeds, the size of the noise.</p>
+{differences_html(rows)}
+{"".join(sections)}
+</body></html>
+"""
+    path = out / "fields.html"
+    path.write_text(page)
+    return path
