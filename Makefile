@@ -12,7 +12,7 @@ SNAKEMAKE := $(VENV)/bin/snakemake
 SNAKEMAKE_FLAGS := --configfile $(CONFIG) --cores $(CORES) --rerun-incomplete --keep-going --printshellcmds
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: campaign campaign-slurm status test lint bench bench-treadmill bench-modes pilot verify setup yade venv dry-run clean-results
+.PHONY: campaign campaign-slurm status test lint bench bench-treadmill bench-fields bench-modes pilot verify setup yade venv dry-run clean-results
 
 setup: yade venv
 
@@ -76,6 +76,10 @@ BENCH_MODES ?= fixed-walls fixed-symmetry treadmill-walls treadmill-symmetry tre
 # A treadmill run's spheres, DEM throughput and memory against distance driven (10 windows).
 bench-treadmill: setup
 	$(VENV)/bin/python -m bench.treadmill
+
+# What binning the fields cost the runs of a finished campaign (CONFIG), from the runs' own CPU times.
+bench-fields: setup
+	$(VENV)/bin/python -m bench.fields_cost --configfile $(CONFIG)
 
 bench-modes: setup
 	$(VENV)/bin/python -m bench.modes

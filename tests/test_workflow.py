@@ -89,6 +89,10 @@ def test_the_campaign_bins_its_fields_into_a_cf_dataset_and_a_fields_page(tiny_c
     page = (results / "report" / "fields.html").read_text()
     assert "Field-level test of the law" in page and "data:image/png;base64" in page
     assert (results / "report" / "figures" / "fields" / "maps_speed1.pdf").exists()
+    for run_id in ("set1_speed1_seed1", "setheavy_speed1_seed1"):
+        summary = json.loads((results / "runs" / run_id / "summary.json").read_text())
+        assert summary["field_samples"] == int(ds["field_samples"].sel(set=run_id[3:].split("_")[0]).item())
+        assert 0 < summary["fields_cpu_s"] < summary["attempt_cpu_s"]
 
 
 def test_runs_log_progress_and_provenance(tiny_campaign):

@@ -13,6 +13,8 @@ body and its opposite on the first; ``geom.normal`` points from the first to the
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
 from yade import O
 
@@ -66,6 +68,7 @@ class RunFields:
         resumed = checkpoint.resumed_fields
         self.sums = SteadyFields.from_arrays(layout, resumed) if resumed else SteadyFields(layout)
         checkpoint.fields = self.sums
+        self.cpu_seconds = 0.0  # this attempt's, spent binning (what the fields cost)
 
     def due(self, samples: int, t: float) -> bool:
         """Whether the drive's ``samples``-th sample, at ``t`` s into the drive, bins the fields."""
@@ -73,6 +76,7 @@ class RunFields:
 
     def record(self, vehicle, reading) -> None:
         """Bin the scene now (``reading``: the vehicle's sample at this step)."""
+        started = time.process_time()
         fraction = vehicle.fraction
         self.sums.add(
             read_scene(),
@@ -89,6 +93,7 @@ class RunFields:
                 reading.drive_torque * fraction,
             ),
         )
+        self.cpu_seconds += time.process_time() - started
 
     def write(self, path: str) -> None:
         """The sums as the run's fields output (``.npz``)."""

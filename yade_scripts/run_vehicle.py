@@ -315,6 +315,10 @@ def main() -> None:
             # Each move's released tile: its largest kinetic energy over M g h after the join.
             "treadmill_join_kinetic_ratios": moving.get("join_kinetic_ratios", []) if moving else [],
             "field_samples": recorder.sums.samples if recorder is not None else 0,
+            # CPU seconds this attempt spent binning fields, and this attempt's CPU seconds:
+            # what the fields cost (a resumed run's earlier attempts are not in either).
+            "fields_cpu_s": recorder.cpu_seconds if recorder is not None else 0.0,
+            "attempt_cpu_s": time.process_time(),
             **contact,
             **provenance(params, started, earlier),
         }
