@@ -6,7 +6,9 @@ PYTHON ?= python3
 VENV := .venv
 CONFIG ?= config/config.yaml
 CORES ?= all
-# pytest-xdist workers of `make test` (tests that share a campaign stay on one worker).
+# pytest-xdist workers of `make test`, a test file to a worker (a file's module fixtures are
+# built once; a session campaign at most once a worker). Not --dist loadgroup: with pytest 9
+# xdist 3.8's groups are silently ignored (it renames items' _nodeid, which nodeid no longer reads).
 TEST_WORKERS ?= 2
 SNAKEMAKE := $(VENV)/bin/snakemake
 SNAKEMAKE_FLAGS := --configfile $(CONFIG) --cores $(CORES) --rerun-incomplete --keep-going --printshellcmds
@@ -58,7 +60,7 @@ status: setup
 
 test: setup
 	$(VENV)/bin/ruff check .
-	$(VENV)/bin/python -m pytest -n $(TEST_WORKERS) --dist loadgroup
+	$(VENV)/bin/python -m pytest -n $(TEST_WORKERS) --dist loadfile
 
 lint: setup
 	$(VENV)/bin/ruff check .

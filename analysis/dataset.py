@@ -23,7 +23,8 @@ CONVENTIONS = "CF-1.10"
 SUMMARY_VARIABLES = quantities.summary_variables()
 
 
-def _global_attrs(provenance: Mapping, summaries: Mapping[str, dict], title: str) -> dict:
+def global_attrs(provenance: Mapping, summaries: Mapping[str, dict], title: str) -> dict:
+    """A campaign dataset's global attributes: CF conventions, title and provenance of its runs."""
     completed = [v for v in summaries.values() if not failures.is_failed(v)]
     first = completed[0] if completed else {}
     failed = {r: v for r, v in summaries.items() if failures.is_failed(v)}
@@ -189,7 +190,7 @@ def build_summary(table: pd.DataFrame, summaries: Mapping[str, dict], provenance
         },
     }
     ds = xr.Dataset(data_vars, coords=coords)
-    ds.attrs = _global_attrs(
+    ds.attrs = global_attrs(
         provenance, summaries, "Steady-state power and velocity of a granular scaling-law campaign"
     )
     ds.attrs["run_ids"] = " ".join(table["run_id"])
@@ -237,7 +238,7 @@ def build_timeseries(
         ),
     }
     ds = xr.Dataset(data_vars, coords=coords)
-    ds.attrs = _global_attrs(
+    ds.attrs = global_attrs(
         provenance, summaries, "Driving-phase time series of a granular scaling-law campaign"
     )
     return ds

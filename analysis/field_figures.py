@@ -19,7 +19,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import xarray as xr  # noqa: E402
 
-from analysis import fields_dataset  # noqa: E402
+from analysis import fields_dataset, reduced_order  # noqa: E402
 from analysis.figures import MARKERS, save  # noqa: E402
 
 # The maps drawn per set and speed: variable, colour-bar label, colour map.
@@ -142,8 +142,39 @@ def differences_html(rows: list[dict]) -> str:
     return f"<table>{head}{''.join(body)}</table>"
 
 
+def reduced_order_html(rows: list[dict]) -> str:
+    """Wong-Reece and the law against the measured torque and sinkage, as an HTML table."""
+
+    def cell(value: float, error: float, unit: str, scale: float) -> str:
+        if not math.isfinite(value):
+            return "–"
+        text = f"{value * scale:.4g} {unit}"
+        return f"{text} ({100 * error:+.1f} %)" if math.isfinite(error) else text
+
+    head = (
+        "<tr><th>set</th><th>speed</th><th>torque measured</th><th>law</th><th>Wong-Reece</th>"
+        "<th>sinkage measured</th><th>law</th><th>Wong-Reece</th><th>note</th></tr>"
+    )
+    body = []
+    for row in rows:
+        cells = [
+            html.escape(row["set"]),
+            str(row["speed"]),
+            f"{row['measured_torque']:.4g} N m",
+            cell(row["law_torque"], row["law_torque_error"], "N m", 1.0),
+            cell(row["wong_reece_torque"], row["wong_reece_torque_error"], "N m", 1.0),
+            f"{1000 * row['measured_sinkage']:.3g} mm",
+            cell(row["law_sinkage"], row["law_sinkage_error"], "mm", 1000.0),
+            cell(row["wong_reece_sinkage"], row["wong_reece_sinkage_error"], "mm", 1000.0),
+            html.escape(row["note"]),
+        ]
+        body.append("<tr>" + "".join(f"<td>{c}</td>" for c in cells) + "</tr>")
+    return f"<table>{head}{''.join(body)}</table>"
+
+
 def write_fields_page(
     ds: xr.Dataset,
+    summary: xr.Dataset,
     reference: str,
     out_dir: str | Path,
     *,
@@ -169,6 +200,12 @@ def write_fields_page(
         uri = save(stress_dilatancy_figure(ds), figures, "stress_dilatancy", formats)
         sections.append(f"<h2>Stress and dilatancy</h2><img src='{uri}' alt='stress-dilatancy'>")
     rows = fields_dataset.field_differences(ds, reference) if sampled else []
+    wheel = sampled and "angle" in ds.dims
+    reduced = (
+        reduced_order_html(reduced_order.compare(summary, ds, reference))
+        if wheel
+        else "<p>No rim: not a wheel.</p>"
+    )
     campaign = html.escape(str(ds.attrs.get("campaign")))
     page = f"""<!DOCTYPE html><html><head><meta charset="utf-8"><title>Fields</title><style>{style}</style>
 </head><body><h1>Fields under the vehicle, campaign <code>{campaign}</code></h1>
@@ -184,6 +221,15 @@ they share, then over seeds ± the half-width of a 95 % Student-t interval. The 
 never negative and noise alone makes it positive: "reference seeds' own" is the same norm between the
 reference set's own seeds, the size of the noise.</p>
 {differences_html(rows)}
+<h2>Bekker-Wong beside the law</h2>
+<p>The Wong-Reece model fitted to the reference set's rim stresses at each speed (sinkage exponent,
+modulus k, peak angle; c, tan phi and K of Janosi-Hanamoto shear, at its measured slip), then asked,
+as it is used in practice, for each set's drive torque and sinkage from its radius, width, weight and
+measured slip; beside it the law's prediction from the reference (the same T / (m g l) and sinkage / l),
+both against the measured means over seeds, errors in brackets. The reference's own row is the model's
+fit quality; the law reproduces the reference by construction. Sinkage: measured below the bed's
+undisturbed mean surface; the model's is r (1 - cos theta_1).</p>
+{reduced}
 {"".join(sections)}
 </body></html>
 """

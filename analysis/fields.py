@@ -21,6 +21,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from analysis.bekker_wong import WheelForces, integrate
+
 
 def love_weber_stress(forces: np.ndarray, branches: np.ndarray, volume: float) -> np.ndarray:
     """The coarse-grained stress (3 x 3, compression positive) of contacts ``(n, 3)`` in ``volume``."""
@@ -530,6 +532,22 @@ def mean_rim_stresses(fields: SteadyFields) -> RimStresses:
         normal=per_sample[:, RIM_VALUES.index("normal")] / area,
         shear=per_sample[:, RIM_VALUES.index("shear")] / area,
     )
+
+
+def rim_forces(fields: SteadyFields) -> tuple[RimStresses, WheelForces]:
+    """The window's mean rim stresses and their Wong-Reece integrals over the bins (the rim's load,
+    drawbar pull and torque at the rim's radius, of the simulated section)."""
+    stresses = mean_rim_stresses(fields)
+    layout = fields.layout
+    integrals = integrate(
+        stresses.theta,
+        stresses.normal,
+        stresses.shear,
+        radius=layout.rim_radius,
+        width=layout.rim_width,
+        bin_widths=np.diff(stresses.edges),
+    )
+    return stresses, integrals
 
 
 @dataclass(frozen=True)

@@ -18,7 +18,8 @@ from collections.abc import Mapping
 import numpy as np
 import xarray as xr
 
-from analysis import bekker_wong, failures, fields
+from analysis import dataset, failures, fields
+from analysis.reduced_order import contact_arc
 from analysis.uncertainty import student_t_quantile
 
 # Field variables on (set, speed, seed, x, z): units and long names.
@@ -34,6 +35,10 @@ GRID_VARIABLES = {
     "mean_pressure": ("Pa", "mean pressure p = tr(sigma)/3"),
     "deviatoric_stress": ("Pa", "deviatoric stress q = sqrt(3/2 s:s)"),
     "mobilised_friction": ("1", "mobilised friction q/p"),
+    "major_principal_angle": (
+        "rad",
+        "angle of the major (most compressive) principal stress in the x-z plane from the x axis",
+    ),
     "volumetric_strain_rate": ("s-1", "volumetric strain rate tr D (positive: dilating)"),
     "shear_strain_rate": ("s-1", "shear strain rate sqrt(2 e:e)"),
     "dilatancy_ratio": ("1", "dilatancy ratio: volumetric over shear strain rate"),
@@ -61,6 +66,9 @@ RUN_VARIABLES = {
     "rim_load": ("N", "vertical load from the rim stresses (Wong-Reece integral over the bins)"),
     "rim_drawbar_pull": ("N", "drawbar pull from the rim stresses"),
     "rim_torque": ("N m", "torque from the rim shear stress at the rim's radius"),
+    "rim_entry_angle": ("rad", "entry angle theta_1: where the rim's normal stress rises from zero in front"),
+    "rim_exit_angle": ("rad", "exit angle theta_2: where the rim's normal stress falls to zero behind"),
+    "rim_peak_angle": ("rad", "angle of the peak normal stress theta_m"),
 }
 
 
@@ -134,6 +142,8 @@ def build_fields(
             "mean_pressure": maps.pressure,
             "deviatoric_stress": maps.deviatoric,
             "mobilised_friction": maps.mobilised_friction,
+            "major_principal_angle": 0.5
+            * np.arctan2(2 * maps.sigma[..., 0, 2], maps.sigma[..., 0, 0] - maps.sigma[..., 2, 2]),
             "volumetric_strain_rate": maps.rates.volumetric,
             "shear_strain_rate": maps.rates.shear,
             "dilatancy_ratio": maps.rates.dilatancy,
@@ -153,22 +163,20 @@ def build_fields(
             measured
         )
         if rim and sums.layout.rim_edges is not None:
-            stresses = fields.mean_rim_stresses(sums)
-            layout = sums.layout
-            integrals = bekker_wong.integrate(
-                stresses.theta,
-                stresses.normal,
-                stresses.shear,
-                radius=layout.rim_radius,
-                width=layout.rim_width,
-                bin_widths=np.diff(stresses.edges),
-            )
+            stresses, integrals = fields.rim_forces(sums)
             rim["rim_contacts"][at] = sums.rim[:, fields.RIM_VALUES.index("contacts")] / sums.samples
             rim["rim_normal_stress"][at], rim["rim_shear_stress"][at] = stresses.normal, stresses.shear
             rim["rim_normal_number"][at] = stresses.normal / stress_scale
             rim["rim_shear_number"][at] = stresses.shear / stress_scale
             run["rim_load"][at], run["rim_drawbar_pull"][at] = integrals.load, integrals.drawbar_pull
             run["rim_torque"][at] = integrals.torque
+            try:
+                run["rim_exit_angle"][at], run["rim_entry_angle"][at] = contact_arc(
+                    stresses.theta, stresses.normal
+                )
+                run["rim_peak_angle"][at] = stresses.theta[int(np.nanargmax(stresses.normal))]
+            except ValueError:
+                pass  # no positive normal stress: the angles stay NaN
     dims = ("set", "speed", "seed")
     data_vars = {
         **{k: ((*dims, "x", "z"), v, _attrs(GRID_VARIABLES[k])) for k, v in grid.items()},
@@ -194,10 +202,10 @@ def build_fields(
             {"units": "rad", "long_name": "rim angle from the bottom dead centre, positive forward"},
         )
     attrs = {
+        **dataset.global_attrs(
+            provenance, summaries, f"steady fields under the vehicle, campaign {provenance['campaign']}"
+        ),
         "Conventions": "CF-1.8",
-        "title": f"steady fields under the vehicle, campaign {provenance['campaign']}",
-        "source": "gsl-campaigns discrete-element runs (YADE), binned in the vehicle's frame",
-        **{k: provenance[k] for k in ("campaign", "config_hash", "campaign_config", "material")},
     }
     return xr.Dataset(data_vars, coords=coords, attrs=attrs)
 

@@ -13,6 +13,12 @@ import numpy as np
 
 from analysis import quantities, steady, validity
 
+# Summary keys that depend on the process and machine, not on the run's parameters: two runs
+# of the same parameters differ in these only.
+MACHINE_DEPENDENT_KEYS = frozenset(
+    {"wall_time_s", "cpu_time_s", "drive_wall_time_s", "host", "fields_cpu_s", "attempt_cpu_s"}
+)
+
 COLUMN = {name: i for i, name in enumerate(quantities.SERIES_NAMES)}
 
 WINDOW_METHODS = {

@@ -65,7 +65,12 @@ def planning_config(base: dict) -> dict:
     config["campaign"] = "planning-10k"
     config["rpm"] = [10 + 0.5 * i for i in range(50)]
     config["seeds"] = 10
-    config["bed"].update(length=0.6, width=0.2)
+    bed = config["bed"]
+    if bed.get("mode") == "treadmill":  # a whole number of tiles, about 0.6 m
+        bed["length"] = round(0.6 / bed["tile_length"]) * bed["tile_length"]
+    else:
+        bed["length"] = 0.6
+    bed["width"] = 0.2
     kind = config["vehicle"]["kind"]
     length, mass, gravity = kinds.KINDS[kind].law.scalar_names
     config["vehicle"]["sets"] = [

@@ -56,29 +56,11 @@ TINY_CONFIG = {
 }
 
 
-# Fixtures that run a campaign or settle a bed once and share it. Under pytest-xdist
-# (`make test` runs two workers) every worker would build its own copy, so the tests
-# that share one are kept on one worker (``--dist loadgroup``); the rest spread freely.
-# The two session campaigns share one group: a test uses both, and together they and
-# their tests take about half of the suite, the other worker's share.
-SHARED_SESSION_FIXTURES = ("tiny_campaign", "tiny_screw_campaign")
-
-
-def pytest_collection_modifyitems(config, items) -> None:
-    """Give each test that shares an expensive fixture the xdist group of that fixture."""
-    for item in items:
-        names = getattr(item, "fixturenames", ())
-        shared = [name for name in SHARED_SESSION_FIXTURES if name in names]
-        module_shared = [
-            name
-            for name in names
-            if (definition := item._fixtureinfo.name2fixturedefs.get(name))
-            and definition[-1].scope == "module"
-        ]
-        if shared:
-            item.add_marker(pytest.mark.xdist_group("session-campaigns"))
-        elif module_shared:
-            item.add_marker(pytest.mark.xdist_group(item.module.__name__))
+# Field sums that differ in their last bit between runs whose series and other sums agree to
+# the bit (a resumed run, a repeated one): the axle's summed height above the mean surface.
+# Not explained yet (not numpy's mean of the surface: an exact sum did not change it);
+# held to 1e-12 where the rest is held to the bit.
+UNEXPLAINED_LAST_BIT = frozenset({"axle_height"})
 
 
 @pytest.fixture

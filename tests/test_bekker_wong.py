@@ -77,3 +77,70 @@ def test_the_predicted_entry_carries_the_load_it_was_asked_for(entry):
 def test_a_load_no_half_buried_wheel_can_carry_is_refused():
     with pytest.raises(ValueError, match="cannot carry"):
         bw.predict(load=1e9, radius=RADIUS, width=WIDTH, slip=SLIP, model=MODEL)
+
+
+def test_wong_reece_fitted_to_its_own_rim_stresses_predicts_its_own_torque_and_sinkage():
+    """The comparison's known answer: a reference whose rim stresses are a Wong-Reece wheel's.
+
+    Fitted on those stresses (binned at 2.5 degrees) and asked for the reference's own
+    torque and sinkage from its weight and slip, the model gives back the wheel's; the
+    law, from the reference, gives back a similar wheel's (r = 2: torque times r s q, the
+    sinkage times r), and the model a prediction of its own.
+    """
+    import xarray as xr
+
+    from analysis import reduced_order
+
+    model, radius, width, slip, entry = MODEL, RADIUS, WIDTH, SLIP, ENTRY
+    edges = np.linspace(-np.pi, np.pi, 145)
+    theta = 0.5 * (edges[1:] + edges[:-1])
+    inside = (theta > model.exit_ratio * entry) & (theta < entry)
+    sigma = np.where(inside, bw.normal_stress(theta, entry=entry, radius=radius, model=model), 0.0)
+    tau = np.where(
+        inside,
+        bw.shear_stress(theta, sigma, entry=entry, radius=radius, slip=slip, model=model),
+        0.0,
+    )
+    forces = bw.wheel_forces(entry=entry, radius=radius, width=width, slip=slip, model=model)
+    gravity = 9.81
+    mass = forces.load / gravity
+    sinkage = radius * (1 - np.cos(entry))
+    sets = ["1", "big"]
+    coords = {
+        "set": sets,
+        "speed": [1],
+        "seed": [1],
+        "diameter": ("set", [2 * radius, 4 * radius]),
+        "width": ("set", [width, 2 * width]),  # s = 8 at r = 2: width s / r^2
+        "mass": ("set", [mass, 8 * mass]),
+        "gravity": ("set", [gravity, gravity]),
+    }
+    per_run = ("set", "speed", "seed")
+    summary = xr.Dataset(
+        {
+            "slip_mean": (per_run, np.full((2, 1, 1), slip)),
+            "torque_mean": (per_run, np.array([forces.torque, 16 * forces.torque]).reshape(2, 1, 1)),
+            "sinkage_mean": (per_run, np.array([sinkage, 2 * sinkage]).reshape(2, 1, 1)),
+        },
+        coords=coords,
+    )
+    stresses = np.stack([sigma, sigma]).reshape(2, 1, 1, -1)
+    shears = np.stack([tau, tau]).reshape(2, 1, 1, -1)
+    fields_ds = xr.Dataset(
+        {
+            "rim_normal_stress": (("set", "speed", "seed", "angle"), stresses),
+            "rim_shear_stress": (("set", "speed", "seed", "angle"), shears),
+        },
+        coords={"set": sets, "speed": [1], "seed": [1], "angle": theta},
+    )
+    rows = {row["set"]: row for row in reduced_order.compare(summary, fields_ds, "1")}
+    own = rows["1"]
+    assert own["note"] == ""
+    assert own["wong_reece_torque"] == pytest.approx(forces.torque, rel=0.03)
+    assert own["wong_reece_sinkage"] == pytest.approx(sinkage, rel=0.05)
+    big = rows["big"]
+    assert big["law_torque"] == pytest.approx(16 * forces.torque) and big[
+        "law_torque_error"
+    ] == pytest.approx(0.0)
+    assert big["law_sinkage"] == pytest.approx(2 * sinkage)
+    assert np.isfinite(big["wong_reece_torque"]) and np.isfinite(big["wong_reece_sinkage"])

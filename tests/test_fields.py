@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import json
-
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -13,7 +11,7 @@ from analysis import fields
 from analysis.clumps import mean_grain_size
 from tests.conftest import yade_available
 from tests.test_physics import run_check
-from tests.test_tiles import settle, treadmill_config
+from tests.test_tiles import drive, settle, treadmill_config
 
 
 def _rotation(angles: tuple[float, float, float]) -> np.ndarray:
@@ -211,43 +209,25 @@ def test_a_smooth_wheels_rim_stresses_integrate_to_its_measured_contact_force_an
     mean rim stresses (``analysis.bekker_wong.integrate`` over the bins) against the
     mean measured contact force and drive torque of the same samples, within 1 %.
     """
-    from analysis import bekker_wong
-    from analysis import config as config_module
-    from analysis.campaign import expand, run_outputs
     from analysis.series_io import read_arrays
-    from workflows.yade_launch import run_yade
 
     bed, _ = slab_tile
     config = _slab_config()
+    # Four copies of the tile, closer to the window's held end tiles than a campaign may go:
+    # the rim's books balance at any clearance.
+    config["bed"]["length"] = 0.4
+    config["bed"]["clearance"]["ends"] = 0.1
     config["vehicle"].update(outline={"type": "smooth"}, segments=72)
     config["material"]["grain_wheel"] = {"restitution": 0.8, "friction": 0.57, "rolling_friction": 0.0}
-    config["simulation"].update(drive={"tau": 2.5}, steady_start={"tau": 1.0})
+    config["simulation"].update(drive={"tau": 1.6}, steady_start={"tau": 0.6})
     config["simulation"]["early_stop"]["enabled"] = False
     config["fields"] = {"every": {"tau": 0.05}, "rim_bins": 180}
-    run = expand(config_module.validate(config)).runs["set1_speed1_seed1"]
-    params = {
-        **run,
-        "job_id": "rim",
-        "inputs": {"bed": str(bed / "tile.yade.gz"), "meta": str(bed / "tile.json")},
-        "outputs": run_outputs(tmp_path),
-        "checkpoint": {"path": str(tmp_path / "checkpoint.yade.gz"), "minutes": 60},
-    }
-    (tmp_path / "params.json").write_text(json.dumps(params))
-    run_yade("run_vehicle.py", tmp_path / "params.json", threads=1, log_path=tmp_path / "run.log")
+    run, _ = drive(tmp_path, config, bed=bed)
     sums = fields.SteadyFields.from_arrays(
         fields.FieldLayout.from_params(run["fields"]), read_arrays(tmp_path / "fields.npz")
     )
-    assert sums.samples >= 25
-    rim = fields.mean_rim_stresses(sums)
-    layout = sums.layout
-    forces = bekker_wong.integrate(
-        rim.theta,
-        rim.normal,
-        rim.shear,
-        radius=layout.rim_radius,
-        width=layout.rim_width,
-        bin_widths=np.diff(rim.edges),
-    )
+    assert sums.samples >= 18
+    rim, forces = fields.rim_forces(sums)
     force_x, force_z, drive_torque = sums.measured / sums.samples
     assert force_z > 0 and drive_torque > 0
     assert forces.load == pytest.approx(force_z, rel=0.01)

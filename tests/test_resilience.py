@@ -17,10 +17,12 @@ import pytest
 import xarray as xr
 
 from analysis.campaign import run_outputs
+from analysis.run_summary import MACHINE_DEPENDENT_KEYS
 from tests.conftest import (
     ROOT,
     SNAKEMAKE,
     TINY_CONFIG,
+    UNEXPLAINED_LAST_BIT,
     copy_beds,
     module,
     snakemake,
@@ -216,7 +218,7 @@ def test_eight_runs_started_at_once_all_succeed_and_none_listens_on_a_port(tmp_p
     assert watched_alive == {p.pid for p in processes}, "a run ended before it could be watched"
     assert listening == []
     # Eight concurrent copies of one run agree to the last digit (one thread each).
-    varying = {"wall_time_s", "cpu_time_s", "drive_wall_time_s"}
+    varying = MACHINE_DEPENDENT_KEYS - {"host"}
     summaries = [json.loads((tmp_path / f"run{k}" / "summary.json").read_text()) for k in range(8)]
     first = {k: v for k, v in summaries[0].items() if k not in varying}
     assert all({k: v for k, v in s.items() if k not in varying} == first for s in summaries[1:])
@@ -242,6 +244,17 @@ def assert_equal_to_uninterrupted(results: Path, uninterrupted: Path) -> None:
         assert set(resumed.data_vars) == set(reference.data_vars)
         for name in set(resumed.data_vars) - PROCESS_VARIABLES:
             np.testing.assert_array_equal(resumed[name].values, reference[name].values, err_msg=name)
+    # The field sums a resumed run continued from its checkpoint: the same to the last bit.
+    with (
+        xr.open_dataset(results / "fields.nc") as resumed,
+        xr.open_dataset(uninterrupted / "fields.nc") as reference,
+    ):
+        assert int(reference["field_samples"].min()) > 0
+        for name in reference.data_vars:
+            tolerance = 1e-12 if name in UNEXPLAINED_LAST_BIT else 0.0
+            np.testing.assert_allclose(
+                resumed[name].values, reference[name].values, rtol=tolerance, atol=0, err_msg=name
+            )
 
 
 def earlier_attempts(job_dir: Path) -> list[dict]:

@@ -57,7 +57,9 @@ def test_a_similar_set_at_a_quarter_gravity_is_the_reference_bit_for_bit(tmp_pat
             "symmetry"  # half the screw bed's cost, and the plane's material checked too
         )
     config["simulation"]["early_stop"]["enabled"] = False
-    config["fields"] = {"every": {"tau": 0.1}}
+    config["fields"] = {"every": {"tau": 0.1}, "min_samples": 5}
+    if gravity == "c":  # a screw's length is its pitch, under two grains: a wider, coarser grid
+        config["fields"].update(x=[-3.0, 3.0], z=[-2.0, 0.5], spacing={"lengths": 0.5})
     result = snakemake(tmp_path, write_config(tmp_path / "similar.yaml", config))
     assert result.returncode == 0, result.stderr[-3000:]
     results = tmp_path / "results" / "similar"

@@ -83,15 +83,20 @@ def test_a_bed_generated_too_thin_is_topped_up_from_its_own_packing(tmp_path):
     assert good["mean_surface_z"] < good["surface_z"]  # the highest tops stand above the mean surface
 
 
-def drive(tmp_path, config: dict) -> tuple[dict, dict]:
-    """Settle ``config``'s bed and drive its reference run at its first speed: (run spec, summary)."""
+def drive(tmp_path, config: dict, bed=None) -> tuple[dict, dict]:
+    """Drive ``config``'s reference run at its first speed: (run spec, summary).
+
+    On the settled tile in ``bed``, or (None) on one settled here first.
+    """
     config["simulation"]["early_stop"]["enabled"] = False
-    settle(tmp_path, config)
+    if bed is None:
+        settle(tmp_path, config)
+        bed = tmp_path
     run = campaign.expand(config_module.validate(config)).runs["set1_speed1_seed1"]
     params = {
         **run,
         "job_id": "run",
-        "inputs": {"bed": str(tmp_path / "tile.yade.gz"), "meta": str(tmp_path / "tile.json")},
+        "inputs": {"bed": str(bed / "tile.yade.gz"), "meta": str(bed / "tile.json")},
         "outputs": run_outputs(tmp_path),
         "checkpoint": {"path": str(tmp_path / "checkpoint.yade.gz"), "minutes": 60},
     }

@@ -12,7 +12,9 @@ import xarray as xr
 
 from analysis import gsl
 from analysis.campaign import run_outputs
-from tests.conftest import module, snakemake, yade_available
+from analysis.run_summary import MACHINE_DEPENDENT_KEYS
+from analysis.series_io import read_arrays
+from tests.conftest import UNEXPLAINED_LAST_BIT, module, snakemake, yade_available
 
 pytestmark = [pytest.mark.yade, pytest.mark.skipif(not yade_available(), reason="YADE not installed")]
 
@@ -220,11 +222,17 @@ def test_a_run_repeated_with_the_same_inputs_gives_the_same_summary(tiny_campaig
     run_yade("run_vehicle.py", path, threads=1, log_path=tmp_path / "repeat.log")
     first = json.loads((run_dir / "summary.json").read_text())
     again = json.loads((tmp_path / "summary.json").read_text())
-    varying = {"wall_time_s", "cpu_time_s", "drive_wall_time_s", "host"}
+    varying = MACHINE_DEPENDENT_KEYS
     assert {k: v for k, v in again.items() if k not in varying} == {
         k: v for k, v in first.items() if k not in varying
     }
     assert (tmp_path / "timeseries.csv").read_text() == (run_dir / "timeseries.csv").read_text()
+    # The field sums too, to the last bit (but the axle's height: see UNEXPLAINED_LAST_BIT).
+    kept, repeated = read_arrays(run_dir / "fields.npz"), read_arrays(tmp_path / "fields.npz")
+    assert kept.keys() == repeated.keys() and int(kept["samples"]) > 0
+    for name in kept:
+        tolerance = 1e-12 if name in UNEXPLAINED_LAST_BIT else 0.0
+        np.testing.assert_allclose(repeated[name], kept[name], rtol=tolerance, atol=0, err_msg=name)
 
 
 def _planned_simulations(workdir: Path, config_dict: dict) -> list[str]:

@@ -79,6 +79,13 @@ def load_bed_scene(params: dict) -> tuple[dict[str, int], float, dict]:
     return ids, critical, bed_meta
 
 
+def exact_mean(values: np.ndarray) -> float:
+    """Mean of the finite values, summed exactly: numpy's SIMD sums can differ in the last bit
+    with the buffer's alignment, and a resumed or repeated run must bin on the same surface."""
+    finite = [float(v) for v in values if math.isfinite(v)]
+    return math.fsum(finite) / len(finite)
+
+
 def read_bed_meta(params: dict) -> dict:
     """The settled bed's metadata (porosity, surface height, provenance)."""
     with open(params["inputs"]["meta"]) as handle:
@@ -224,7 +231,7 @@ def main() -> None:
             window_start=gsl.time_from_dimensionless(
                 tau=drive["steady_start_tau"], gravity=gravity, length=vehicle.length
             ),
-            surface_z=float(np.nanmean(zs)),
+            surface_z=exact_mean(zs),
             grain_material=material_ids()["grain"],
         )
     t_start, iter_start = state["driving"]["t_start"], state["driving"]["iter_start"]

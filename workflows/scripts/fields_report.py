@@ -14,8 +14,10 @@ from analysis.report import STYLE  # noqa: E402
 
 job = snakemake  # noqa: F821
 with xr.open_dataset(job.input.fields) as fields, xr.open_dataset(job.input.summary) as summary:
+    summary = summary.load()
     write_fields_page(
         fields.load(),
+        summary,
         reference_set(summary),
         Path(job.output.html).parent,
         formats=job.params.options["figure_formats"],
