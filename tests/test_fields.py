@@ -121,9 +121,7 @@ def slab_tile(tmp_path_factory):
     if not yade_available():
         pytest.skip("YADE not installed")
     where = tmp_path_factory.mktemp("slab-tile")
-    config = treadmill_config(0.1, 5)
-    config["bed"].update(lateral="periodic", width=0.06, depth=0.14)
-    return where, settle(where, config)
+    return where, settle(where, _slab_config())
 
 
 @pytest.mark.yade

@@ -80,8 +80,8 @@ def load_bed_scene(params: dict) -> tuple[dict[str, int], float, dict]:
 
 
 def exact_mean(values: np.ndarray) -> float:
-    """Mean of the finite values, summed exactly: numpy's SIMD sums can differ in the last bit
-    with the buffer's alignment, and a resumed or repeated run must bin on the same surface."""
+    """Mean of the finite values, summed exactly (independent of order and of how numpy
+    vectorises a sum), so that the surface a run bins against cannot depend on either."""
     finite = [float(v) for v in values if math.isfinite(v)]
     return math.fsum(finite) / len(finite)
 
