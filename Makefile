@@ -14,7 +14,7 @@ SNAKEMAKE := $(VENV)/bin/snakemake
 SNAKEMAKE_FLAGS := --configfile $(CONFIG) --cores $(CORES) --rerun-incomplete --keep-going --printshellcmds
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: campaign campaign-slurm status test lint bench bench-treadmill bench-fields bench-modes pilot verify setup yade venv dry-run clean-results
+.PHONY: campaign campaign-slurm report-archive status test lint bench bench-treadmill bench-fields bench-modes pilot verify setup yade venv dry-run clean-results
 
 setup: yade venv
 
@@ -52,11 +52,18 @@ campaign-slurm: setup
 	@$(VENV)/bin/python -m workflows.status --configfile $(CONFIG) --final
 	@echo "Campaign of $(CONFIG) is complete: see results/$$($(VENV)/bin/python -m workflows.describe name $(CONFIG))/"
 
+# Snakemake's own browsable report of a finished campaign (its figures with captions, the
+# project pages, runtimes and provenance), beside the project's: results/<campaign>/report.zip.
+report-archive: setup
+	$(SNAKEMAKE) --configfile $(CONFIG) --report \
+		results/$$($(VENV)/bin/python -m workflows.describe name $(CONFIG))/report.zip
+
 dry-run: setup
 	$(SNAKEMAKE) $(SNAKEMAKE_FLAGS) --dry-run
 
+# WATCH=1: redrawn in place every 5 s until interrupted.
 status: setup
-	@$(VENV)/bin/python -m workflows.status --configfile $(CONFIG)
+	@$(VENV)/bin/python -m workflows.status --configfile $(CONFIG) $(if $(WATCH),--watch 5)
 
 test: setup
 	$(VENV)/bin/ruff check .

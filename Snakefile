@@ -5,6 +5,9 @@
 # campaign only when no config is given.
 
 
+report: "workflows/report/workflow.rst"
+
+
 include: "workflows/rules/common.smk"
 include: "workflows/rules/beds.smk"
 include: "workflows/rules/runs.smk"

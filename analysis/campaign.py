@@ -230,13 +230,24 @@ def run_outputs(folder) -> dict[str, str]:
     return {name: str(Path(folder) / file) for name, file in RUN_OUTPUTS.items()}
 
 
-def _fields(config: dict, s: dict, *, omega: float, length: float, grain: float) -> dict:
+def field_grid(config: dict, sets: list[dict], grain: float) -> dict:
+    """The fields' grid (``x``, ``z``, ``spacing``): the config's keys, the kind's defaults for the rest.
+
+    Derived like the sets, not written into the config: the campaign's resolved config
+    (and its hash) is the same in every job; the grid binned is in each run's parameters
+    and in ``fields.nc``'s coordinates.
+    """
+    given = {key: config["fields"][key] for key in ("x", "z", "spacing") if key in config["fields"]}
+    return {**config_checks.vehicle_kind(config).field_grid(sets, grain), **given}
+
+
+def _fields(config: dict, s: dict, grid: dict, *, omega: float, length: float, grain: float) -> dict:
     """A run's field-sampling parameters (``fields`` of the config, in metres and samples).
 
     The grid is laid out in the law's length ``length``, so that with ``spacing`` in
     vehicle lengths every set's grid is the same in ``x / l`` and ``z / l``.
     """
-    spec, bed, sim = config["fields"], config["bed"], config["simulation"]
+    spec, bed, sim = {**config["fields"], **grid}, config["bed"], config["simulation"]
     every_tau = duration_tau(spec["every"], omega=omega, gravity=s["gravity"], length=length)
     ((unit, size),) = spec["spacing"].items()
     grid = fields.Grid.spanning(
@@ -285,7 +296,8 @@ def expand(config: dict) -> Campaign:
     sets = derive_sets(config)
     config_checks.check_design(config, sets)
     config_checks.check_box(config, sets, grain)
-    config_checks.check_fields(config, sets)
+    grid = field_grid(config, sets, grain)
+    config_checks.check_fields(config, sets, grid)
 
     campaign = Campaign(config=config, name=config["campaign"], sets=sets)
     bed_common = {
@@ -337,7 +349,7 @@ def expand(config: dict) -> Campaign:
                         "section_fraction": lateral.section_fraction(config["bed"], s["footprint"].width),
                     },
                     "drive": _drive(sim, omega=omega, gravity=s["gravity"], length=s[law.length_key]),
-                    "fields": _fields(config, s, omega=omega, length=s[law.length_key], grain=grain),
+                    "fields": _fields(config, s, grid, omega=omega, length=s[law.length_key], grain=grain),
                     "track": dataclasses.asdict(clearance.track(config["bed"], s["footprint"])),
                 }
     return campaign

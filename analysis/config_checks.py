@@ -180,9 +180,12 @@ def check_lateral(config: dict, grain: float) -> None:
         )
 
 
-def check_fields(config: dict, sets: list[dict]) -> None:
-    """The fields' grid is one grid in the law's variables: its extent ordered, its spacing comparable."""
-    spec = config["fields"]
+def check_fields(config: dict, sets: list[dict], grid: dict) -> None:
+    """The fields' grid (``grid``: ``x``, ``z``, ``spacing``) is one grid in the law's variables.
+
+    Its extent ordered, its spacing comparable between the sets.
+    """
+    spec = grid
     for key in ("x", "z"):
         low, high = spec[key]
         if not low < high:

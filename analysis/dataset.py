@@ -14,11 +14,9 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from analysis import failures, kinds, quantities
+from analysis import cf, failures, kinds, quantities
 from analysis.gsl import GEOMETRY_UNITS
 from analysis.provenance import utc_now
-
-CONVENTIONS = "CF-1.10"
 
 SUMMARY_VARIABLES = quantities.summary_variables()
 
@@ -29,7 +27,7 @@ def global_attrs(provenance: Mapping, summaries: Mapping[str, dict], title: str)
     first = completed[0] if completed else {}
     failed = {r: v for r, v in summaries.items() if failures.is_failed(v)}
     return {
-        "Conventions": CONVENTIONS,
+        "Conventions": cf.CONVENTIONS,
         "title": title,
         "source": f"YADE {first.get('yade_version')} discrete-element simulations run by gsl-campaigns",
         "history": f"{utc_now()} created by analysis.dataset",
@@ -163,15 +161,15 @@ def build_summary(table: pd.DataFrame, summaries: Mapping[str, dict], provenance
         "seed": ("seed", np.array(seeds), {"long_name": "replicate number", "units": "1"}),
         "bed_seed": (
             "seed",
-            np.array([int(table.loc[table["seed"] == s, "bed_seed"].iloc[0]) for s in seeds]),
-            {
-                "long_name": "random seed of the replicate's bed packing (derived from the config)",
-                "units": "1",
-            },
+            # A 32-bit unsigned integer, which CF-1.8 has no type for: an identifier, kept as text.
+            np.array(
+                [str(int(table.loc[table["seed"] == s, "bed_seed"].iloc[0])) for s in seeds], dtype=object
+            ),
+            {"long_name": "random seed of the replicate's bed packing (derived from the config), as text"},
         ),
         "reference_rpm": (
             "speed",
-            per_speed["reference_rpm"].to_numpy(),
+            per_speed["reference_rpm"].to_numpy(dtype=float),
             {"units": "min-1", "long_name": "angular speed of the reference set"},
         ),
         "rpm": (("set", "speed"), rpm, {"units": "min-1", "long_name": "angular speed of the set"}),
@@ -185,7 +183,7 @@ def build_summary(table: pd.DataFrame, summaries: Mapping[str, dict], provenance
             for key, long_name in kind.geometry_long_names.items()
         },
         **{
-            key: ("set", per_set[key].to_numpy(), {"units": "1", "long_name": long_name})
+            key: ("set", per_set[key].to_numpy(dtype=float), {"units": "1", "long_name": long_name})
             for key, long_name in kind.scalar_long_names.items()
         },
     }
@@ -245,11 +243,17 @@ def build_timeseries(
 
 
 def write_netcdf(ds: xr.Dataset, path: str | Path, compress: bool = False) -> None:
-    """Write ``ds`` to ``path`` through a temporary file, so no reader sees half a dataset."""
+    """Write ``ds`` in CF-1.8's types (:func:`analysis.cf.conform`) to ``path``.
+
+    Through a temporary file, so no reader sees half a dataset.
+    """
     path = Path(path)
+    ds = cf.conform(ds)
     tmp = path.with_name(f".{path.name}.tmp")
-    encoding = {name: {"zlib": True, "complevel": 4} for name in ds.data_vars} if compress else None
-    ds.to_netcdf(tmp, engine="netcdf4", encoding=encoding)
+    if compress:
+        for name in ds.data_vars:
+            ds[name].encoding.update(zlib=True, complevel=4)
+    ds.to_netcdf(tmp, engine="netcdf4")
     tmp.replace(path)
 
 

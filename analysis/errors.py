@@ -16,7 +16,7 @@ import math
 import numpy as np
 import xarray as xr
 
-from analysis import gsl, kinds, quantities, uncertainty, validity
+from analysis import criteria, gsl, kinds, quantities, uncertainty
 from analysis.provenance import utc_now
 
 
@@ -96,30 +96,28 @@ def _compared_meta(quantity: quantities.Quantity) -> dict[str, dict]:
     }
 
 
-def error_table(summary: xr.Dataset, *, sinkage_criterion_grains: float) -> xr.Dataset:
-    """Predicted vs measured compared quantities (power, velocity) of each scaled set, on ``(set, speed)``."""
+def error_table(
+    summary: xr.Dataset, *, sinkage_criterion_grains: float, min_window_turns: float = 2.0
+) -> xr.Dataset:
+    """Predicted vs measured compared quantities (power, velocity) of each scaled set, on ``(set, speed)``.
+
+    Beside the errors, every comparison's criteria (:mod:`analysis.criteria`: a flag each
+    and ``valid`` when all hold) and its context on the validity map.
+    """
     law = vehicle_law(summary)
     ref = reference_set(summary)
     scaled = [str(s) for s in summary["set"].values if str(s) != ref]
     compared = quantities.COMPARED
     spreads = {q.name: seed_spread(summary, q.name) for q in compared}
-    sinkage_grains = summary["sinkage_grains"].mean("seed")
-    steady = summary["steady"].astype(bool).all("seed")
+    thresholds = {"sinkage_criterion_grains": sinkage_criterion_grains, "min_window_turns": min_window_turns}
+    flags = (*(c.name for c in criteria.criteria(**thresholds)), "valid")
     meta = {
         **{k: v for q in compared for k, v in _compared_meta(q).items()},
-        "sinkage_grains": _attrs("1", "mean sinkage of the scaled set in mean grain diameters"),
-        "reference_sinkage_grains": _attrs("1", "mean sinkage of the reference set in mean grain diameters"),
-        "sinkage_ok": _flag(
-            f"both sets sink at least {sinkage_criterion_grains} grain diameters", "too_shallow ok"
-        ),
-        "steady": _flag("all runs of both sets were steady in the averaging window", "not_steady steady"),
-        "tolerance_met": _flag(
-            "all runs of both sets met the early-stop tolerance on their compared means",
-            "tolerance_not_met tolerance_met",
-        ),
+        **{k: _attrs(*v) for k, v in criteria.CONTEXT.items()},
+        **{c.name: _flag(c.long_name, c.meanings) for c in criteria.criteria(**thresholds)},
+        "valid": _flag("the comparison meets every criterion (the flags above)", "not_valid valid"),
         "seeds_paired": _attrs("1", "seeds both sets completed, over which the errors are paired"),
     }
-    flags = ("sinkage_ok", "steady", "tolerance_met")
     integers = ("seeds_paired",)
     shape = (len(scaled), summary.sizes["speed"])
     out = {
@@ -128,7 +126,6 @@ def error_table(summary: xr.Dataset, *, sinkage_criterion_grains: float) -> xr.D
         else np.full(shape, np.nan)
         for k in meta
     }
-    tolerance_met = summary["tolerance_met"].astype(bool).all("seed")
     for i, name in enumerate(scaled):
         scalars = {k: float(summary[k].sel(set=name)) for k in law.scalar_names}
         factors = dict(zip(gsl.LAW_OUTPUTS, law.predict(power=1.0, velocity=1.0, **scalars), strict=True))
@@ -165,18 +162,17 @@ def error_table(summary: xr.Dataset, *, sinkage_criterion_grains: float) -> xr.D
                     }
                 )
                 row["seeds_paired"] = min(row.get("seeds_paired", paired.seeds), paired.seeds)
-            row["sinkage_grains"] = float(sinkage_grains.sel(set=name, speed=speed))
-            row["reference_sinkage_grains"] = float(sinkage_grains.sel(set=ref, speed=speed))
-            row["sinkage_ok"] = int(
-                validity.sinkage_ok(
-                    sinkage_grains=min(row["sinkage_grains"], row["reference_sinkage_grains"]),
-                    criterion_grains=sinkage_criterion_grains,
+            row.update(
+                criteria.comparison(
+                    summary,
+                    name,
+                    ref,
+                    speed,
+                    seeds_paired=int(row["seeds_paired"]),
+                    length_key=law.length_key,
+                    **thresholds,
                 )
             )
-            for flag, per_set in (("steady", steady), ("tolerance_met", tolerance_met)):
-                row[flag] = int(
-                    bool(per_set.sel(set=name, speed=speed)) and bool(per_set.sel(set=ref, speed=speed))
-                )
             for key, value in row.items():
                 out[key][i, j] = value
     data_vars = {k: (("set", "speed"), v, meta[k]) for k, v in out.items()}
@@ -199,6 +195,7 @@ def error_table(summary: xr.Dataset, *, sinkage_criterion_grains: float) -> xr.D
         "error_method": "per seed e_k = M_k / (f R_k) - 1 on the bed both sets share, mean over the paired "
         "seeds, Student-t interval on their spread (analysis.uncertainty); one seed: within-run only",
         "sinkage_criterion_grains": float(sinkage_criterion_grains),
+        "min_window_turns": float(min_window_turns),
     }
     return ds
 

@@ -20,7 +20,7 @@ import numpy as np  # noqa: E402
 import xarray as xr  # noqa: E402
 
 from analysis import fields_dataset, reduced_order  # noqa: E402
-from analysis.figures import MARKERS, save  # noqa: E402
+from analysis.figures import COLUMN_WIDTH, MARKERS, PAGE_WIDTH, paper_style, save  # noqa: E402
 
 # The maps drawn per set and speed: variable, colour-bar label, colour map.
 MAPS = (
@@ -40,7 +40,7 @@ def _seed_mean(ds: xr.Dataset, name: str, **where) -> np.ndarray:
 def maps_figure(ds: xr.Dataset, speed: int):
     """Rows of sets, columns of :data:`MAPS`; arrows: the grains' velocity relative to the axle."""
     sets = [str(s) for s in ds["set"].values]
-    fig, axes = plt.subplots(len(sets), len(MAPS), figsize=(4.2 * len(MAPS), 2.6 * len(sets)), squeeze=False)
+    fig, axes = plt.subplots(len(sets), len(MAPS), figsize=(PAGE_WIDTH, 1.3 * len(sets) + 0.5), squeeze=False)
     x, z = ds["x"].values, ds["z"].values
     for row, name in enumerate(sets):
         where = {"set": name, "speed": speed}
@@ -57,7 +57,9 @@ def maps_figure(ds: xr.Dataset, speed: int):
             else:
                 limits = {}
             mesh = ax.pcolormesh(x, z, values.T, shading="nearest", cmap=cmap, **limits)
-            fig.colorbar(mesh, ax=ax, label=label)
+            fig.colorbar(
+                mesh, ax=ax, label=label, orientation="horizontal", location="top", shrink=0.9, aspect=25
+            )
             if column == 0:
                 ax.quiver(x, z, u.T, w.T, color="white", scale=None, width=0.004)
                 ax.set_ylabel(f"set {name}\nz / l")
@@ -67,7 +69,7 @@ def maps_figure(ds: xr.Dataset, speed: int):
             ax.set_xlim(x[0], x[-1])
             ax.set_ylim(z[0], z[-1])
             if row == len(sets) - 1:
-                ax.set_xlabel("x / l (travel to the right)")
+                ax.set_xlabel("x / l (travel →)")
     fig.suptitle(f"speed {speed}: seed means in the law's variables (circle: the rim at its mean height)")
     fig.tight_layout()
     return fig
@@ -75,7 +77,7 @@ def maps_figure(ds: xr.Dataset, speed: int):
 
 def rim_figure(ds: xr.Dataset):
     """Rim normal and shear stress over rho_bulk g l against the angle from the bottom dead centre."""
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    fig, axes = plt.subplots(1, 2, figsize=(PAGE_WIDTH, 3.0))
     degrees = np.degrees(ds["angle"].values)
     for k, name in enumerate(str(s) for s in ds["set"].values):
         for speed in ds["speed"].values:
@@ -102,7 +104,7 @@ def rim_figure(ds: xr.Dataset):
 
 def stress_dilatancy_figure(ds: xr.Dataset):
     """Mobilised friction against dilatancy ratio, cell by cell (the relation the stress paper relies on)."""
-    fig, ax = plt.subplots(figsize=(5.5, 4.5))
+    fig, ax = plt.subplots(figsize=(COLUMN_WIDTH, 3.0))
     for k, name in enumerate(str(s) for s in ds["set"].values):
         a = ds["dilatancy_ratio"].sel(set=name).values.ravel()
         b = ds["mobilised_friction"].sel(set=name).values.ravel()
@@ -191,14 +193,17 @@ def write_fields_page(
             "<p>No run sampled fields (<code>fields.enabled</code> off, or no run completed).</p>"
         )
     else:
-        for speed in ds["speed"].values:
-            uri = save(maps_figure(ds, int(speed)), figures, f"maps_speed{int(speed)}", formats)
-            sections.append(f"<h2>Speed {int(speed)}</h2><img src='{uri}' alt='maps at speed {int(speed)}'>")
-        if "angle" in ds.dims:
-            uri = save(rim_figure(ds), figures, "rim_stresses", formats)
-            sections.append(f"<h2>Rim stresses</h2><img src='{uri}' alt='rim stresses'>")
-        uri = save(stress_dilatancy_figure(ds), figures, "stress_dilatancy", formats)
-        sections.append(f"<h2>Stress and dilatancy</h2><img src='{uri}' alt='stress-dilatancy'>")
+        with paper_style():
+            for speed in ds["speed"].values:
+                uri = save(maps_figure(ds, int(speed)), figures, f"maps_speed{int(speed)}", formats)
+                sections.append(
+                    f"<h2>Speed {int(speed)}</h2><img src='{uri}' alt='maps at speed {int(speed)}'>"
+                )
+            if "angle" in ds.dims:
+                uri = save(rim_figure(ds), figures, "rim_stresses", formats)
+                sections.append(f"<h2>Rim stresses</h2><img src='{uri}' alt='rim stresses'>")
+            uri = save(stress_dilatancy_figure(ds), figures, "stress_dilatancy", formats)
+            sections.append(f"<h2>Stress and dilatancy</h2><img src='{uri}' alt='stress-dilatancy'>")
     rows = fields_dataset.field_differences(ds, reference) if sampled else []
     wheel = sampled and "angle" in ds.dims
     reduced = (

@@ -201,12 +201,9 @@ def build_fields(
             angle,
             {"units": "rad", "long_name": "rim angle from the bottom dead centre, positive forward"},
         )
-    attrs = {
-        **dataset.global_attrs(
-            provenance, summaries, f"steady fields under the vehicle, campaign {provenance['campaign']}"
-        ),
-        "Conventions": "CF-1.8",
-    }
+    attrs = dataset.global_attrs(
+        provenance, summaries, f"steady fields under the vehicle, campaign {provenance['campaign']}"
+    )
     return xr.Dataset(data_vars, coords=coords, attrs=attrs)
 
 

@@ -11,8 +11,9 @@ The quantities drawn are those :mod:`analysis.quantities` declares compared
 from __future__ import annotations
 
 import base64
+import contextlib
 import io
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from pathlib import Path
 
 import matplotlib
@@ -22,14 +23,47 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import xarray as xr  # noqa: E402
 
-from analysis import quantities  # noqa: E402
+from analysis import kinds, quantities  # noqa: E402
 from analysis.errors import seed_mean  # noqa: E402
 
 MARKERS = "osD^v<>p*h"
 
+# Journal widths in inches (a single column and the full page of a two-column journal).
+COLUMN_WIDTH = 3.5
+PAGE_WIDTH = 7.2
+
+# One style for every campaign figure: 8 pt text at print size, thin lines, no chart junk.
+PAPER_STYLE = {
+    "font.size": 8,
+    "axes.titlesize": 8,
+    "axes.labelsize": 8,
+    "legend.fontsize": 7,
+    "xtick.labelsize": 7,
+    "ytick.labelsize": 7,
+    "lines.linewidth": 1.0,
+    "lines.markersize": 4,
+    "errorbar.capsize": 2,
+    "axes.linewidth": 0.6,
+    "axes.spines.top": False,
+    "axes.spines.right": False,
+    "legend.frameon": False,
+    "savefig.dpi": 300,
+    "pdf.fonttype": 42,  # TrueType in the PDF: text a journal's production can edit
+}
+
+
+@contextlib.contextmanager
+def paper_style() -> Iterator[None]:
+    """Draw inside this to get the campaign figures' journal style (:data:`PAPER_STYLE`)."""
+    with plt.rc_context(PAPER_STYLE):
+        yield
+
 
 def save(fig, directory: Path, stem: str, formats: Sequence[str]) -> str:
-    """Save ``fig`` in every format; return the PNG as a base64 data URI for embedding."""
+    """Save ``fig`` in every format; return the PNG as a base64 data URI for embedding.
+
+    PDF and SVG are vector; PNG at 300 dpi.
+    """
     directory.mkdir(parents=True, exist_ok=True)
     for fmt in formats:
         fig.savefig(directory / f"{stem}.{fmt}", bbox_inches="tight")
@@ -41,7 +75,7 @@ def save(fig, directory: Path, stem: str, formats: Sequence[str]) -> str:
 
 def predicted_vs_measured(errors: xr.Dataset):
     """Measured against predicted power and velocity, with the line of perfect prediction."""
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4.5))
+    fig, axes = plt.subplots(1, 2, figsize=(PAGE_WIDTH, 3.2))
     for ax, declared in zip(axes, quantities.COMPARED, strict=True):
         quantity, unit = declared.name, declared.units
         everything = []
@@ -86,7 +120,7 @@ def _perfect_line(ax, values: list[float]) -> None:
 
 def ratio_plot(errors: xr.Dataset):
     """Measured power and velocity ratios P'/P, V'/V against the ratios the law predicts."""
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4.5))
+    fig, axes = plt.subplots(1, 2, figsize=(PAGE_WIDTH, 3.2))
     for ax, declared in zip(axes, quantities.COMPARED, strict=True):
         quantity, symbol = declared.name, declared.symbol
         everything = []
@@ -128,7 +162,7 @@ def error_vs_rpm(errors: xr.Dataset):
     Bars: 95 % intervals over the paired seeds; with a single seed, the within-run standard
     uncertainty, drawn with open markers and said so in the title.
     """
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4.2))
+    fig, axes = plt.subplots(1, 2, figsize=(PAGE_WIDTH, 3.0))
     rpm = errors["reference_rpm"].values
     for ax, quantity in zip(axes, (q.name for q in quantities.COMPARED), strict=True):
         bars, over_seeds = error_bars(errors, quantity)
@@ -163,7 +197,7 @@ def error_vs_rpm(errors: xr.Dataset):
 
 def power_velocity_vs_rpm(summary: xr.Dataset):
     """Measured power and velocity of every set against its own angular speed."""
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4.2))
+    fig, axes = plt.subplots(1, 2, figsize=(PAGE_WIDTH, 3.0))
     for ax, declared in zip(axes, quantities.COMPARED, strict=True):
         quantity, unit = declared.name, declared.units
         mean, se = seed_mean(summary, quantity)
@@ -181,6 +215,143 @@ def power_velocity_vs_rpm(summary: xr.Dataset):
         ax.set_title(f"Measured {quantity}")
         ax.legend(fontsize=8)
         ax.grid(alpha=0.3)
+    fig.tight_layout()
+    return fig
+
+
+def seed_mean_se(summary: xr.Dataset, quantity: str) -> xr.DataArray:
+    """Standard error of each set's seed mean on ``(set, speed)``: from the seeds' spread with two or more.
+
+    ``sd / sqrt(n)`` over the completed seeds holds the packings' spread and the runs' own
+    noise together; with one seed only the run's own (autocorrelation-corrected) error is known.
+    """
+    _, within = seed_mean(summary, quantity)
+    means = summary[f"{quantity}_mean"]
+    n = means.notnull().sum("seed")
+    spread = means.std("seed", ddof=1) / np.sqrt(n) if summary.sizes["seed"] >= 2 else within
+    return xr.where(n >= 2, spread, within)
+
+
+def law_against_speed(summary: xr.Dataset, errors: xr.Dataset):
+    """Per scaled set, its power and velocity against its angular speed, beside the law's prediction.
+
+    The line is what the scaling law predicts from the reference set at each speed, its
+    band ±1 standard error of the reference's seed mean carried through the law; the
+    points are what the set measured, ±1 standard error of its seed mean
+    (:func:`seed_mean_se`). One column per scaled set, a row per compared quantity.
+    """
+    reference = str(errors.attrs["reference_set"])
+    sets = [str(s) for s in errors["set"].values]
+    rows = quantities.COMPARED
+    fig, axes = plt.subplots(
+        len(rows),
+        len(sets),
+        figsize=(COLUMN_WIDTH * min(len(sets), 2), 2.2 * len(rows)),
+        squeeze=False,
+        sharex="col",
+    )
+    for j, name in enumerate(sets):
+        sub = errors.sel(set=name)
+        rpm = sub["rpm"].values
+        order = np.argsort(rpm)
+        for i, declared in enumerate(rows):
+            ax, q = axes[i, j], declared.name
+            se = seed_mean_se(summary, q)
+            reference_mean, _ = seed_mean(summary, q)
+            relative = (se / reference_mean).sel(set=reference).values
+            predicted = sub[f"{q}_predicted"].values[order]
+            band = np.abs(predicted) * relative[order]
+            ax.plot(rpm[order], predicted, "k-", marker="_", ms=10, label="law, from the reference")
+            ax.fill_between(rpm[order], predicted - band, predicted + band, color="k", alpha=0.15, lw=0)
+            # The band at each speed as a thick bar too, so a single speed still shows it.
+            ax.errorbar(rpm[order], predicted, yerr=band, fmt="none", ecolor="0.75", elinewidth=5, capsize=0)
+            ax.errorbar(
+                rpm[order],
+                sub[f"{q}_measured"].values[order],
+                yerr=se.sel(set=name).values[order],
+                fmt="o",
+                color="tab:blue",
+                label="measured",
+            )
+            ax.set_ylabel(f"{declared.symbol} [{declared.units}]")
+            if i == 0:
+                ax.set_title(f"set {name}")
+            if i == len(rows) - 1:
+                ax.set_xlabel("angular speed [rpm]")
+    axes[0, 0].legend(loc="best")
+    fig.tight_layout()
+    return fig
+
+
+# The validity map's horizontal axes: (context variable, label, log scale); then the mass scalar.
+MAP_AXES = (
+    ("sinkage_grains", "sinkage [grain diameters]", True),
+    ("slip", "slip", False),
+    ("froude_number", "Froude number g/(L ω²)", True),
+    ("window_turns", "window [turns]", False),
+    ("grain_to_length", "grain diameter / L", True),
+)
+
+
+def map_axes(errors: xr.Dataset) -> tuple[tuple[str, str, bool], ...]:
+    """The validity map's axes for the campaign of ``errors``: :data:`MAP_AXES` and its mass scalar."""
+    mass_scalar = kinds.KINDS[errors.attrs["vehicle_kind"]].law.scalar_names[1]  # wheel s, screw b
+    return (*MAP_AXES, (mass_scalar, f"mass scalar {mass_scalar}", True))
+
+
+def validity_map(summary: xr.Dataset, errors: xr.Dataset):
+    """Absolute prediction error against what the law's validity may depend on, every comparison a point.
+
+    Columns: sinkage in grain diameters (the criterion's line drawn), slip, Froude number,
+    window length in turns (its minimum drawn), grain diameter over ``L`` and the mass scalar (where a
+    campaign spans several grain sizes or masses, the trend); rows: the compared quantities.
+    Filled markers meet every criterion (:mod:`analysis.criteria`), open ones do not; bars
+    as in the error table (95 % over seeds, else within-run u).
+    """
+    axes_drawn = map_axes(errors)
+    fig, axes = plt.subplots(
+        len(quantities.COMPARED), len(axes_drawn), figsize=(PAGE_WIDTH, 3.2), sharey="row", squeeze=False
+    )
+    lines = {
+        "sinkage_grains": float(errors.attrs.get("sinkage_criterion_grains", np.nan)),
+        "window_turns": float(errors.attrs.get("min_window_turns", np.nan)),
+    }
+    for i, declared in enumerate(quantities.COMPARED):
+        q = declared.name
+        bars, _ = error_bars(errors, q)
+        for j, (key, label, log) in enumerate(axes_drawn):
+            ax = axes[i, j]
+            for k, name in enumerate(errors["set"].values):
+                sub = errors.sel(set=name)
+                valid = sub["valid"].values == 1
+                y, e = np.abs(sub[f"{q}_error"].values), bars.sel(set=name).values
+                x = np.broadcast_to(sub[key].values, y.shape)  # a set's scalar: the same at every speed
+                legend = f"set {name}"
+                for mask, fill in ((valid, None), (~valid, "none")):
+                    if mask.any():
+                        ax.errorbar(
+                            x[mask],
+                            y[mask],
+                            yerr=e[mask],
+                            fmt=MARKERS[k % len(MARKERS)],
+                            color=f"C{k}",
+                            mfc=fill,
+                            label=legend,
+                        )
+                        legend = None
+            if np.isfinite(lines.get(key, np.nan)):
+                ax.axvline(lines[key], color="k", ls="--", lw=0.8)
+            values = np.asarray(errors[key].values, dtype=float)
+            values = values[np.isfinite(values)]
+            if log and values.size and np.all(values > 0) and values.max() > values.min():
+                ax.set_xscale("log")
+            ax.set_ylim(bottom=0)
+            if i == len(quantities.COMPARED) - 1:
+                ax.set_xlabel(label)
+            if j == 0:
+                ax.set_ylabel(f"|{declared.symbol} error| [%]")
+    axes[0, -1].legend(loc="best")
+    fig.suptitle("Where the law holds: filled markers meet every criterion, open ones do not", fontsize=8)
     fig.tight_layout()
     return fig
 
@@ -225,4 +396,6 @@ CAMPAIGN_FIGURES = {
     "ratios": lambda summary, errors: ratio_plot(errors),
     "error_vs_rpm": lambda summary, errors: error_vs_rpm(errors),
     "power_velocity_vs_rpm": lambda summary, errors: power_velocity_vs_rpm(summary),
+    "law_vs_speed": law_against_speed,
+    "validity_map": validity_map,
 }

@@ -45,7 +45,9 @@ class VehicleKind:
     wheel outline (whose lengths :mod:`analysis.outlines` declares);
     ``footprint(geometry, shape)`` gives the bed a set needs from its scaled
     geometry and shape; ``check(vehicle)`` returns a config error (key, message)
-    or None, the message naming any other key by its last part.
+    or None, the message naming any other key by its last part; ``field_grid(sets,
+    grain)`` is the default grid of ``fields`` (``x``, ``z``, ``spacing`` in the law's
+    lengths) for the campaign's derived sets (their scaled geometry) and mean grain diameter.
     """
 
     name: str
@@ -57,6 +59,7 @@ class VehicleKind:
     geometry_long_names: dict[str, str]
     scalar_long_names: dict[str, str]
     check: Callable[[dict], tuple[str, str] | None] = field(default=lambda vehicle: None)
+    field_grid: Callable[[list[dict], float], dict] = field(default=lambda sets, grain: {})
 
     @property
     def length_params(self) -> tuple[str, ...]:
@@ -95,6 +98,22 @@ def _screw_footprint(geometry: dict, shape: dict) -> Footprint:
     )
 
 
+def _wheel_field_grid(sets: list[dict], grain: float) -> dict:
+    # In rim diameters: a diameter ahead and behind, 0.75 below the surface, cells of an
+    # eighth (a grain on the default wheel 8 grains across; smaller in sets with r < 1).
+    return {"x": [-1.0, 1.0], "z": [-0.75, 0.25], "spacing": {"lengths": 0.125}}
+
+
+def _screw_field_grid(sets: list[dict], grain: float) -> dict:
+    # In pitches (the law's length): every set's whole pontoon and a pitch beyond either
+    # end, a flight diameter below the surface and half of one above (the law need not
+    # hold length/pitch, so the widest set decides), cells of at least a grain in every set.
+    half = max(s["length"] / (2 * s["pitch"]) for s in sets) + 1.0
+    depth = max(2 * s["r_outer"] / s["pitch"] for s in sets)
+    spacing = grain / min(s["pitch"] for s in sets)
+    return {"x": [-half, half], "z": [-depth, 0.5 * depth], "spacing": {"lengths": spacing}}
+
+
 def _screw_check(vehicle: dict) -> tuple[str, str] | None:
     if vehicle["r_inner"] >= vehicle["r_outer"]:
         return "vehicle.r_inner", "must be smaller than r_outer"
@@ -115,6 +134,7 @@ KINDS: dict[str, VehicleKind] = {
             "mass": "wheel load mass",
         },
         scalar_long_names={"r": "length scalar r", "s": "mass scalar s", "q": "gravity scalar q"},
+        field_grid=_wheel_field_grid,
     ),
     "screw": VehicleKind(
         name="screw",
@@ -132,6 +152,7 @@ KINDS: dict[str, VehicleKind] = {
         },
         scalar_long_names={"a": "pitch scalar a", "b": "mass scalar b", "c": "gravity scalar c"},
         check=_screw_check,
+        field_grid=_screw_field_grid,
     ),
 }
 

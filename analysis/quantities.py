@@ -100,6 +100,7 @@ def window_statistics(quantity: Quantity) -> dict[str, tuple[str, str]]:
 # What a run's summary says beyond its window statistics, with (units, long_name).
 RUN_SCALARS: dict[str, tuple[str, str]] = {
     "sinkage_grains": ("1", "steady-state mean sinkage in mean grain diameters"),
+    "grain_size": ("m", "mean grain diameter of the bed (number-weighted mean clump size)"),
     "window_start_time": ("s", "start of the averaging window, time since drive start"),
     "window_end_time": ("s", "end of the averaging window, time since drive start"),
     "window_start_tau": ("1", "start of the averaging window, t sqrt(g/l) since drive start"),

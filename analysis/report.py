@@ -15,8 +15,8 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from analysis import criteria, quantities
 from analysis import figures as figures_module
-from analysis import quantities
 from analysis.errors import error_frame, reference_set, stiffness_effects
 from analysis.notes import failed_runs, validity_notes
 from analysis.windows import WINDOW_COLUMNS, window_row_class, window_rows
@@ -126,6 +126,48 @@ def _stiffness_html(summary: xr.Dataset) -> str:
     )
 
 
+def _criteria_of(errors: xr.Dataset) -> tuple[criteria.Criterion, ...]:
+    return criteria.criteria(
+        sinkage_criterion_grains=float(errors.attrs["sinkage_criterion_grains"]),
+        min_window_turns=float(errors.attrs.get("min_window_turns", 2.0)),
+    )
+
+
+def verdict_text(rows: list[dict], checks: Sequence[criteria.Criterion]) -> list[str]:
+    """The report's opening sentences: how many comparisons are valid, their errors, what fails the rest."""
+    valid = [r for r in rows if r["valid"]]
+    out = [f"{len(valid)} of {len(rows)} comparisons are valid by every criterion."]
+    for row in valid:
+        errors_txt = "; ".join(f"{q.symbol} {error_text(row, q.name)} %" for q in quantities.COMPARED)
+        out.append(f"Set {row['set']} at {row['reference_rpm']:g} rpm of the reference: {errors_txt}.")
+    failing = {c.heading: sum(1 for r in rows if not r[c.name]) for c in checks}
+    failing = {heading: n for heading, n in failing.items() if n}
+    if failing:
+        listed = ", ".join(
+            f"{heading} ({n})" for heading, n in sorted(failing.items(), key=lambda kv: -kv[1])
+        )
+        out.append(f"Criteria not met, with the number of comparisons each fails: {listed}.")
+    return out
+
+
+def _criteria_html(rows: list[dict], checks: Sequence[criteria.Criterion]) -> str:
+    table_rows = [
+        {
+            "set": r["set"],
+            "reference_rpm": r["reference_rpm"],
+            **{c.name: "yes" if r[c.name] else "NO" for c in checks},
+            "valid": "valid" if r["valid"] else "not valid",
+        }
+        for r in rows
+    ]
+    columns = [("set", "set"), ("reference_rpm", "ref. rpm"), *((c.name, c.heading) for c in checks)]
+    return _table(
+        table_rows,
+        [*columns, ("valid", "every criterion")],
+        warn=lambda r: "" if r["valid"] == "valid" else "warn",
+    )
+
+
 def _failed_html(failed: dict[str, str]) -> str:
     if not failed:
         return ""
@@ -145,11 +187,14 @@ def write_report(
     """Write figures, ``index.html`` and ``runs.html`` into ``out_dir``; returns the two HTML paths."""
     out = Path(out_dir)
     figures = out / "figures"
-    images = {
-        stem: figures_module.save(draw(summary, errors), figures, stem, formats)
-        for stem, draw in figures_module.CAMPAIGN_FIGURES.items()
-    }
+    with figures_module.paper_style():
+        images = {
+            stem: figures_module.save(draw(summary, errors), figures, stem, formats)
+            for stem, draw in figures_module.CAMPAIGN_FIGURES.items()
+        }
     rows = _error_rows(errors)
+    checks = _criteria_of(errors)
+    verdict_html = "".join(f"<p>{html.escape(line)}</p>" for line in verdict_text(rows, checks))
     criterion = errors.attrs["sinkage_criterion_grains"]
     notes = validity_notes(summary, rows, criterion)
     failed = failed_runs(summary)
@@ -176,6 +221,14 @@ def write_report(
     index = f"""<!DOCTYPE html><html><head><meta charset="utf-8">
 <title>GSL campaign {html.escape(str(attrs.get("campaign")))}</title><style>{STYLE}</style></head><body>
 <h1>Granular scaling-law campaign <code>{html.escape(str(attrs.get("campaign")))}</code></h1>
+<h2>Verdict</h2>
+{verdict_html}
+<img src="{images["validity_map"]}" alt="validity map">
+<p>The validity map: the absolute prediction error of every comparison against its sinkage, slip,
+Froude number, window length and grain size over the vehicle's length; filled markers meet every
+criterion below, open ones do not; dashed lines: the sinkage criterion and the shortest window.</p>
+<h2>Criteria each comparison meets</h2>
+{_criteria_html(rows, checks)}
 <table>{prov_html}</table>
 <h2>Validity flags</h2><ul>{notes_html}</ul>
 {_failed_html(failed)}
@@ -207,6 +260,11 @@ Time series: <a href="runs.html">runs.html</a>.</p>
 <h2>Error against speed</h2><img src="{images["error_vs_rpm"]}" alt="error vs rpm">
 <h2>Power and velocity against speed</h2>
 <img src="{images["power_velocity_vs_rpm"]}" alt="power and velocity">
+<h2>Each scaled set against the law's prediction</h2>
+<p>Line and band: what the law predicts from the reference set, ± the standard error of the
+reference's seed mean; points: what the set measured, ± the standard error of its seed mean (from the
+seeds' spread with two or more seeds, the runs' own errors with one).</p>
+<img src="{images["law_vs_speed"]}" alt="law against speed">
 <p>Per-run time series: <a href="runs.html">runs.html</a>. Fields under the vehicle (velocity, stress,
 dilatancy, rim stresses, the field-level test of the law): <a href="fields.html">fields.html</a>.
 Figures as PNG and PDF in <code>figures/</code>;

@@ -37,6 +37,23 @@ def is_converged(series: np.ndarray, drive: dict) -> bool:
     return bool(steady.converged(rule_series(series), series[:, COLUMN["tau"]], **steady.stop_rule(drive))[0])
 
 
+def precision_so_far(series: np.ndarray, drive: dict) -> dict:
+    """The compared means' relative standard errors and effective samples since the transient.
+
+    Over the samples at or after ``steady_start_tau`` (the fixed window's start, MSER's
+    earliest): what ``make status`` shows of a driving run. NaN before four samples.
+    """
+    tau = series[:, COLUMN["tau"]]
+    start = steady.window_start(tau, drive["steady_start_tau"])
+    out: dict = {"window_tau": float(tau[-1] - tau[start]) if start < tau.size else 0.0}
+    for name in steady.PRECISE_SERIES:
+        window = series[start:, COLUMN[name]]
+        enough = window.size >= 4
+        out[f"{name}_relative_se"] = steady.relative_se(window) if enough else math.nan
+        out[f"{name}_n_eff"] = steady.effective_samples(window)
+    return out
+
+
 def summarize(series: np.ndarray, params: dict) -> dict:
     """Steady-window means, autocorrelation-corrected standard errors and effective samples of the drive."""
     drive = params["drive"]

@@ -24,11 +24,13 @@ from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import pandas as pd
+import xarray as xr
 import yaml
 
 from analysis import cost, kinds
 from analysis.campaign import load
 from analysis.config import load_config
+from analysis.figure_checks import validity_map_problems
 from analysis.resources import Resources
 from workflows.yade_launch import run_yade
 
@@ -213,8 +215,15 @@ def main(argv: list[str] | None = None) -> int:
         f"against {min(walls):.1f} to {max(walls):.1f} min measured",
         planning,
     ]
+    with xr.open_dataset(results / "summary.nc") as summary, xr.open_dataset(results / "errors.nc") as table:
+        problems = validity_map_problems(summary.load(), table.load())
+    lines.append(
+        "validity map                  every point where the error table puts it"
+        if not problems
+        else "validity map                  " + "; ".join(problems)
+    )
     print("\n".join(lines))
-    return 0
+    return 1 if problems else 0
 
 
 if __name__ == "__main__":

@@ -21,6 +21,7 @@ import xarray as xr
 
 from analysis import errors, quantities
 from analysis.config import load_config
+from analysis.figure_checks import validity_map_problems
 
 ROOT = Path(__file__).resolve().parents[1]
 DEFAULT = ROOT / "config" / "verify.yaml"
@@ -69,11 +70,15 @@ def main(argv: list[str] | None = None) -> int:
         f"YADE jobs: runs {spent['runs_wall'] / 3600:.2f} core-hours over every attempt, "
         f"beds {spent['beds_wall'] / 60:.1f} core-minutes"
     )
-    with xr.open_dataset(results / "errors.nc") as table:
-        frame = errors.error_frame(table.load())
+    with xr.open_dataset(results / "errors.nc") as table, xr.open_dataset(results / "summary.nc") as summary:
+        table, summary = table.load(), summary.load()
+    frame = errors.error_frame(table)
     names = tuple(q.name for q in quantities.COMPARED)
     print("\n".join(verdicts(frame, names, args.target_u)))
-    return 0
+    # The report's validity map is drawn from this data: its points are the error table's.
+    problems = validity_map_problems(summary, table)
+    print("validity map: every point where the error table puts it" if not problems else "\n".join(problems))
+    return 1 if problems else 0
 
 
 if __name__ == "__main__":

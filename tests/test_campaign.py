@@ -414,3 +414,40 @@ def test_a_treadmill_window_is_three_or_more_whole_tiles_of_three_grains(tiny_co
     tiny_config["bed"].update(mode="treadmill", tile_length=tile_length, length=length)
     with pytest.raises(config_module.ConfigError, match=r"config key bed\.tile_length"):
         expand(config_module.validate(tiny_config))
+
+
+def test_the_field_grid_defaults_to_the_vehicle_kinds_own_in_the_laws_lengths(tiny_config, tiny_screw_config):
+    from analysis.clumps import mean_grain_size
+
+    def grid_of(config: dict) -> tuple[campaign.Campaign, dict]:
+        expanded = campaign.expand(config_module.validate(config))
+        grain = mean_grain_size(expanded.config["material"]["clumps"])
+        return expanded, campaign.field_grid(expanded.config, expanded.sets, grain)
+
+    wheel, grid = grid_of(tiny_config)
+    assert grid == {"x": [-1.0, 1.0], "z": [-0.75, 0.25], "spacing": {"lengths": 0.125}}
+    # Derived, not written into the config: every job hashes the same resolved config.
+    assert not {"x", "z", "spacing"} & set(wheel.config["fields"])
+    tiny_screw_config["vehicle"]["sets"].append({"name": "long", "a": 0.8, "b": 1.0, "c": 1.0})
+    tiny_screw_config["bed"]["length"] = 0.6
+    screw, grid = grid_of(tiny_screw_config)
+    grain = mean_grain_size(screw.config["material"]["clumps"])
+    # Every set's whole pontoon and a pitch beyond either end; cells of a grain or more in every set.
+    half = max(s["length"] / (2 * s["pitch"]) for s in screw.sets) + 1
+    assert grid["x"] == pytest.approx([-half, half])
+    assert grid["z"] == pytest.approx(
+        [
+            -2 * screw.sets[0]["r_outer"] / screw.sets[0]["pitch"],
+            screw.sets[0]["r_outer"] / screw.sets[0]["pitch"],
+        ]
+    )
+    smallest_pitch = min(s["pitch"] for s in screw.sets)
+    assert grid["spacing"] == {"lengths": pytest.approx(grain / smallest_pitch)}
+    for run in screw.runs.values():
+        edges = run["fields"]["x_edges"]
+        assert edges[1] - edges[0] >= grain * (1 - 1e-9)  # a grain or more, in metres
+        assert edges[0] <= -run["vehicle"]["length"] / 2 and edges[-1] >= run["vehicle"]["length"] / 2
+    # A key the config gives is kept.
+    tiny_screw_config["fields"] = {"spacing": {"lengths": 0.5}}
+    _, given = grid_of(tiny_screw_config)
+    assert given["spacing"] == {"lengths": 0.5} and given["x"] == grid["x"]

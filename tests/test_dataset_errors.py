@@ -64,7 +64,8 @@ def test_summary_dataset_dimensions_units_and_provenance(tiny_config):
     assert dict(ds.sizes) == {"set": 3, "speed": 2, "seed": 2}
     assert list(ds["set"].values) == ["1", "heavy", "moon"]
     for name, var in {**ds.data_vars, **ds.coords}.items():
-        assert "units" in var.attrs and "long_name" in var.attrs, name
+        assert "long_name" in var.attrs, name
+        assert var.dtype.kind in "OUS" or "units" in var.attrs, name  # a name has no unit
     for key in ("Conventions", "yade_version", "git_revision", "config_hash", "seeds"):
         assert ds.attrs[key], key
     assert ds["gravity"].sel(set="moon") == pytest.approx(9.81 / 6)

@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from analysis import fields
+from analysis import fields, scene_arrays
 from analysis.clumps import mean_grain_size
 from tests.conftest import yade_available
 from tests.test_physics import run_check
@@ -263,7 +263,7 @@ def test_on_a_slab_the_recorded_torque_is_the_sum_over_contacts_which_yades_own_
     assert result["max_relative_mismatch_of_yade_sum"] > 0.02
 
 
-def _column_scene(force: float) -> fields.SceneArrays:
+def _column_scene(force: float) -> scene_arrays.SceneArrays:
     """Two one-sphere grains stacked on z (clumps 0 and 1, spheres 2 and 3 of radius 0.5, grain
     material 7) pushed apart by ``force``, and a facet (id 4, of a wheel whose axle is at z = 0.6)
     pressing on the upper grain from above."""
@@ -283,7 +283,7 @@ def _column_scene(force: float) -> fields.SceneArrays:
         # Facet 4 to sphere 3: normal from the facet down to the sphere, the sphere pushed down.
         (4, 3, 0, 0, -force / 2, 0, 0, -1, 0.0),
     ]
-    return fields.SceneArrays.from_rows(contacts, bodies)
+    return scene_arrays.SceneArrays.from_rows(contacts, bodies)
 
 
 def _column_layout() -> fields.FieldLayout:
@@ -302,10 +302,10 @@ def _column_layout() -> fields.FieldLayout:
 def test_two_grains_pushed_apart_carry_the_stress_of_their_contact_and_the_wheel_its_rim_load():
     force = 6.0
     scene = _column_scene(force)
-    found = fields.grains(scene, 7, 1000.0)
+    found = scene_arrays.grains(scene, 7, 1000.0)
     assert list(found.ids) == [0, 1]
     np.testing.assert_allclose(found.volumes, 4 / 3 * np.pi * 0.5**3)
-    moments = fields.grain_moments(scene, 7, found.rows(len(scene.clump)), 2)
+    moments = scene_arrays.grain_moments(scene, 7, found.rows(len(scene.clump)), 2)
     # Each grain: -f (x_c - X), its own half-lever of 0.5: 0.5 F zz from the pair; the upper
     # one also 0.5 (F/2) from the facet above it.
     assert moments[0][2, 2] == pytest.approx(0.5 * force)

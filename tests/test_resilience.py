@@ -114,6 +114,50 @@ def test_a_campaign_killed_mid_run_resumes_from_its_checkpoint_and_matches(tmp_p
             np.testing.assert_array_equal(killed[name].values, uninterrupted[name].values, err_msg=name)
 
 
+def test_status_follows_a_running_job_as_it_advances_and_says_how_it_ended(tmp_path, tiny_campaign):
+    from analysis import progress
+    from workflows import status
+
+    config = write_config(tmp_path / "tiny.yaml", TINY_CONFIG)
+    copy_beds(tiny_campaign[2], tmp_path)
+    run_id = "set1_speed1_seed1"
+    target = f"results/tiny/runs/{run_id}/summary.json"
+    job = subprocess.Popen(
+        [SNAKEMAKE, "-s", str(ROOT / "Snakefile"), "--directory", str(tmp_path), "--configfile", str(config)]
+        + ["--cores", "1", target],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        env={**os.environ, "GSL_PROGRESS_PERIOD": "0.2"},  # a progress line every 0.2 s
+        start_new_session=True,
+    )
+    readings, running_lines = [], []
+    try:
+        while job.poll() is None:
+            record = progress.read(tmp_path / "results" / "tiny" / "runs" / run_id)
+            if record and record["phase"] == "driving":
+                readings.append(record["turns"])
+                # The run may finish between the read and the listing: keep the listings
+                # that still show it running.
+                shown = [line for line in status.report_lines(str(config), tmp_path) if run_id in line]
+                running_lines += [line for line in shown if "(incomplete)" in line]
+            time.sleep(0.3)
+    finally:
+        if job.poll() is None:
+            os.killpg(job.pid, signal.SIGKILL)
+        job.wait()
+    assert job.returncode == 0
+    assert len(set(readings)) >= 2 and readings == sorted(readings), readings  # it advanced
+    assert running_lines
+    for running in running_lines:
+        assert "(incomplete) driving, " in running and " left" in running, running
+        assert re.search(r"of \d+\.\d\d turns", running), running
+    finished = status.report_lines(str(config), tmp_path)
+    assert "      done: 1" in finished and "    to run: 1" in finished
+    (ended,) = [line for line in finished if line.startswith(f"  {run_id}")]
+    summary = json.loads((tmp_path / target).read_text())
+    assert ended.startswith(f"  {run_id}  {summary['termination']}, window ")
+
+
 def test_failing_runs_are_isolated_named_in_the_report_and_retried_alone(tmp_path, tiny_campaign):
     config_dict = copy.deepcopy(TINY_CONFIG)
     config_dict["rpm"] = [30, 45]

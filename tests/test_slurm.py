@@ -5,12 +5,14 @@ from __future__ import annotations
 import copy
 import json
 import os
+import subprocess
+import time
 
 import numpy as np
 import pytest
 import xarray as xr
 
-from tests.conftest import ROOT, TINY_CONFIG, snakemake, write_config, yade_available
+from tests.conftest import ROOT, SNAKEMAKE, TINY_CONFIG, snakemake, write_config, yade_available
 from tests.slurm_cluster import ClusterUnavailable, SingleNodeSlurm
 
 pytestmark = pytest.mark.skipif(not yade_available(), reason="YADE not installed")
@@ -28,27 +30,45 @@ def cluster():
 
 def submit(workdir, config, *extra: str):
     """The campaign through the project's SLURM profile, as on a cluster without accounting."""
-    return snakemake(
-        workdir,
-        config,
-        "--profile",
-        str(ROOT / "profiles" / "slurm"),
-        "--slurm-no-account",
-        "--slurm-status-command",
-        "squeue",
-        "--slurm-init-seconds-before-status-checks",
-        "2",
-        *extra,
-    )
+    return snakemake(workdir, config, *SLURM_FLAGS, *extra)
+
+
+SLURM_FLAGS = [
+    "--profile",
+    str(ROOT / "profiles" / "slurm"),
+    "--slurm-no-account",
+    "--slurm-status-command",
+    "squeue",
+    "--slurm-init-seconds-before-status-checks",
+    "2",
+]
 
 
 def test_a_campaign_through_the_slurm_executor_runs_every_yade_job_as_a_slurm_job(
     tmp_path, cluster, tiny_campaign
 ):
+    from workflows import status
+
     config = write_config(tmp_path / "tiny.yaml", TINY_CONFIG)
-    result = submit(tmp_path, config, "--slurm-keep-successful-logs")
-    assert result.returncode == 0, result.stderr[-4000:]
+    campaign = subprocess.Popen(
+        [SNAKEMAKE, "-s", str(ROOT / "Snakefile"), "--directory", str(tmp_path), "--configfile", str(config)]
+        + ["--cores", "2", *SLURM_FLAGS, "--slurm-keep-successful-logs"],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    # make status while it runs: every job Snakemake submitted, with its SLURM id and state.
+    shown = set()
+    while campaign.poll() is None:
+        shown |= {line for line in status.report_lines(str(config), tmp_path) if "[SLURM job " in line}
+        time.sleep(1)
+    assert campaign.returncode == 0, campaign.stderr.read()[-4000:]
     jobs = cluster.jobs()
+    ids = {job["comment"].rsplit("_wildcards_", 1)[-1]: job["id"] for job in jobs}
+    assert shown, "status never showed a SLURM job"
+    for line in shown:
+        job_id = line.split()[0]
+        assert f"[SLURM job {ids[job_id]} " in line, (line, ids)
     completed = [job["comment"] for job in jobs if job["state"] == "COMPLETED"]
     for run_id in ("set1_speed1_seed1", "setheavy_speed1_seed1"):
         assert any(c.startswith("rule_vehicle_run") and run_id in c for c in completed), (run_id, jobs)

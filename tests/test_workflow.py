@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from analysis import gsl
+from analysis import cf, gsl
 from analysis.campaign import run_outputs
 from analysis.run_summary import MACHINE_DEPENDENT_KEYS
 from analysis.series_io import read_arrays
@@ -24,7 +24,8 @@ def test_summary_dataset(tiny_campaign):
     with xr.open_dataset(results / "summary.nc") as ds:
         assert dict(ds.sizes) == {"set": 2, "speed": 1, "seed": 1}
         for name, var in {**ds.data_vars, **ds.coords}.items():
-            assert var.attrs.get("units") and var.attrs.get("long_name"), name
+            assert var.attrs.get("long_name"), name
+            assert var.dtype.kind in "OUS" or var.attrs.get("units"), name  # a name has no unit
         power = ds["power_mean"].values
         assert np.all(np.isfinite(power)) and np.all(power > 0)
         assert np.all(ds["velocity_mean"].values > 0), "wheels must move forward"
@@ -59,6 +60,17 @@ def test_errors_are_the_law_applied_to_the_reference(tiny_campaign):
     assert csv[0].startswith("set,speed") and len(csv) == 2
 
 
+def test_the_validity_map_of_a_real_campaign_draws_its_error_table(tiny_campaign):
+    from tests.test_criteria import assert_map_matches
+
+    _, _, results = tiny_campaign
+    with xr.open_dataset(results / "summary.nc") as summary, xr.open_dataset(results / "errors.nc") as table:
+        assert_map_matches(summary.load(), table.load())
+        assert np.isfinite(table["grain_to_length"]).all() and np.isfinite(table["froude_number"]).all()
+    assert (results / "report" / "figures" / "validity_map.pdf").stat().st_size > 0
+    assert "comparisons are valid by every criterion" in (results / "report" / "index.html").read_text()
+
+
 def test_report_is_self_contained(tiny_campaign):
     _, _, results = tiny_campaign
     index = (results / "report" / "index.html").read_text()
@@ -78,9 +90,6 @@ def test_the_campaign_bins_its_fields_into_a_cf_dataset_and_a_fields_page(tiny_c
     with xr.open_dataset(results / "fields.nc") as ds:
         ds = ds.load()
     assert ds.attrs["Conventions"] == "CF-1.8" and ds.attrs["config_hash"]
-    for name, variable in ds.variables.items():
-        if name != "set":
-            assert variable.attrs.get("units") and variable.attrs.get("long_name"), name
     assert ds["field_samples"].dtype == np.int32 and (ds["field_samples"] >= 15).all()
     assert dict(ds.sizes)["x"] > 4 and dict(ds.sizes)["angle"] == 72
     pressure = ds["mean_pressure"].values
@@ -95,6 +104,42 @@ def test_the_campaign_bins_its_fields_into_a_cf_dataset_and_a_fields_page(tiny_c
         summary = json.loads((results / "runs" / run_id / "summary.json").read_text())
         assert summary["field_samples"] == int(ds["field_samples"].sel(set=run_id[3:].split("_")[0]).item())
         assert 0 < summary["fields_cpu_s"] < summary["attempt_cpu_s"]
+
+
+@pytest.mark.parametrize("campaign", ["tiny_campaign", "tiny_screw_campaign"])
+def test_every_dataset_a_campaign_writes_is_cf18_with_its_provenance(campaign, request):
+    results = request.getfixturevalue(campaign)[2]
+    written = sorted(results.glob("*.nc"))
+    assert {p.name for p in written} >= {"summary.nc", "timeseries.nc", "errors.nc"}
+    for path in written:
+        assert cf.problems(path) == [], path.name
+
+
+def test_snakemakes_own_report_holds_every_figure_with_its_caption(tiny_campaign, tmp_path):
+    import zipfile
+
+    from analysis import figures
+
+    workdir, config, _ = tiny_campaign
+    archive = tmp_path / "report.zip"
+    built = snakemake(workdir, config, "--report", str(archive))
+    assert built.returncode == 0, built.stderr[-3000:]
+    with zipfile.ZipFile(archive) as zipped:
+        names = {Path(name).name for name in zipped.namelist()}
+        page = zipped.read("report/report.html").decode()
+    expected = {f"{stem}.png" for stem in figures.CAMPAIGN_FIGURES}
+    expected |= {
+        "errors.csv",
+        "index.html",
+        "fields.html",
+        "set1_speed1_seed1.png",
+        "setheavy_speed1_seed1.png",
+    }
+    assert expected <= names, expected - names
+    captions = Path(__file__).resolve().parents[1] / "workflows" / "report"
+    for caption in captions.glob("*.rst"):
+        first_words = " ".join(caption.read_text().split()[:4])
+        assert first_words in page, caption.name
 
 
 def test_runs_log_progress_and_provenance(tiny_campaign):

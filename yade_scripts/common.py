@@ -44,8 +44,8 @@ from yade import (
 )
 from yade.minieigenHP import Vector3
 
-from analysis import lateral
-from analysis.atomic import write_json_atomic  # noqa: F401 - the YADE scripts' writer too
+from analysis import lateral, progress
+from analysis.atomic import write_json_atomic
 from analysis.lateral import SYMMETRY_MATERIAL
 
 # Rolling stiffness as a fraction of E R^3 (N m/rad): stiff enough to carry the
@@ -80,12 +80,45 @@ def log(message: str) -> None:
 TEST_FAULTS_ENV = "GSL_TEST_FAULTS"
 
 
+# Seconds between progress lines (and progress-file writes); the tests shorten it.
+PROGRESS_PERIOD_ENV = "GSL_PROGRESS_PERIOD"
+
+# Where this job's progress file goes (beside its checkpoint), set by load_params.
+_PROGRESS_FILE: dict[str, str] = {}
+
+
+def write_progress(**record) -> None:
+    """Replace the job's progress file (``analysis.progress``) with ``record`` and who wrote it."""
+    if "path" not in _PROGRESS_FILE:
+        return
+    record.update(
+        job=_PROGRESS_FILE["job"],
+        updated_unix=time.time(),
+        pid=os.getpid(),
+        host=socket.gethostname(),
+        slurm_job_id=os.environ.get("SLURM_JOB_ID"),
+    )
+    try:
+        write_json_atomic(_PROGRESS_FILE["path"], record)
+    except OSError as error:  # a full disk must not stop the simulation: the log still reports
+        log(f"progress file not written: {error}")
+
+
 def load_params(argv: list[str]) -> dict:
-    """The run's parameter file (JSON) named on the command line, with any injected test fault."""
+    """The run's parameter file (JSON) named on the command line, with any injected test fault.
+
+    Also points the job's progress file (:func:`write_progress`) beside its checkpoint.
+    """
     if len(argv) != 2:
         sys.exit(f"usage: {argv[0]} PARAMS.json")
     with open(argv[1]) as handle:
         params = json.load(handle)
+    checkpoint_path = params.get("checkpoint", {}).get("path")
+    if checkpoint_path:
+        _PROGRESS_FILE.update(
+            path=os.path.join(os.path.dirname(checkpoint_path), progress.PROGRESS_FILE),
+            job=str(params.get("job_id", "")),
+        )
     fault = json.loads(os.environ.get(TEST_FAULTS_ENV) or "{}").get(params.get("job_id"))
     if fault:
         log(f"test fault injected ({TEST_FAULTS_ENV}): {fault}")
@@ -341,24 +374,57 @@ def resident_memory_mb() -> float:
 
 
 class Progress:
-    """Logs simulated time, steps per second and estimated time left, every ``period`` wall seconds."""
+    """Logs simulated time, steps per second and estimated time left, every ``period`` wall seconds.
 
-    def __init__(self, label: str, total_time: float, period: float = 10.0) -> None:
+    Each line also replaces the job's progress file (:func:`write_progress`) with the same
+    figures and what ``details()`` adds (the driving phase: turns and precision so far).
+    ``start``: the phase's start in simulated time (kept in the checkpointed state, so a
+    resumed phase counts from it); ``may_stop_early``: the phase can end before its
+    maximum (early stop, settling), so the time left is an upper bound.
+    """
+
+    def __init__(
+        self,
+        label: str,
+        total_time: float,
+        start: float | None = None,
+        period: float | None = None,
+        may_stop_early: bool = False,
+    ) -> None:
+        if period is None:
+            period = float(os.environ.get(PROGRESS_PERIOD_ENV) or 10.0)
         self.label, self.total_time, self.period = label, total_time, period
+        self.may_stop_early = may_stop_early
         self.wall0, self.iter0, self.time0 = time.time(), O.iter, O.time
+        # The phase's own start in simulated time (before a resume, if there was one), so that
+        # a resumed phase reports how far it is, not how far this attempt is.
+        self.start = O.time if start is None else start
         self.last = self.wall0
 
-    def __call__(self, force: bool = False, extra: str = "") -> None:
+    def __call__(self, force: bool = False, extra: str = "", details=None) -> None:
         now = time.time()
         if not force and now - self.last < self.period:
             return
         self.last = now
         elapsed = now - self.wall0
-        done = O.time - self.time0
+        done = O.time - self.start
         rate = (O.iter - self.iter0) / elapsed if elapsed > 0 else 0.0
-        left = elapsed * (self.total_time - done) / done if done > 0 else math.nan
+        # Time left at this attempt's own pace of simulated time over wall time.
+        advanced = O.time - self.time0
+        left = elapsed * (self.total_time - done) / advanced if advanced > 0 else math.nan
         log(
             f"{self.label}: t = {done:.4f} of {self.total_time:.4f} s "
             f"({100 * done / self.total_time:.0f} %), {rate:.0f} steps/s, about {left:.0f} s left"
             + (f", {extra}" if extra else "")
+        )
+        write_progress(
+            phase=self.label,
+            simulated_s=done,
+            simulated_total_s=self.total_time,
+            fraction=done / self.total_time,
+            steps_per_s=rate,
+            seconds_left=left,
+            may_stop_early=self.may_stop_early,
+            period_s=self.period,
+            **(details() if details else {}),
         )

@@ -1,7 +1,7 @@
 """What the fields under a vehicle are made of, read from the YADE scene in one pass.
 
 :func:`read_scene` turns the scene's real contacts and its bodies into the arrays of
-``analysis.fields.SceneArrays``; everything after that (grains, their contact
+``analysis.scene_arrays.SceneArrays``; everything after that (grains, their contact
 moments, the vehicle's rim contacts, the binning) is vectorised numpy in
 ``analysis.fields``. A Python loop over the contacts that did the arithmetic per
 contact cost about 50 DEM steps a sample on a 10,000-sphere bed; one read into
@@ -18,7 +18,8 @@ import time
 import numpy as np
 from yade import O
 
-from analysis.fields import FieldLayout, SceneArrays, SteadyFields
+from analysis.fields import FieldLayout, SteadyFields
+from analysis.scene_arrays import SceneArrays
 from analysis.series_io import write_arrays
 
 

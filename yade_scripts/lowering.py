@@ -43,7 +43,7 @@ def lower(vehicle, params: dict, gravity: float, state: dict | None = None, safe
     update = 5
     block = max(1, int(t_min / 10 / (update * O.dt)))
     start = state["start"]
-    progress = Progress("lowering", t_max)
+    progress = Progress("lowering", t_max, start=start, may_stop_early=True)
     while O.time - start < t_max:
         normal, vertical = [], []
         for _ in range(block):

@@ -235,7 +235,16 @@ def main() -> None:
             grain_material=material_ids()["grain"],
         )
     t_start, iter_start = state["driving"]["t_start"], state["driving"]["iter_start"]
-    progress = Progress("driving", t_drive)
+    progress = Progress("driving", t_drive, start=t_start, may_stop_early=stop_rule["enabled"])
+
+    def driving_details() -> dict:
+        # What make status shows of a driving run: turns done and the precision so far.
+        return {
+            "turns": omega * (O.time - t_start) / (2 * math.pi),
+            "turns_max": omega * t_drive / (2 * math.pi),
+            **run_summary.precision_so_far(rows.array(), drive),
+        }
+
     reason = "duration"
     nan_after = params.get("test_fault", {}).get("nan_after_drive_steps")
     while O.time - t_start < t_drive:
@@ -267,7 +276,7 @@ def main() -> None:
                 f"treadmill: window moved to x = {moving['x_rear']:.3f} m "
                 f"({moving['shifts']} tiles), {sphere_count()} spheres"
             )
-        progress(extra=f"x = {x:.3f} m, P = {reading.drive_torque * omega:.3g} W")
+        progress(extra=f"x = {x:.3f} m, P = {reading.drive_torque * omega:.3g} W", details=driving_details)
         if x >= x_stop:
             reason = "end_of_bed"
             log(f"driving: vehicle reached the end of the bed at t = {t:.4f} s")
@@ -281,7 +290,7 @@ def main() -> None:
             log(f"driving: mean power and velocity known to {stop_rule['tolerance']:.0%}, t = {t:.4f} s")
             break
         safe_point()
-    progress(force=True)
+    progress(force=True, details=driving_details)
 
     series = rows.array()
     series_io.write_series(params["outputs"]["series"], series)

@@ -183,8 +183,8 @@ def run_until_settled(bed: dict, gravity: float, label: str, state: dict, safe_p
     start (resumable); ``safe_point()`` runs between chunks.
     """
     tolerance, max_time = bed["settle_tolerance"], bed_time(bed, gravity, bed["max_settle_tau"])
-    progress = Progress(label, max_time)
     start = state[label]["start"]
+    progress = Progress(label, max_time, start=start, may_stop_early=True)
     chunk = max(1, int(bed_time(bed, gravity, bed["settle_check_tau"]) / O.dt))
     unbalanced = math.nan
     while O.time - start < max_time:
@@ -222,9 +222,9 @@ def relax_undamped(bed: dict, gravity: float, state: dict, safe_point) -> dict:
     ``bed.max_settle_tau``.
     """
     max_time = bed_time(bed, gravity, bed["max_settle_tau"])
-    progress = Progress("relaxing", max_time)
     steps = max(1, int(bed_time(bed, gravity, bed["relax_tau"]) / O.dt))
     start, potential_scale = state["relaxing"]["start"], state["potential_scale"]
+    progress = Progress("relaxing", max_time, start=start, may_stop_early=True)
     while True:
         advance(steps)
         state["sphere_steps"] += steps * sphere_count()

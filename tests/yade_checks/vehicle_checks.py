@@ -447,7 +447,7 @@ def rest_stress(params: dict) -> dict:
     from the grains whose centres are in it, and the weight per area of the grains whose
     centres are above the layer's middle.
     """
-    from analysis import fields
+    from analysis import fields, scene_arrays
     from yade_scripts.common import material_ids
     from yade_scripts.fields_sampler import read_scene
 
@@ -455,9 +455,9 @@ def rest_stress(params: dict) -> dict:
     O.step()
     grain = material_ids()["grain"]
     scene = read_scene()
-    found = fields.grains(scene, grain, O.materials[grain].density)
+    found = scene_arrays.grains(scene, grain, O.materials[grain].density)
     centres, volumes = found.centres, found.volumes
-    moments = fields.grain_moments(scene, grain, found.rows(len(scene.clump)), len(found.ids))
+    moments = scene_arrays.grain_moments(scene, grain, found.rows(len(scene.clump)), len(found.ids))
     size = O.cell.size
     area = float(size[0] * size[1])
     layer = params["layer"]
@@ -488,17 +488,17 @@ def rigid_fields(params: dict) -> dict:
     Every grain gets the velocity ``params["velocity"]`` (no spin) and the scene is not
     stepped; the grains are binned on an x-z grid of ``params["cell"]`` as a run bins them.
     """
-    from analysis import fields
+    from analysis import fields, scene_arrays
     from yade_scripts.common import material_ids
     from yade_scripts.fields_sampler import read_scene
 
     O.load(params["inputs"]["bed"])
     grain = material_ids()["grain"]
     density = O.materials[grain].density
-    for clump in fields.grains(read_scene(), grain, density).ids:
+    for clump in scene_arrays.grains(read_scene(), grain, density).ids:
         O.bodies[int(clump)].state.vel = Vector3(*params["velocity"])
         O.bodies[int(clump)].state.angVel = Vector3(0, 0, 0)
-    found = fields.grains(read_scene(), grain, density)
+    found = scene_arrays.grains(read_scene(), grain, density)
     centres, velocities = found.centres, found.velocities
     cell = params["cell"]
     grid = fields.Grid.spanning(

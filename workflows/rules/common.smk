@@ -26,10 +26,21 @@ RESULTS = CAMPAIGN.results
 RUN_IDS = list(CAMPAIGN.runs)
 BED_IDS = list(CAMPAIGN.beds)
 RESOURCES = resources_module.Resources(CAMPAIGN)
+# Every figure in every configured format; one format of each (svg, else png, else pdf) is
+# flagged for Snakemake's own report (`snakemake --report`, `make report-archive`), with its
+# caption from workflows/report/.
+def in_report(path, caption, category, **labels):
+    """``path`` flagged for Snakemake's report, captioned by ``workflows/report/<caption>.rst``."""
+    return report(path, caption=f"../report/{caption}.rst", category=category, labels=labels or None)
+
+
+_FORMATS = CAMPAIGN.config["report"]["figure_formats"]
+_SHOWN = next(fmt for fmt in ("svg", "png", "pdf") if fmt in _FORMATS)
 REPORT_FIGURES = [
-    f"{RESULTS}/report/figures/{name}.{fmt}"
+    in_report(path, name, "Scaling-law test") if fmt == _SHOWN else path
     for name in figures_module.CAMPAIGN_FIGURES
-    for fmt in CAMPAIGN.config["report"]["figure_formats"]
+    for fmt in _FORMATS
+    for path in [f"{RESULTS}/report/figures/{name}.{fmt}"]
 ]
 
 

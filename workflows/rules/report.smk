@@ -6,7 +6,7 @@ rule errors:
         summary=f"{RESULTS}/summary.nc",
     output:
         netcdf=f"{RESULTS}/errors.nc",
-        csv=f"{RESULTS}/errors.csv",
+        csv=in_report(f"{RESULTS}/errors.csv", "errors", "Scaling-law test"),
     params:
         options=report_options,
     log:
@@ -21,10 +21,13 @@ rule report:
         timeseries=f"{RESULTS}/timeseries.nc",
         errors=f"{RESULTS}/errors.nc",
     output:
-        html=f"{RESULTS}/report/index.html",
+        html=in_report(f"{RESULTS}/report/index.html", "project_page", "Project pages"),
         runs_html=f"{RESULTS}/report/runs.html",
         figures=REPORT_FIGURES,
-        run_figures=expand(f"{RESULTS}/report/figures/runs/{{run_id}}.png", run_id=RUN_IDS),
+        run_figures=[
+            in_report(f"{RESULTS}/report/figures/runs/{run_id}.png", "run_series", "Runs", run=run_id)
+            for run_id in RUN_IDS
+        ],
     params:
         options=report_options,
     log:
@@ -38,7 +41,7 @@ rule fields_report:
         fields=f"{RESULTS}/fields.nc",
         summary=f"{RESULTS}/summary.nc",
     output:
-        html=f"{RESULTS}/report/fields.html",
+        html=in_report(f"{RESULTS}/report/fields.html", "fields_page", "Project pages"),
     params:
         options=report_options,
     log:

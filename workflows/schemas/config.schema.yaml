@@ -284,15 +284,14 @@ properties:
         $ref: "#/$defs/duration"
         default: {turns: 0.02}
         description: "time between field samples in the window, {turns: n} or {tau: t} (rounded to a whole number of the run's samples); each costs about as much as 15 DEM steps"
-      x: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [-1.0, 1.0], description: "grid extent along travel relative to the axle, vehicle lengths (the law's length: wheel diameter, screw pitch)"}
-      z: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [-0.75, 0.25], description: "grid extent relative to the undisturbed mean surface (up positive), vehicle lengths"}
+      x: {type: array, items: {type: number}, minItems: 2, maxItems: 2, description: "grid extent along travel relative to the axle, vehicle lengths (the law's length: wheel diameter, screw pitch); default per kind: wheels [-1, 1], screws every set's pontoon and a pitch beyond either end"}
+      z: {type: array, items: {type: number}, minItems: 2, maxItems: 2, description: "grid extent relative to the undisturbed mean surface (up positive), vehicle lengths; default per kind: wheels [-0.75, 0.25], screws a flight diameter below and half of one above"}
       spacing:
         type: object
         additionalProperties: false
         minProperties: 1
         maxProperties: 1
-        default: {lengths: 0.125}
-        description: "cell size, {lengths: x} (vehicle lengths: one dimensionless grid for every set; the default is a grain across on a wheel 8 grains across, cells of a grain or more: a cell bins grains whole at their centres) or {grains: n} (mean grain diameters: only when every set has the reference's length)"
+        description: "cell size, {lengths: x} (vehicle lengths: one dimensionless grid for every set) or {grains: n} (mean grain diameters: only when every set has the reference's length); cells of a grain or more, as a cell bins grains whole at their centres. Default per kind: wheels {lengths: 0.125} (a grain across on a wheel 8 grains across), screws a mean grain over the smallest set's pitch (a grain or more in every set)"
         properties:
           lengths: {$ref: "#/$defs/positive"}
           grains: {$ref: "#/$defs/positive"}
@@ -313,7 +312,9 @@ properties:
     default: {}
     properties:
       sinkage_criterion_grains: {$ref: "#/$defs/positive", default: 10, description: "sinkage below this many mean grain diameters is flagged"}
+      min_window_turns: {$ref: "#/$defs/positive", default: 2, description: "a comparison whose runs average over fewer vehicle turns is flagged (a shorter window does not average the vehicle's own periodic forcing)"}
       figure_formats:
         type: array
         items: {enum: [png, pdf, svg]}
+        minItems: 1
         default: [png, pdf]

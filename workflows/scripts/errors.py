@@ -11,8 +11,11 @@ from analysis.dataset import write_netcdf  # noqa: E402
 
 job = snakemake  # noqa: F821
 with xr.open_dataset(job.input.summary) as summary:
+    options = job.params.options
     table = errors.error_table(
-        summary.load(), sinkage_criterion_grains=job.params.options["sinkage_criterion_grains"]
+        summary.load(),
+        sinkage_criterion_grains=options["sinkage_criterion_grains"],
+        min_window_turns=options["min_window_turns"],
     )
 write_netcdf(table, job.output.netcdf)
 errors.error_frame(table).to_csv(job.output.csv, index=False, float_format="%.6g")
