@@ -73,8 +73,12 @@ def save(fig, directory: Path, stem: str, formats: Sequence[str]) -> str:
     return "data:image/png;base64," + base64.b64encode(buffer.getvalue()).decode()
 
 
-def predicted_vs_measured(errors: xr.Dataset):
-    """Measured against predicted power and velocity, with the line of perfect prediction."""
+def predicted_vs_measured(summary: xr.Dataset, errors: xr.Dataset):
+    """Measured against predicted power and velocity, with the line of perfect prediction.
+
+    Bars: standard errors of the seed means (:func:`seed_mean_se`), the prediction's
+    carried through the law from the reference's.
+    """
     fig, axes = plt.subplots(1, 2, figsize=(PAGE_WIDTH, 3.2))
     for ax, declared in zip(axes, quantities.COMPARED, strict=True):
         quantity, unit = declared.name, declared.units
@@ -82,11 +86,12 @@ def predicted_vs_measured(errors: xr.Dataset):
         for k, name in enumerate(errors["set"].values):
             sub = errors.sel(set=name)
             x, y = sub[f"{quantity}_predicted"].values, sub[f"{quantity}_measured"].values
+            xerr, yerr = seed_mean_errors(summary, errors, quantity, str(name))
             ax.errorbar(
                 x,
                 y,
-                xerr=sub[f"{quantity}_predicted_se"].values,
-                yerr=sub[f"{quantity}_measured_se"].values,
+                xerr=xerr,
+                yerr=yerr,
                 fmt=MARKERS[k % len(MARKERS)],
                 capsize=3,
                 label=f"set {name}",
@@ -128,14 +133,10 @@ def ratio_plot(errors: xr.Dataset):
             sub = errors.sel(set=name)
             x = sub[f"{quantity}_ratio_predicted"].values
             y = sub[f"{quantity}_ratio_measured"].values
-            # Relative uncertainty of a ratio of two independent means.
-            rel = np.hypot(
-                sub[f"{quantity}_measured_se"].values / sub[f"{quantity}_measured"].values,
-                sub[f"{quantity}_predicted_se"].values / sub[f"{quantity}_predicted"].values,
-            )
-            ax.errorbar(
-                x, y, yerr=np.abs(y) * rel, fmt=MARKERS[k % len(MARKERS)], capsize=3, label=f"set {name}"
-            )
+            # The measured ratio is the predicted one times (1 + the paired error): its bar is
+            # the error's standard uncertainty (the seeds' spread with two or more seeds).
+            bar = np.abs(x) * sub[f"{quantity}_error_u"].values / 100
+            ax.errorbar(x, y, yerr=bar, fmt=MARKERS[k % len(MARKERS)], capsize=3, label=f"set {name}")
             everything += [*x, *y]
         _perfect_line(ax, everything)
         ax.set_xlabel(f"predicted ratio {symbol}'/{symbol}")
@@ -232,6 +233,20 @@ def seed_mean_se(summary: xr.Dataset, quantity: str) -> xr.DataArray:
     return xr.where(n >= 2, spread, within)
 
 
+def seed_mean_errors(summary: xr.Dataset, errors: xr.Dataset, quantity: str, name: str) -> tuple:
+    """The bars of set ``name``'s prediction and measurement at each speed (errors' speed order).
+
+    The prediction's: the reference's seed-mean standard error carried through the law
+    (the same relative error); the measurement's: the set's own (:func:`seed_mean_se`).
+    """
+    se = seed_mean_se(summary, quantity)
+    mean, _ = seed_mean(summary, quantity)
+    reference = str(errors.attrs["reference_set"])
+    relative = (se / mean).sel(set=reference).values
+    predicted = errors[f"{quantity}_predicted"].sel(set=name).values
+    return np.abs(predicted) * relative, se.sel(set=name).values
+
+
 def law_against_speed(summary: xr.Dataset, errors: xr.Dataset):
     """Per scaled set, its power and velocity against its angular speed, beside the law's prediction.
 
@@ -240,7 +255,6 @@ def law_against_speed(summary: xr.Dataset, errors: xr.Dataset):
     points are what the set measured, ±1 standard error of its seed mean
     (:func:`seed_mean_se`). One column per scaled set, a row per compared quantity.
     """
-    reference = str(errors.attrs["reference_set"])
     sets = [str(s) for s in errors["set"].values]
     rows = quantities.COMPARED
     fig, axes = plt.subplots(
@@ -256,11 +270,8 @@ def law_against_speed(summary: xr.Dataset, errors: xr.Dataset):
         order = np.argsort(rpm)
         for i, declared in enumerate(rows):
             ax, q = axes[i, j], declared.name
-            se = seed_mean_se(summary, q)
-            reference_mean, _ = seed_mean(summary, q)
-            relative = (se / reference_mean).sel(set=reference).values
+            band, measured_bar = (bar[order] for bar in seed_mean_errors(summary, errors, q, name))
             predicted = sub[f"{q}_predicted"].values[order]
-            band = np.abs(predicted) * relative[order]
             ax.plot(rpm[order], predicted, "k-", marker="_", ms=10, label="law, from the reference")
             ax.fill_between(rpm[order], predicted - band, predicted + band, color="k", alpha=0.15, lw=0)
             # The band at each speed as a thick bar too, so a single speed still shows it.
@@ -268,7 +279,7 @@ def law_against_speed(summary: xr.Dataset, errors: xr.Dataset):
             ax.errorbar(
                 rpm[order],
                 sub[f"{q}_measured"].values[order],
-                yerr=se.sel(set=name).values[order],
+                yerr=measured_bar,
                 fmt="o",
                 color="tab:blue",
                 label="measured",
@@ -278,7 +289,8 @@ def law_against_speed(summary: xr.Dataset, errors: xr.Dataset):
                 ax.set_title(f"set {name}")
             if i == len(rows) - 1:
                 ax.set_xlabel("angular speed [rpm]")
-    axes[0, 0].legend(loc="best")
+    handles, labels = axes[0, 0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="upper center", ncol=2, bbox_to_anchor=(0.5, 1.04))
     fig.tight_layout()
     return fig
 
@@ -392,7 +404,7 @@ def failed_run(run_id: str, reason: str):
 
 # Campaign-level figures (file stems under report/figures/) and what draws each.
 CAMPAIGN_FIGURES = {
-    "predicted_vs_measured": lambda summary, errors: predicted_vs_measured(errors),
+    "predicted_vs_measured": predicted_vs_measured,
     "ratios": lambda summary, errors: ratio_plot(errors),
     "error_vs_rpm": lambda summary, errors: error_vs_rpm(errors),
     "power_velocity_vs_rpm": lambda summary, errors: power_velocity_vs_rpm(summary),

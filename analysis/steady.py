@@ -169,6 +169,24 @@ def steady_window(
     return start, not reasons, "; ".join(reasons) or "ok"
 
 
+def split_half_z(values: np.ndarray) -> float:
+    """The difference of the two halves' means over its standard error from their own errors.
+
+    A check of a window's standard error on the run's own data: if the errors of
+    :func:`mean_and_se` are right, over many windows this is a standard normal
+    deviate (root-mean-square 1); an rms well above 1 says the errors read low (too few
+    correlation times in the window, or a drift), below 1 that they are conservative.
+    NaN below 8 samples.
+    """
+    x = np.asarray(values, dtype=float)
+    if x.size < 8:
+        return math.nan
+    half = x.size // 2
+    (m1, s1), (m2, s2) = mean_and_se(x[:half]), mean_and_se(x[half:])
+    spread = math.hypot(s1, s2)
+    return (m1 - m2) / spread if spread > 0 else math.nan
+
+
 def relative_se(values: np.ndarray) -> float:
     """Standard error of the mean over the mean's magnitude (inf for a zero mean)."""
     mean, se = mean_and_se(values)

@@ -218,3 +218,16 @@ def test_the_window_needed_is_where_a_longer_run_meets_the_tolerance():
     assert max(ratios) < 1.8
     inf = steady.window_needed({"power": np.zeros(100)}, tau[:100], tolerance=0.1, min_effective_samples=1)
     assert inf == math.inf
+
+
+def test_the_split_half_check_is_a_standard_normal_deviate_when_the_errors_are_right():
+    rng = np.random.default_rng(7)
+    # AR(1) windows of 400 correlation times: the error estimator is unbiased there.
+    z = np.array([steady.split_half_z(ar1(8000, 0.95, 1.0, rng)) for _ in range(300)])
+    assert 0.85 < float(np.sqrt(np.mean(z**2))) < 1.15
+    assert abs(float(np.mean(z))) < 0.2
+    # A window still drifting (by three of the signal's standard deviations over the window): it sees that.
+    drift = np.linspace(0.0, 1.0, 8000)
+    z = np.array([steady.split_half_z(ar1(8000, 0.95, 1.0, rng) * 0.1 + drift) for _ in range(50)])
+    assert float(np.sqrt(np.mean(z**2))) > 5
+    assert math.isnan(steady.split_half_z(np.ones(5)))

@@ -71,6 +71,15 @@ def test_the_validity_map_of_a_real_campaign_draws_its_error_table(tiny_campaign
     assert "comparisons are valid by every criterion" in (results / "report" / "index.html").read_text()
 
 
+def test_the_split_half_check_reads_every_finished_run(tiny_campaign):
+    from bench.halves import split_half_table
+
+    _, _, results = tiny_campaign
+    lines, found = split_half_table(results)
+    assert [line.split()[0] for line in lines] == ["set1_speed1_seed1", "setheavy_speed1_seed1"]
+    assert all(len(values) == 2 and np.isfinite(values).all() for values in found.values())
+
+
 def test_report_is_self_contained(tiny_campaign):
     _, _, results = tiny_campaign
     index = (results / "report" / "index.html").read_text()
