@@ -24,7 +24,7 @@ import numpy as np  # noqa: E402
 import xarray as xr  # noqa: E402
 
 from analysis import kinds, quantities  # noqa: E402
-from analysis.errors import seed_mean  # noqa: E402
+from analysis.errors import seed_mean, seed_spread  # noqa: E402
 
 MARKERS = "osD^v<>p*h"
 
@@ -227,10 +227,8 @@ def seed_mean_se(summary: xr.Dataset, quantity: str) -> xr.DataArray:
     noise together; with one seed only the run's own (autocorrelation-corrected) error is known.
     """
     _, within = seed_mean(summary, quantity)
-    means = summary[f"{quantity}_mean"]
-    n = means.notnull().sum("seed")
-    spread = means.std("seed", ddof=1) / np.sqrt(n) if summary.sizes["seed"] >= 2 else within
-    return xr.where(n >= 2, spread, within)
+    n = summary[f"{quantity}_mean"].notnull().sum("seed")
+    return xr.where(n >= 2, seed_spread(summary, quantity) / np.sqrt(n), within)
 
 
 def seed_mean_errors(summary: xr.Dataset, errors: xr.Dataset, quantity: str, name: str) -> tuple:
