@@ -27,7 +27,7 @@ import xarray as xr  # noqa: E402
 from analysis import figures, quantities  # noqa: E402
 from analysis.config import ConfigError  # noqa: E402
 from analysis.errors import error_frame  # noqa: E402
-from analysis.report import error_text  # noqa: E402
+from analysis.report import error_bar, error_text  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -86,10 +86,10 @@ def _label(name: str, differences: dict[str, list[str]], index: int) -> str:
 def compare(folders: list[Path]) -> tuple[pd.DataFrame, dict[str, list[str]], list[str]]:
     """The side-by-side table, the config keys that differ, and each campaign's label.
 
-    One row per comparison (set, reference rpm) that any campaign holds; per campaign
-    the signed power and velocity errors (percent), their 95 % half-width over seeds
-    (NaN with one seed: then ``_u`` is the within-run uncertainty), seeds paired, and
-    whether the comparison is valid by every criterion.
+    One row per comparison (set, reference rpm) that any campaign holds; per campaign,
+    under the error table's own names prefixed ``"<label>: "``, the signed power and
+    velocity errors (percent), their standard uncertainty and 95 % half-width over seeds
+    (NaN with one seed), the seeds paired, and whether the comparison is valid.
     """
     tables, configs, names = [], [], []
     for folder in folders:
@@ -108,17 +108,19 @@ def compare(folders: list[Path]) -> tuple[pd.DataFrame, dict[str, list[str]], li
     keys = ["set", "reference_rpm"]
     merged = None
     for label, frame in zip(labels, tables, strict=True):
-        columns = {"seeds_paired": "seeds", "valid": "valid"}
-        for q in quantities.COMPARED:
-            columns.update({f"{q.name}_error": f"{q.name}_error", f"{q.name}_error_ci95": f"{q.name}_ci95"})
-            columns[f"{q.name}_error_u"] = f"{q.name}_u"
+        columns = ["seeds_paired", "valid"]
+        columns += [f"{q.name}_error{suffix}" for q in quantities.COMPARED for suffix in ("", "_u", "_ci95")]
         if "valid" not in frame:  # an errors.nc written before the criteria were kept
             frame = frame.assign(valid=np.nan)
-        part = frame[keys + [c for c in columns if c in frame]].rename(
-            columns={c: f"{label}: {new}" for c, new in columns.items()}
-        )
+        part = frame[keys + columns].rename(columns={c: f"{label}: {c}" for c in columns})
         merged = part if merged is None else merged.merge(part, on=keys, how="outer")
     return merged.sort_values(keys).reset_index(drop=True), differences, labels
+
+
+def campaign_row(row: dict, label: str) -> dict:
+    """One campaign's part of a row of the side-by-side table, under the error table's own names."""
+    prefix = f"{label}: "
+    return {key[len(prefix) :]: value for key, value in row.items() if key.startswith(prefix)}
 
 
 def _text(table: pd.DataFrame, labels: list[str]) -> list[str]:
@@ -126,20 +128,12 @@ def _text(table: pd.DataFrame, labels: list[str]) -> list[str]:
     for row in table.to_dict("records"):
         lines.append(f"set {row['set']} at {row['reference_rpm']:g} rpm of the reference:")
         for label in labels:
-            if not math.isfinite(row.get(f"{label}: power_error", math.nan)):
+            rec = campaign_row(row, label)
+            if not math.isfinite(rec["power_error"]):
                 lines.append(f"  {label}: not in this campaign")
                 continue
-            rec = {"seeds_paired": row[f"{label}: seeds"]}
-            for q in quantities.COMPARED:
-                rec.update(
-                    {
-                        f"{q.name}_error": row[f"{label}: {q.name}_error"],
-                        f"{q.name}_error_ci95": row[f"{label}: {q.name}_ci95"],
-                        f"{q.name}_error_u": row[f"{label}: {q.name}_u"],
-                    }
-                )
             errors_txt = "; ".join(f"{q.symbol} {error_text(rec, q.name)} %" for q in quantities.COMPARED)
-            valid = {1: "valid", 0: "not valid"}.get(row[f"{label}: valid"], "validity not recorded")
+            valid = {1: "valid", 0: "not valid"}.get(rec["valid"], "validity not recorded")
             lines.append(f"  {label}: {errors_txt}; {valid}")
     return lines
 
@@ -153,12 +147,10 @@ def comparison_figure(table: pd.DataFrame, labels: list[str]):
         x = list(range(len(labels)))
         for ax, q in zip(axes[0], quantities.COMPARED, strict=True):
             for k, row in enumerate(table.to_dict("records")):
-                y = [row.get(f"{label}: {q.name}_error", math.nan) for label in labels]
+                recs = [campaign_row(row, label) for label in labels]
+                y = [rec[f"{q.name}_error"] for rec in recs]
                 bars = [
-                    row.get(f"{label}: {q.name}_ci95", math.nan)
-                    if row.get(f"{label}: seeds", 0) >= 2
-                    else row.get(f"{label}: {q.name}_u", math.nan)
-                    for label in labels
+                    error_bar(rec, q.name) if math.isfinite(rec["seeds_paired"]) else math.nan for rec in recs
                 ]
                 ax.errorbar(
                     x,

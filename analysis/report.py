@@ -48,14 +48,19 @@ def _table(rows: list[dict], columns: list[tuple[str, str]], warn=None) -> str:
     return f"<table><tr>{head}</tr>{''.join(body)}</table>"
 
 
+def error_bar(row: dict, name: str) -> float:
+    """The bar an error is shown with: its 95 % interval over seeds, or with one seed its within-run u."""
+    return row[f"{name}_error_ci95"] if int(row["seeds_paired"]) >= 2 else row[f"{name}_error_u"]
+
+
 def error_text(row: dict, name: str) -> str:
     """A comparison's error as the report prints it: its 95 % interval, or a within-run bar that says so."""
     error, seeds = row[f"{name}_error"], int(row["seeds_paired"])
     if not np.isfinite(error):
         return "no paired seeds"
     if seeds >= 2:
-        return f"{error:+.1f} ± {row[f'{name}_error_ci95']:.1f} (95 %, {seeds} seeds)"
-    return f"{error:+.1f} ± {row[f'{name}_error_u']:.1f} (within-run only: 1 seed, spread unknown)"
+        return f"{error:+.1f} ± {error_bar(row, name):.1f} (95 %, {seeds} seeds)"
+    return f"{error:+.1f} ± {error_bar(row, name):.1f} (within-run only: 1 seed, spread unknown)"
 
 
 def _error_rows(errors: xr.Dataset) -> list[dict]:
