@@ -19,6 +19,7 @@ from analysis import criteria, quantities
 from analysis import figures as figures_module
 from analysis.errors import error_frame, reference_set, stiffness_effects
 from analysis.notes import failed_runs, validity_notes
+from analysis.uncertainty import consistent_with_zero
 from analysis.windows import WINDOW_COLUMNS, window_row_class, window_rows
 
 STYLE = """
@@ -145,6 +146,7 @@ def verdict_text(rows: list[dict], checks: Sequence[criteria.Criterion]) -> list
     for row in valid:
         errors_txt = "; ".join(f"{q.symbol} {error_text(row, q.name)} %" for q in quantities.COMPARED)
         out.append(f"Set {row['set']} at {row['reference_rpm']:g} rpm of the reference: {errors_txt}.")
+    out.extend(control_text(row) for row in rows if row.get("stiffness") == "similar")
     failing = {c.heading: sum(1 for r in rows if not r[c.name]) for c in checks}
     failing = {heading: n for heading, n in failing.items() if n}
     if failing:
@@ -153,6 +155,30 @@ def verdict_text(rows: list[dict], checks: Sequence[criteria.Criterion]) -> list
         )
         out.append(f"Criteria not met, with the number of comparisons each fails: {listed}.")
     return out
+
+
+def control_text(row: dict) -> str:
+    """The verdict on an exact-similarity control: its errors and whether their 95 % intervals hold zero.
+
+    A ``stiffness: similar`` set is the reference's own dimensionless problem, so its
+    error is zero up to noise whatever the validity criteria say of the comparison; an
+    error outside its interval is a hidden absolute scale or a too-narrow bar.
+    """
+    parts = []
+    for q in quantities.COMPARED:
+        zero = consistent_with_zero(
+            row[f"{q.name}_error"],
+            row[f"{q.name}_error_u"],
+            row[f"{q.name}_error_ci95"],
+            int(row["seeds_paired"]),
+        )
+        verdict = "its 95 % interval holds zero" if zero else "its 95 % interval does NOT hold zero"
+        parts.append(f"{q.symbol} {error_text(row, q.name)} %, {verdict}")
+    return (
+        f"Known-answer control {row['set']} at {row['reference_rpm']:g} rpm of the reference "
+        f"(stiffness scaled by q: the reference's own dimensionless problem, so its error must be "
+        f"zero up to noise): {'; '.join(parts)}."
+    )
 
 
 def _criteria_html(rows: list[dict], checks: Sequence[criteria.Criterion]) -> str:

@@ -154,3 +154,21 @@ def paired_error(
     residuals = (m - ratio * r) / predicted
     u = max(float(np.sqrt(np.sum(residuals**2) / (n - 1) / n)), within_u)
     return PairedError(error, u, student_t_quantile(0.975, n - 1) * u, **common)
+
+
+# With one seed there is no interval over seeds: the normal 95 % quantile on the within-run u.
+_NORMAL_95 = 1.959963984540054
+
+
+def interval95(error: float, u: float, ci95: float, seeds: int) -> float:
+    """The half-width of an error's 95 % interval: Student's t over seeds, or the normal one on ``u``.
+
+    With one seed the within-run ``u`` alone is known, so its interval leaves the
+    packing spread out and reads narrow: the caller says so beside it.
+    """
+    return ci95 if seeds >= 2 else _NORMAL_95 * u
+
+
+def consistent_with_zero(error: float, u: float, ci95: float, seeds: int) -> bool:
+    """Whether an error's 95 % interval holds zero: the test an exact-similarity control must pass."""
+    return bool(np.isfinite(error)) and abs(error) <= interval95(error, u, ci95, seeds)

@@ -7,7 +7,8 @@ and the beds' benchmarks), and per compared set and speed the power and velocity
 prediction errors with their standard uncertainties, the seeds paired, whether both
 runs met their tolerance, and the two checks of the design: a standard uncertainty of
 at most ``--target-u`` percent, and for a ``stiffness: similar`` set an error
-consistent with zero (within twice its uncertainty).
+consistent with zero (its 95 % interval holds zero: Student's t over the seeds,
+``analysis.uncertainty.consistent_with_zero``).
 """
 
 from __future__ import annotations
@@ -22,6 +23,7 @@ import xarray as xr
 from analysis import errors, quantities
 from analysis.config import load_config
 from analysis.figure_checks import validity_map_problems
+from analysis.uncertainty import consistent_with_zero
 
 ROOT = Path(__file__).resolve().parents[1]
 DEFAULT = ROOT / "config" / "verify.yaml"
@@ -47,7 +49,8 @@ def verdicts(frame: pd.DataFrame, quantities: tuple[str, ...], target_u: float) 
             error, u = row[f"{q}_error"], row[f"{q}_error_u"]
             checks = ["u <= target" if u <= target_u else "u ABOVE target"]
             if stiffness == "similar":
-                checks.append("consistent with 0" if abs(error) <= 2 * u else "NOT consistent with 0")
+                zero = consistent_with_zero(error, u, row[f"{q}_error_ci95"], int(row["seeds_paired"]))
+                checks.append("consistent with 0" if zero else "NOT consistent with 0")
             parts.append(f"{q} {error:+.2f} +- {u:.2f} % ({', '.join(checks)})")
         parts.append(f"{row['seeds_paired']} seeds, tolerance {'met' if row['tolerance_met'] else 'NOT met'}")
         lines.append(" ".join(parts))

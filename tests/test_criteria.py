@@ -122,6 +122,31 @@ def test_the_verdict_counts_the_valid_comparisons_and_names_what_fails(tiny_conf
     assert lines[-1] == "Criteria not met, with the number of comparisons each fails: sinkage ≥ 10 d (2)."
 
 
+def test_the_verdict_judges_each_exact_similarity_control_by_its_interval(tiny_config):
+    from analysis import report
+
+    _, table = _table(tiny_config)
+    rows = report._error_rows(table)
+    for row in rows:
+        row.update(
+            stiffness="similar" if row["set"] == "moon" else "material",
+            seeds_paired=3,
+            power_error=6.0 if row["reference_rpm"] == rows[0]["reference_rpm"] else 12.0,
+            power_error_u=2.0,
+            power_error_ci95=8.6,
+            velocity_error=-1.0,
+            velocity_error_u=1.0,
+            velocity_error_ci95=4.3,
+        )
+    lines = report.verdict_text(rows, report._criteria_of(table))
+    controls = [line for line in lines if line.startswith("Known-answer control")]
+    assert [line.split()[2] for line in controls] == ["moon", "moon"]
+    # 6 % is inside its 95 % interval of 8.6 %, 12 % is not; the velocity's -1 % is inside 4.3 %.
+    assert "P +6.0 ± 8.6 (95 %, 3 seeds) %, its 95 % interval holds zero" in controls[0]
+    assert "P +12.0 ± 8.6 (95 %, 3 seeds) %, its 95 % interval does NOT hold zero" in controls[1]
+    assert all("V -1.0 ± 4.3 (95 %, 3 seeds) %, its 95 % interval holds zero" in c for c in controls)
+
+
 def test_a_screw_campaigns_map_draws_its_own_mass_scalar(tiny_screw_config):
     from analysis import figures
 

@@ -113,3 +113,16 @@ def test_the_error_is_measured_over_predicted_on_the_paired_seeds_and_never_sure
 def test_a_mean_near_zero_keeps_a_finite_within_run_uncertainty():
     result = paired_error(np.array([0.0]), np.array([0.01]), np.array([1.0]), np.array([0.02]), factor=1.0)
     assert result.error == pytest.approx(-1.0) and result.within_u == pytest.approx(0.01)
+
+
+def test_a_control_is_consistent_with_zero_when_its_95_percent_interval_holds_zero():
+    from analysis.uncertainty import consistent_with_zero, interval95
+
+    # Three seeds: Student's t (4.30) on u, so 3 u from zero is still consistent.
+    assert consistent_with_zero(0.06, 0.02, student_t_quantile(0.975, 2) * 0.02, 3)
+    assert not consistent_with_zero(0.09, 0.02, student_t_quantile(0.975, 2) * 0.02, 3)
+    # One seed: no interval over seeds; the normal one on the within-run u.
+    assert interval95(0.0, 0.02, float("nan"), 1) == pytest.approx(1.96 * 0.02, rel=1e-3)
+    assert consistent_with_zero(-0.039, 0.02, float("nan"), 1)
+    assert not consistent_with_zero(-0.04, 0.02, float("nan"), 1)
+    assert not consistent_with_zero(float("nan"), 0.02, 0.1, 3)
