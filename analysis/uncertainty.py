@@ -172,3 +172,33 @@ def interval95(error: float, u: float, ci95: float, seeds: int) -> float:
 def consistent_with_zero(error: float, u: float, ci95: float, seeds: int) -> bool:
     """Whether an error's 95 % interval holds zero: the test an exact-similarity control must pass."""
     return bool(np.isfinite(error)) and abs(error) <= interval95(error, u, ci95, seeds)
+
+
+@dataclass(frozen=True)
+class SeedsNeeded:
+    """How many seeds a paired error needs for a standard uncertainty ``target`` (a design estimate).
+
+    ``same_windows``: with the runs' windows as they are; ``endless_windows``: the floor
+    no window length lowers, the seed-to-seed part alone (0 when the runs' own noise
+    explains all the spread seen).
+    """
+
+    same_windows: int
+    endless_windows: int
+
+
+def seeds_needed(u: float, within_u: float, seeds: int, target: float) -> SeedsNeeded:
+    """Seeds for a standard uncertainty ``target``, from ``u`` (over ``seeds``) and its within-run part.
+
+    ``u**2 seeds`` is the variance a single seed's paired error has; of it,
+    ``within_u**2 seeds`` is the runs' own noise, which longer windows shrink, and the
+    rest the packing spread, which only more seeds do. An estimate from the seeds
+    at hand: with three seeds the spread itself is known to within a factor of about 2.
+    """
+    if seeds < 2 or not (np.isfinite(u) and np.isfinite(within_u)) or target <= 0:
+        raise ValueError("seeds needed: two seeds or more, finite uncertainties and a positive target")
+    between = max(u**2 - within_u**2, 0.0)
+    return SeedsNeeded(
+        same_windows=max(math.ceil(seeds * u**2 / target**2), 2),
+        endless_windows=math.ceil(seeds * between / target**2),
+    )

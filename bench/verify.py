@@ -14,6 +14,7 @@ consistent with zero (its 95 % interval holds zero: Student's t over the seeds,
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 from pathlib import Path
 
@@ -23,7 +24,7 @@ import xarray as xr
 from analysis import errors, quantities
 from analysis.config import load_config
 from analysis.figure_checks import validity_map_problems
-from analysis.uncertainty import consistent_with_zero
+from analysis.uncertainty import consistent_with_zero, seeds_needed
 
 ROOT = Path(__file__).resolve().parents[1]
 DEFAULT = ROOT / "config" / "verify.yaml"
@@ -51,6 +52,14 @@ def verdicts(frame: pd.DataFrame, quantities: tuple[str, ...], target_u: float) 
             if stiffness == "similar":
                 zero = consistent_with_zero(error, u, row[f"{q}_error_ci95"], int(row["seeds_paired"]))
                 checks.append("consistent with 0" if zero else "NOT consistent with 0")
+            if u > target_u and int(row["seeds_paired"]) >= 2:
+                within = row.get(f"{q}_error_within_u", math.nan)
+                if math.isfinite(within):
+                    needed = seeds_needed(u, within, int(row["seeds_paired"]), target_u)
+                    checks.append(
+                        f"within-run part {within:.2f} %; {needed.same_windows} seeds for the target "
+                        f"at these windows, {needed.endless_windows} with endless ones"
+                    )
             parts.append(f"{q} {error:+.2f} +- {u:.2f} % ({', '.join(checks)})")
         parts.append(f"{row['seeds_paired']} seeds, tolerance {'met' if row['tolerance_met'] else 'NOT met'}")
         lines.append(" ".join(parts))

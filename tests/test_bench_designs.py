@@ -73,6 +73,7 @@ def test_the_verification_verdicts_check_the_uncertainty_target_and_the_similar_
                 "power_error": 30.0,
                 "power_error_u": 4.0,
                 "power_error_ci95": 17.2,
+                "power_error_within_u": 2.0,
                 "seeds_paired": 3,
                 "tolerance_met": 0,
             },
@@ -92,4 +93,6 @@ def test_the_verification_verdicts_check_the_uncertainty_target_and_the_similar_
     similar, real, off = verdicts(frame, ("power",), target_u=3.0)
     assert "u <= target" in similar and "consistent with 0" in similar and "NOT" not in similar
     assert "u ABOVE target" in real and "consistent" not in real and "tolerance NOT met" in real
+    # A seed's variance 3 x 16 %^2, a quarter of it the runs' own noise: 6 seeds, 4 with endless windows.
+    assert "6 seeds for the target at these windows, 4 with endless ones" in real
     assert "NOT consistent with 0" in off and "2 seeds" in off
