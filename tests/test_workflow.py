@@ -187,6 +187,36 @@ def test_second_invocation_has_nothing_to_do_and_status_says_done(tiny_campaign)
     assert "done: 2" in status.stdout and "to run: 0" in status.stdout
 
 
+def test_an_updated_job_script_re_runs_no_finished_simulation(tiny_campaign, tmp_path):
+    """Snakemake's `code` trigger re-runs every job of a rule whose script is newer than its outputs
+    (a `git pull`, a checkout, an edited comment): the workflow profile leaves it out."""
+    import shutil
+    import subprocess
+
+    from tests.conftest import ROOT, SNAKEMAKE
+
+    workdir, config, _ = tiny_campaign
+    copy = tmp_path / "workflow"
+    copy.mkdir()
+    shutil.copy2(ROOT / "Snakefile", copy / "Snakefile")
+    for folder in ("workflows", "profiles"):
+        shutil.copytree(ROOT / folder, copy / folder, ignore=shutil.ignore_patterns("__pycache__"))
+    script = copy / "workflows" / "scripts" / "run_job.py"
+    script.write_text(script.read_text() + "# an updated comment: the script is now newer than every run\n")
+
+    def dry_run(*extra: str) -> str:
+        command = [SNAKEMAKE, "-s", str(copy / "Snakefile"), "--directory", str(workdir)]
+        command += ["--configfile", str(config), "--cores", "2", "--dry-run", *extra]
+        result = subprocess.run(command, capture_output=True, text=True, check=False)
+        assert result.returncode == 0, result.stderr[-3000:]
+        return result.stdout + result.stderr
+
+    assert "Nothing to be done" in dry_run()
+    # Under Snakemake's own default triggers the same update would re-run the campaign's runs.
+    every_trigger = dry_run("--rerun-triggers", "code", "mtime", "params", "input", "software-env")
+    assert re.search(r"rule vehicle_run:", every_trigger) and "Code has changed" in every_trigger
+
+
 def test_tiny_screw_campaign_runs_end_to_end(tiny_screw_campaign):
     _, _, results = tiny_screw_campaign
     with xr.open_dataset(results / "summary.nc") as ds, xr.open_dataset(results / "errors.nc") as err:
