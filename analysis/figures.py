@@ -22,6 +22,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import xarray as xr  # noqa: E402
+from matplotlib import ticker  # noqa: E402
 
 from analysis import kinds, quantities  # noqa: E402
 from analysis.errors import seed_mean, seed_spread  # noqa: E402
@@ -355,15 +356,40 @@ def validity_map(summary: xr.Dataset, errors: xr.Dataset):
             values = values[np.isfinite(values)]
             if log and values.size and np.all(values > 0) and values.max() > values.min():
                 ax.set_xscale("log")
+            _readable_x(ax)
             ax.set_ylim(bottom=0)
             if i == len(quantities.COMPARED) - 1:
                 ax.set_xlabel(label)
             if j == 0:
                 ax.set_ylabel(f"|{declared.symbol} error| [%]")
-    axes[0, -1].legend(loc="best")
+    handles, labels = axes[0, 0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="upper center", ncol=max(len(labels), 1), bbox_to_anchor=(0.5, 0.95))
     fig.suptitle("Where the law holds: filled markers meet every criterion, open ones do not", fontsize=8)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0, 1, 0.9))
     return fig
+
+
+def _readable_x(ax) -> None:
+    """Plain tick labels on a map panel: no offset, no crowded minor labels, room around one value.
+
+    A campaign's panels often hold one value (every set at 2 turns, one grain size) or a
+    span under a decade on a log axis, where matplotlib's defaults print an offset
+    ("+2") or overlapping minor labels.
+    """
+    if ax.get_xscale() == "log":
+        low, high = ax.get_xlim()
+        # Under a decade a log locator falls back to crowded linear ticks: three plain ones instead.
+        locator = ticker.MaxNLocator(3) if high < 10 * low else ticker.LogLocator(subs=(1.0, 2.0, 5.0))
+        ax.xaxis.set_major_locator(locator)
+        ax.xaxis.set_major_formatter(ticker.FormatStrFormatter("%g"))
+        ax.xaxis.set_minor_formatter(ticker.NullFormatter())
+        return
+    low, high = ax.get_xlim()
+    scale = max(abs(low), abs(high)) or 1.0
+    if high - low < 0.1 * scale:
+        ax.set_xlim(low - 0.1 * scale, high + 0.1 * scale)
+    ax.xaxis.set_major_locator(ticker.MaxNLocator(3))
+    ax.xaxis.set_major_formatter(ticker.ScalarFormatter(useOffset=False))
 
 
 def run_series(timeseries: xr.Dataset, run_id: str, summary: xr.Dataset):

@@ -98,6 +98,22 @@ def test_the_validity_map_draws_every_comparison_where_the_error_table_puts_it(t
     assert_map_matches(summary, table)
 
 
+def test_the_validity_maps_ticks_read_plainly_where_every_run_has_the_same_window(tiny_config):
+    from analysis import figures
+
+    # Windows of 2 turns to within a ten-thousandth: matplotlib would label that axis "+2".
+    summary, table = _table(
+        tiny_config, window_revolutions=lambda run_id: 2.0001 if "speed1" in run_id else 2.0
+    )
+    fig = figures.validity_map(summary, table)
+    fig.canvas.draw()
+    for ax in fig.axes:
+        assert ax.xaxis.get_offset_text().get_text() == ""
+        labels = [t.get_text() for t in ax.get_xticklabels() if t.get_text()]
+        assert 1 <= len(labels) <= 6
+    assert_map_matches(summary, table)
+
+
 def test_the_law_figure_draws_the_prediction_and_the_measurements_of_each_set(tiny_config):
     from analysis import figures
 
