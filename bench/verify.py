@@ -14,6 +14,7 @@ consistent with zero (its 95 % interval holds zero: Student's t over the seeds,
 from __future__ import annotations
 
 import argparse
+import json
 import math
 import sys
 from pathlib import Path
@@ -31,12 +32,19 @@ DEFAULT = ROOT / "config" / "verify.yaml"
 
 
 def job_seconds(results: Path) -> dict[str, float]:
-    """Wall seconds of the campaign's YADE jobs (one thread each): runs over every attempt, beds' last."""
+    """Seconds of the YADE jobs (one thread each): runs' wall and CPU over every attempt, beds' last.
+
+    The CPU seconds are the cost; the wall seconds exceed them when other work shared the cores.
+    """
     with xr.open_dataset(results / "summary.nc") as summary:
         runs_wall = float(summary["wall_time_s"].sum())
+    runs_cpu = sum(
+        json.loads(path.read_text()).get("cpu_time_s", 0.0)
+        for path in (results / "runs").glob("*/summary.json")
+    )
     beds = [pd.read_csv(p, sep="\t") for p in sorted((results / "benchmarks" / "beds").glob("*.tsv"))]
     beds_wall = float(sum(frame["s"].sum() for frame in beds))
-    return {"runs_wall": runs_wall, "beds_wall": beds_wall}
+    return {"runs_wall": runs_wall, "runs_cpu": float(runs_cpu), "beds_wall": beds_wall}
 
 
 def verdicts(frame: pd.DataFrame, quantities: tuple[str, ...], target_u: float) -> list[str]:
@@ -79,8 +87,8 @@ def main(argv: list[str] | None = None) -> int:
     if args.wall_seconds is not None:
         print(f"this call: {args.wall_seconds:.0f} s wall ({args.wall_seconds / 3600:.2f} h)")
     print(
-        f"YADE jobs: runs {spent['runs_wall'] / 3600:.2f} core-hours over every attempt, "
-        f"beds {spent['beds_wall'] / 60:.1f} core-minutes"
+        f"YADE jobs: runs {spent['runs_cpu'] / 3600:.2f} CPU hours ({spent['runs_wall'] / 3600:.2f} h of "
+        f"job wall time) over every attempt, beds {spent['beds_wall'] / 60:.1f} core-minutes"
     )
     with xr.open_dataset(results / "errors.nc") as table, xr.open_dataset(results / "summary.nc") as summary:
         table, summary = table.load(), summary.load()
