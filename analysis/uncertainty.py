@@ -179,8 +179,9 @@ class SeedsNeeded:
     """How many seeds a paired error needs for a standard uncertainty ``target`` (a design estimate).
 
     ``same_windows``: with the runs' windows as they are; ``endless_windows``: the floor
-    no window length lowers, the seed-to-seed part alone (0 when the runs' own noise
-    explains all the spread seen).
+    no window length lowers, from the seed-to-seed part alone (2, the fewest that give a
+    spread, when the runs' own noise explains all the spread seen: the packings' part is
+    then below what the seeds at hand resolve, not known to be zero).
     """
 
     same_windows: int
@@ -192,13 +193,16 @@ def seeds_needed(u: float, within_u: float, seeds: int, target: float) -> SeedsN
 
     ``u**2 seeds`` is the variance a single seed's paired error has; of it,
     ``within_u**2 seeds`` is the runs' own noise, which longer windows shrink, and the
-    rest the packing spread, which only more seeds do. An estimate from the seeds
-    at hand: with three seeds the spread itself is known to within a factor of about 2.
+    rest the packing spread, which only more seeds do. An order of magnitude, not a
+    plan: a variance from ``n`` seeds has ``n - 1`` degrees of freedom, so from 3 seeds
+    the true one lies within 0.27 to 39.5 times the estimate (95 %), and the counts with
+    it. The target is on the standard uncertainty; the 95 % interval is wider by
+    Student's t (2.78 with 5 seeds).
     """
     if seeds < 2 or not (np.isfinite(u) and np.isfinite(within_u)) or target <= 0:
         raise ValueError("seeds needed: two seeds or more, finite uncertainties and a positive target")
     between = max(u**2 - within_u**2, 0.0)
     return SeedsNeeded(
         same_windows=max(math.ceil(seeds * u**2 / target**2), 2),
-        endless_windows=math.ceil(seeds * between / target**2),
+        endless_windows=max(math.ceil(seeds * between / target**2), 2),
     )

@@ -134,8 +134,8 @@ def test_the_seeds_a_target_needs_split_the_runs_noise_from_the_packings_spread(
     # u = 6 % over 3 seeds: a seed's variance 108 %^2, of which within-run (u 3 %) 27, packings 81.
     needed = seeds_needed(6.0, 3.0, 3, 3.0)
     assert needed.same_windows == 12 and needed.endless_windows == 9
-    # The runs' noise explains the whole spread: endless windows need no more seeds than any.
-    assert seeds_needed(4.0, 4.0, 3, 2.0).endless_windows == 0
+    # The runs' noise explains the whole spread: endless windows need the two seeds any spread needs.
+    assert seeds_needed(4.0, 4.0, 3, 2.0).endless_windows == 2
     # Already at the target: never fewer than the two seeds a spread needs.
     assert seeds_needed(1.0, 0.5, 5, 3.0).same_windows == 2
     with pytest.raises(ValueError, match="two seeds"):
