@@ -417,7 +417,6 @@ def treadmill_join(params: dict) -> dict:
     window's own rest) and the released tile's after it.
     """
     from yade_scripts import treadmill
-    from yade_scripts.common import material_ids
 
     load_bed_scene(params)
     state, bed = params["treadmill"], params["bed"]
@@ -433,7 +432,7 @@ def treadmill_join(params: dict) -> dict:
     free = [clump for tile in state["tiles"][1:-1] for clump in tile]
     before = largest(free, params["samples"])
     behind = 0.0
-    moved = treadmill.follow(state, behind + state["tile_length"], behind, material_ids()["grain"])
+    moved = treadmill.follow(state, behind + state["tile_length"], behind)
     after = largest(state["tiles"][-2], params["samples"])
     return {"moved": moved, "before": before, "after": after, "tiles": len(state["tiles"])}
 
