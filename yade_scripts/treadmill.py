@@ -5,16 +5,11 @@ The window is ``n`` copies of a tile settled periodic along x
 rearmost and frontmost tiles are held still (every degree of freedom blocked):
 the front one keeps the exact settled state the next tile joins on, the rear
 one holds the rut's end. Once the vehicle is one tile further from the rear
-edge than where it started, the rear tile's clumps are moved ahead of the front
-one and put back exactly as the settled tile had them (positions, orientations,
-at rest, their contacts dropped): a fresh copy, joined on and held in its turn,
-while the next tile becomes the held rear one and the old front tile is released.
-Moved, not erased and appended: YADE keeps a slot of its body container, and of
-the collider's and force container's arrays, for every body ever inserted (about
-1.6 KiB a body with steps between the moves, measured on this build), so a window
-that erased and appended its tiles grew in memory with the distance driven. The
-number of spheres, the bodies' ids, the memory and the cost of a step stay those
-of the window however far the vehicle drives. Runs inside YADE.
+edge than where it started, the rear tile's clumps are erased, the next tile
+becomes the held rear one, the held front tile is released and a fresh copy is
+joined on ahead of it, held in its turn. The number of spheres, the memory and
+the cost of a step stay those of the window however far the vehicle drives.
+Runs inside YADE.
 """
 
 from __future__ import annotations
@@ -22,9 +17,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import yade
 from yade import O, utils
-from yade.minieigenHP import Quaternion, Vector3
+from yade.minieigenHP import Vector3
 
 from analysis import lateral
 from yade_scripts.common import facet_rectangle, side_walls
@@ -57,45 +51,6 @@ def append_tile(grains: list, offset: float, material_id: int) -> list[int]:
     return ids
 
 
-def settled_poses(clump_ids: list[int], offset: float) -> list[list[float]]:
-    """Each clump's settled pose in its tile, ``offset`` taken off x: ``[x, y, z, axis xyz, angle]``.
-
-    JSON-able (the treadmill's state is saved with the scene at every safe point).
-    """
-    poses = []
-    for clump_id in clump_ids:
-        state = O.bodies[clump_id].state
-        axis, angle = state.ori.toAxisAngle()
-        poses.append([state.pos[0] - offset, state.pos[1], state.pos[2], *axis, angle])
-    return poses
-
-
-def move_tile(clump_ids: list[int], state: dict, offset: float) -> None:
-    """Put a tile's clumps back as the settled tile had them, ``offset`` along x: a fresh copy.
-
-    Each clump's members go to the tile's coordinates for them (members in id order are
-    the order they were clumped in) and turn with their clump; every body comes to rest
-    and loses its contacts, whose history belonged to where it was. The collider is told
-    to sort from scratch, as an insertion would have made it.
-    """
-    for clump_id, grains, pose in zip(clump_ids, state["grains"], state["poses"], strict=True):
-        clump = O.bodies[clump_id]
-        clump.state.pos = Vector3(pose[0] + offset, pose[1], pose[2])
-        clump.state.ori = Quaternion(Vector3(*pose[3:6]), pose[6])
-        clump.state.vel, clump.state.angVel = Vector3(0, 0, 0), Vector3(0, 0, 0)
-        members = clump.shape.members
-        for member_id, (x, y, z, _) in zip(sorted(members), grains, strict=True):
-            member = O.bodies[member_id]
-            member.state.pos = Vector3(x + offset, y, z)
-            member.state.ori = clump.state.ori * members[member_id][1]
-            member.state.vel, member.state.angVel = Vector3(0, 0, 0), Vector3(0, 0, 0)
-            for interaction in O.interactions.withBody(member_id):
-                O.interactions.erase(interaction.id1, interaction.id2)
-    for engine in O.engines:
-        if isinstance(engine, yade.InsertionSortCollider):
-            engine.doSort = True
-
-
 def _hold(clump_ids: list[int], held: bool) -> None:
     for clump_id in clump_ids:
         state = O.bodies[clump_id].state
@@ -115,7 +70,7 @@ def build_window(grains: list, *, bed: dict, ids: dict[str, int], cell_height: f
     material_id, tile_length = ids["grain"], bed["tile_length"]
     if lateral.is_periodic_across(bed):
         O.periodic = True
-        O.bodies.enableRedirection = False  # as the tile's scene had it (see settle_bed)
+        O.bodies.enableRedirection = False  # the window erases its rear tiles (see settle_bed)
         O.cell.setBox(2 * bed["length"], bed["width"], cell_height)
         low, _ = lateral.span(bed)
         facet_rectangle((0, low, 0), (2 * bed["length"], 0, 0), (0, bed["width"], 0), 8, 4, material_id)
@@ -127,32 +82,24 @@ def build_window(grains: list, *, bed: dict, ids: dict[str, int], cell_height: f
     window = [append_tile(grains, k * tile_length, material_id) for k in range(tiles)]
     _hold(window[0], True)
     _hold(window[-1], True)
-    return {
-        "tile_length": tile_length,
-        "x_rear": 0.0,
-        "tiles": window,
-        "shifts": 0,
-        "grains": grains,
-        "poses": settled_poses(window[0], 0.0),
-    }
+    return {"tile_length": tile_length, "x_rear": 0.0, "tiles": window, "shifts": 0, "grains": grains}
 
 
-def follow(state: dict, vehicle_x: float, behind: float) -> int:
+def follow(state: dict, vehicle_x: float, behind: float, material_id: int) -> int:
     """Move the window on while the vehicle is more than ``behind`` plus a tile from its rear edge.
 
     Returns the number of tiles moved (0 almost always).
     """
     length, moved = state["tile_length"], 0
     window = state["tiles"]
-    if "poses" not in state:  # saved before poses were kept: the held front tile is still as settled
-        state["poses"] = settled_poses(window[-1], state["x_rear"] + (len(window) - 1) * length)
     while vehicle_x - state["x_rear"] >= behind + length:
-        rear = window.pop(0)
+        for clump_id in window.pop(0):
+            O.bodies.erase(clump_id, True)
         _hold(window[0], True)
         _hold(window[-1], False)
         state["x_rear"] += length
-        move_tile(rear, state, state["x_rear"] + len(window) * length)
-        window.append(rear)
+        front = state["x_rear"] + len(window) * length
+        window.append(append_tile(state["grains"], front, material_id))
         _hold(window[-1], True)
         state["shifts"] += 1
         if state.get("watch"):  # a move before the last one's watch ended: keep what it saw

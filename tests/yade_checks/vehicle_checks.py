@@ -417,6 +417,7 @@ def treadmill_join(params: dict) -> dict:
     window's own rest) and the released tile's after it.
     """
     from yade_scripts import treadmill
+    from yade_scripts.common import material_ids
 
     load_bed_scene(params)
     state, bed = params["treadmill"], params["bed"]
@@ -432,7 +433,7 @@ def treadmill_join(params: dict) -> dict:
     free = [clump for tile in state["tiles"][1:-1] for clump in tile]
     before = largest(free, params["samples"])
     behind = 0.0
-    moved = treadmill.follow(state, behind + state["tile_length"], behind)
+    moved = treadmill.follow(state, behind + state["tile_length"], behind, material_ids()["grain"])
     after = largest(state["tiles"][-2], params["samples"])
     return {"moved": moved, "before": before, "after": after, "tiles": len(state["tiles"])}
 
