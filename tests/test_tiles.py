@@ -145,10 +145,17 @@ def test_a_fresh_tile_joins_on_without_setting_the_window_moving(tmp_path, later
     tile = json.loads((tmp_path / "tile.json").read_text())
     inputs = {"bed": str(tmp_path / "tile.yade.gz"), "meta": str(tmp_path / "tile.json")}
     keys = ("material", "timestep_safety", "rolling_radius", "gravity", "bed")
+    # Three moves: a tile joined on is released at the next move, where a missed contact would show.
     result = run_check(
-        tmp_path, "treadmill_join", **{k: run[k] for k in keys}, inputs=inputs, samples=20, sample_every=50
+        tmp_path,
+        "treadmill_join",
+        **{k: run[k] for k in keys},
+        inputs=inputs,
+        samples=20,
+        sample_every=50,
+        moves=3,
     )
-    assert result["moved"] == 1 and result["tiles"] == 5
+    assert result["moved"] == 3 and result["tiles"] == 5
     # The window of copies rests about as its tile did (1.3e-4 of M g h against the tile's
     # 1.0e-4 here: the window stands on walls, the tile settled on facets), and the tile
     # released against a fresh copy gains less than the bed's at-rest tolerance: no spike.

@@ -410,11 +410,13 @@ def tile_joins(params: dict) -> dict:
 
 
 def treadmill_join(params: dict) -> dict:
-    """A treadmill window with no vehicle, moved on one tile: does the join set the released tile moving?
+    """A treadmill window with no vehicle, moved on ``moves`` tiles: does a join set the released tile moving?
 
     The window is built and run as a run builds it (``load_bed_scene``); its free
-    tiles' kinetic energy over ``M g depth`` is sampled before the move (the
-    window's own rest) and the released tile's after it.
+    tiles' kinetic energy over ``M g depth`` is sampled before the first move (the
+    window's own rest) and the released tile's after each move (``after``: the largest).
+    More than one move: a tile joined on ahead is released at the next move, so only
+    then does a join's flaw (a contact the collider missed) show.
     """
     from yade_scripts import treadmill
     from yade_scripts.common import material_ids
@@ -432,10 +434,19 @@ def treadmill_join(params: dict) -> dict:
 
     free = [clump for tile in state["tiles"][1:-1] for clump in tile]
     before = largest(free, params["samples"])
-    behind = 0.0
-    moved = treadmill.follow(state, behind + state["tile_length"], behind, material_ids()["grain"])
-    after = largest(state["tiles"][-2], params["samples"])
-    return {"moved": moved, "before": before, "after": after, "tiles": len(state["tiles"])}
+    behind, moved, after = 0.0, 0, []
+    for move in range(params.get("moves", 1)):
+        moved += treadmill.follow(
+            state, behind + (move + 1) * state["tile_length"], behind, material_ids()["grain"]
+        )
+        after.append(largest(state["tiles"][-2], params["samples"]))
+    return {
+        "moved": moved,
+        "before": before,
+        "after": max(after),
+        "afters": after,
+        "tiles": len(state["tiles"]),
+    }
 
 
 def rest_stress(params: dict) -> dict:
