@@ -160,7 +160,7 @@ def paired_error(
 _NORMAL_95 = 1.959963984540054
 
 
-def interval95(error: float, u: float, ci95: float, seeds: int) -> float:
+def interval95(u: float, ci95: float, seeds: int) -> float:
     """The half-width of an error's 95 % interval: Student's t over seeds, or the normal one on ``u``.
 
     With one seed the within-run ``u`` alone is known, so its interval leaves the
@@ -171,7 +171,7 @@ def interval95(error: float, u: float, ci95: float, seeds: int) -> float:
 
 def consistent_with_zero(error: float, u: float, ci95: float, seeds: int) -> bool:
     """Whether an error's 95 % interval holds zero: the test an exact-similarity control must pass."""
-    return bool(np.isfinite(error)) and abs(error) <= interval95(error, u, ci95, seeds)
+    return bool(np.isfinite(error)) and abs(error) <= interval95(u, ci95, seeds)
 
 
 @dataclass(frozen=True)

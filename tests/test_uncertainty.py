@@ -122,7 +122,7 @@ def test_a_control_is_consistent_with_zero_when_its_95_percent_interval_holds_ze
     assert consistent_with_zero(0.06, 0.02, student_t_quantile(0.975, 2) * 0.02, 3)
     assert not consistent_with_zero(0.09, 0.02, student_t_quantile(0.975, 2) * 0.02, 3)
     # One seed: no interval over seeds; the normal one on the within-run u.
-    assert interval95(0.0, 0.02, float("nan"), 1) == pytest.approx(1.96 * 0.02, rel=1e-3)
+    assert interval95(0.02, float("nan"), 1) == pytest.approx(1.96 * 0.02, rel=1e-3)
     assert consistent_with_zero(-0.039, 0.02, float("nan"), 1)
     assert not consistent_with_zero(-0.04, 0.02, float("nan"), 1)
     assert not consistent_with_zero(float("nan"), 0.02, 0.1, 3)
