@@ -5,7 +5,7 @@ bed (``bed.mode: treadmill``, the fewest tiles its clearances allow; by default
 against a symmetry plane, the cheapest lateral mode) for ``--windows`` window
 lengths of travel, in ``bench/out-treadmill/``, and prints per window length
 travelled: the window's sphere count, the DEM steps per second and the run's
-resident memory at the tile moves in it. None of them may grow with distance.
+resident memory and body slots at the tile moves in it. None of them may grow with distance.
 Then the sphere-steps per turn of this window against a fixed bed of the same
 lateral mode long enough for a 2-turn window after a 1-turn transient.
 A finished run is not run again (delete the folder to rerun); an interrupted one resumes.
@@ -59,16 +59,20 @@ def treadmill_config(base: dict, *, tile_grains: float, lateral_mode: str, windo
 
 
 def per_window(moves: list[list[float]], start_x: float, window: float) -> list[str]:
-    """Lines of steps per second, spheres and memory at the tile moves in each window length travelled.
+    """Lines of steps per second, spheres, memory and body slots at the tile moves in each window length.
 
-    ``moves``: the run's ``treadmill_moves`` (iteration, wall seconds, x, spheres, resident MiB).
-    A window's rate is over the moves that end in it, each from the move before.
+    ``moves``: the run's ``treadmill_moves`` (iteration, wall seconds, x, spheres, resident MiB,
+    body slots: ``len(O.bodies)``, the ids ever given). A window's rate is over the moves that
+    end in it, each from the move before.
     """
-    # Records of older runs hold iteration, wall seconds and x only: their spheres and memory are unknown.
-    rows = np.full((len(moves), 5), np.nan)
+    # Older runs' records lack the later columns: those are unknown (blank), not zero.
+    rows = np.full((len(moves), 6), np.nan)
     for k, move in enumerate(moves):
         rows[k, : len(move)] = move
-    header = f"{'window':>6s} {'x (m)':>13s} {'moves':>5s} {'steps/s':>8s} {'spheres':>11s} {'MiB':>13s}"
+    header = (
+        f"{'window':>6s} {'x (m)':>13s} {'moves':>5s} {'steps/s':>8s} {'spheres':>11s} {'MiB':>13s} "
+        f"{'body slots':>13s}"
+    )
     which = np.floor((rows[:, 2] - start_x) / window).astype(int)
     lines = [header]
     for k in np.unique(which):
@@ -78,7 +82,7 @@ def per_window(moves: list[list[float]], start_x: float, window: float) -> list[
         lines.append(
             f"{k + 1:6d} {mine[0, 2]:6.2f}-{mine[-1, 2]:6.2f} {len(mine):5d} "
             f"{steps / wall if wall > 0 else math.nan:8.0f} {mine[:, 3].min():5.0f}-{mine[:, 3].max():5.0f} "
-            f"{mine[:, 4].min():6.0f}-{mine[:, 4].max():6.0f}"
+            f"{mine[:, 4].min():6.0f}-{mine[:, 4].max():6.0f} {mine[:, 5].min():6.0f}-{mine[:, 5].max():6.0f}"
         )
     return lines
 

@@ -119,10 +119,13 @@ def test_a_treadmill_run_drives_past_its_window_with_a_constant_number_of_sphere
     )
     assert [int(n) for n, _ in moved] == list(range(1, summary["treadmill_tiles_moved"] + 1))
     assert {int(spheres) for _, spheres in moved} == {summary["spheres"]}
-    # Each move's record: iteration, wall seconds, x, spheres, resident memory (MiB).
+    # Each move's record: iteration, wall seconds, x, spheres, resident memory (MiB), body slots.
     records = summary["treadmill_moves"]
     assert len(records) == summary["treadmill_tiles_moved"]
     assert [row[3] for row in records] == [summary["spheres"]] * len(records)
+    # The rear tile is moved ahead, not erased and appended: YADE's body container (and the
+    # arrays sized by it, about 1.6 KiB a body ever inserted) does not grow with the distance.
+    assert [row[5] for row in records] == [records[0][5]] * len(records)
     assert all(50 < row[4] < 4096 for row in records)
     assert [row[0] for row in records] == sorted(row[0] for row in records)
     series = read_series(tmp_path / "timeseries.csv")

@@ -206,7 +206,6 @@ def main() -> None:
     xs, zs = np.asarray(state["surface"]["x"]), np.asarray(state["surface"]["z"], dtype=float)
     moving = state.get("treadmill")
     if moving:
-        grain_id = material_ids()["grain"]
 
         def surface_at(x: float) -> float:
             return treadmill.periodic_surface(x, xs, zs, moving["tile_length"])
@@ -266,11 +265,18 @@ def main() -> None:
             join = treadmill.watch_join(moving, gravity=gravity, depth=bed["depth"])
             if join is not None:
                 log(f"treadmill: released tile's kinetic energy after the join at most {join:.2g} of M g h")
-        if moving and treadmill.follow(moving, x, state["start_x"], grain_id):
+        if moving and treadmill.follow(moving, x, state["start_x"]):
             # Where and when, and what the window holds: the benchmark's DEM steps per
-            # second, sphere count and memory against distance driven.
+            # second, sphere count, memory and body slots (ids ever given) against distance.
             moving.setdefault("moves", []).append(
-                [int(O.iter), spent(started, earlier)["wall"], float(x), sphere_count(), resident_memory_mb()]
+                [
+                    int(O.iter),
+                    spent(started, earlier)["wall"],
+                    float(x),
+                    sphere_count(),
+                    resident_memory_mb(),
+                    len(O.bodies),
+                ]
             )
             log(
                 f"treadmill: window moved to x = {moving['x_rear']:.3f} m "

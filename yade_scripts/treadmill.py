@@ -5,11 +5,16 @@ The window is ``n`` copies of a tile settled periodic along x
 rearmost and frontmost tiles are held still (every degree of freedom blocked):
 the front one keeps the exact settled state the next tile joins on, the rear
 one holds the rut's end. Once the vehicle is one tile further from the rear
-edge than where it started, the rear tile's clumps are erased, the next tile
-becomes the held rear one, the held front tile is released and a fresh copy is
-joined on ahead of it, held in its turn. The number of spheres, the memory and
-the cost of a step stay those of the window however far the vehicle drives.
-Runs inside YADE.
+edge than where it started, the rear tile's clumps are moved ahead of the front
+one and put back exactly as the settled tile had them (positions, orientations,
+at rest, their contacts dropped): a fresh copy, joined on and held in its turn,
+while the next tile becomes the held rear one and the old front tile is released.
+Moved, not erased and appended: YADE keeps a slot of its body container, and of
+the collider's and force container's arrays, for every body ever inserted (about
+1.6 KiB a body with steps between the moves, measured on this build), so a window
+that erased and appended its tiles grew in memory with the distance driven. The
+number of spheres, the bodies' ids, the memory and the cost of a step stay those
+of the window however far the vehicle drives. Runs inside YADE.
 """
 
 from __future__ import annotations
@@ -17,11 +22,13 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import yade
 from yade import O, utils
-from yade.minieigenHP import Vector3
+from yade.minieigenHP import Matrix3, Quaternion, Vector3
 
 from analysis import lateral
 from yade_scripts.common import facet_rectangle, side_walls
+from yade_scripts.rigid import rigid_fit
 from yade_scripts.tiles import tile_grains
 
 HELD = "xyzXYZ"
@@ -51,12 +58,56 @@ def append_tile(grains: list, offset: float, material_id: int) -> list[int]:
     return ids
 
 
+def move_tile(clump_ids: list[int], grains: list, offset: float) -> None:
+    """Put a tile's clumps back as the settled tile had them, ``offset`` along x: a fresh copy.
+
+    Each clump's members go to the tile's coordinates for them (members in id order are
+    the order they were clumped in); the clump's pose is fitted to them from its own
+    members' positions in its frame (:func:`yade_scripts.rigid.rigid_fit`: another
+    clump's pose would not do, the principal frames of two copies can differ by a
+    half-turn). Every body comes to rest and loses its contacts, whose history
+    belonged to where it was. The collider is told to sort from scratch, as an
+    insertion would have made it.
+    """
+    for clump_id, members_settled in zip(clump_ids, grains, strict=True):
+        clump = O.bodies[clump_id]
+        members = clump.shape.members
+        order = sorted(members)
+        target = np.array([[x + offset, y, z] for x, y, z, _ in members_settled])
+        local = np.array([[float(c) for c in members[member_id][0]] for member_id in order])
+        rotation, origin = rigid_fit(local, target)
+        clump.state.pos = Vector3(*map(float, origin))
+        clump.state.ori = Quaternion(Matrix3(*map(float, rotation.ravel())))
+        _bring_to_rest(clump.state)
+        for member_id, (x, y, z) in zip(order, target, strict=True):
+            member = O.bodies[member_id]
+            member.state.pos = Vector3(float(x), float(y), float(z))
+            member.state.ori = clump.state.ori * members[member_id][1]
+            member.state.vel, member.state.angVel = Vector3(0, 0, 0), Vector3(0, 0, 0)
+            for interaction in O.interactions.withBody(member_id):
+                O.interactions.erase(interaction.id1, interaction.id2)
+    for engine in O.engines:
+        if isinstance(engine, yade.InsertionSortCollider):
+            engine.doSort = True
+
+
+def _bring_to_rest(state) -> None:
+    """Zero a clump's velocity, spin and angular momentum.
+
+    A clump free to turn is integrated by YADE's aspherical rotation (Newton's
+    ``exactAsphericalRot``) from its angular momentum, not from ``angVel``: a clump
+    moved ahead from the rut with its spin zeroed but its momentum kept would start
+    turning as soon as it is released.
+    """
+    state.vel, state.angVel, state.angMom = Vector3(0, 0, 0), Vector3(0, 0, 0), Vector3(0, 0, 0)
+
+
 def _hold(clump_ids: list[int], held: bool) -> None:
     for clump_id in clump_ids:
         state = O.bodies[clump_id].state
         state.blockedDOFs = HELD if held else ""
         if held:
-            state.vel, state.angVel = Vector3(0, 0, 0), Vector3(0, 0, 0)
+            _bring_to_rest(state)
 
 
 def build_window(grains: list, *, bed: dict, ids: dict[str, int], cell_height: float) -> dict:
@@ -70,7 +121,7 @@ def build_window(grains: list, *, bed: dict, ids: dict[str, int], cell_height: f
     material_id, tile_length = ids["grain"], bed["tile_length"]
     if lateral.is_periodic_across(bed):
         O.periodic = True
-        O.bodies.enableRedirection = False  # the window erases its rear tiles (see settle_bed)
+        O.bodies.enableRedirection = False  # as the tile's scene had it (see settle_bed)
         O.cell.setBox(2 * bed["length"], bed["width"], cell_height)
         low, _ = lateral.span(bed)
         facet_rectangle((0, low, 0), (2 * bed["length"], 0, 0), (0, bed["width"], 0), 8, 4, material_id)
@@ -85,7 +136,7 @@ def build_window(grains: list, *, bed: dict, ids: dict[str, int], cell_height: f
     return {"tile_length": tile_length, "x_rear": 0.0, "tiles": window, "shifts": 0, "grains": grains}
 
 
-def follow(state: dict, vehicle_x: float, behind: float, material_id: int) -> int:
+def follow(state: dict, vehicle_x: float, behind: float) -> int:
     """Move the window on while the vehicle is more than ``behind`` plus a tile from its rear edge.
 
     Returns the number of tiles moved (0 almost always).
@@ -93,13 +144,12 @@ def follow(state: dict, vehicle_x: float, behind: float, material_id: int) -> in
     length, moved = state["tile_length"], 0
     window = state["tiles"]
     while vehicle_x - state["x_rear"] >= behind + length:
-        for clump_id in window.pop(0):
-            O.bodies.erase(clump_id, True)
+        rear = window.pop(0)
         _hold(window[0], True)
         _hold(window[-1], False)
         state["x_rear"] += length
-        front = state["x_rear"] + len(window) * length
-        window.append(append_tile(state["grains"], front, material_id))
+        move_tile(rear, state["grains"], state["x_rear"] + len(window) * length)
+        window.append(rear)
         _hold(window[-1], True)
         state["shifts"] += 1
         if state.get("watch"):  # a move before the last one's watch ended: keep what it saw

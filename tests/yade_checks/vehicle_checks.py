@@ -419,7 +419,6 @@ def treadmill_join(params: dict) -> dict:
     then does a join's flaw (a contact the collider missed) show.
     """
     from yade_scripts import treadmill
-    from yade_scripts.common import material_ids
 
     load_bed_scene(params)
     state, bed = params["treadmill"], params["bed"]
@@ -436,9 +435,7 @@ def treadmill_join(params: dict) -> dict:
     before = largest(free, params["samples"])
     behind, moved, after = 0.0, 0, []
     for move in range(params.get("moves", 1)):
-        moved += treadmill.follow(
-            state, behind + (move + 1) * state["tile_length"], behind, material_ids()["grain"]
-        )
+        moved += treadmill.follow(state, behind + (move + 1) * state["tile_length"], behind)
         after.append(largest(state["tiles"][-2], params["samples"]))
     return {
         "moved": moved,
