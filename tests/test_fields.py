@@ -146,6 +146,8 @@ def test_a_bed_at_rest_carries_the_weight_above_each_layer_in_its_coarse_grained
 
 @pytest.mark.yade
 def test_a_bed_in_rigid_translation_has_a_uniform_velocity_field_and_no_strain_rate(tmp_path, slab_tile):
+    # Through DEM steps and the run's own binning (SteadyFields.add relative to a moving axle,
+    # mean_fields): a Galilean boost of a bed at rest must change nothing but the velocity.
     bed, spec = slab_tile
     grain = mean_grain_size(spec["material"]["clumps"])
     velocity = [0.3, 0.0, -0.1]
@@ -155,12 +157,18 @@ def test_a_bed_in_rigid_translation_has_a_uniform_velocity_field_and_no_strain_r
         inputs={"bed": str(bed / "tile.yade.gz")},
         velocity=velocity,
         cell=grain,
-        min_count=1,
+        samples=5,
+        every=600,
     )
-    assert result["cells_with_rates"] > 0 and result["cells_kept"] <= result["cells"]
+    assert result["travel"] > grain, result  # the bed moved further than a cell between first and last
+    assert result["cells_with_rates"] > 0 and 0 < result["cells_kept"] <= result["cells"], result
+    # Each grain stayed in its cell of the axle's frame, sample after sample.
+    assert result["same_cells_every_sample"], result
     assert result["vx"] == pytest.approx([0.3, 0.3], abs=1e-12)
     assert result["vz"] == pytest.approx([-0.1, -0.1], abs=1e-12)
     assert result["largest_rate"] < 1e-9  # round-off of the central differences of a constant
+    # Contacts carried along unchanged: the stress map of 5 samples is the first sample's.
+    assert result["largest_pressure"] > 0 and result["pressure_change"] < 1e-9 * result["largest_pressure"]
 
 
 def test_rim_stresses_of_contacts_at_their_bins_centres_integrate_back_to_the_forces():

@@ -491,41 +491,82 @@ def rest_stress(params: dict) -> dict:
 
 
 def rigid_fields(params: dict) -> dict:
-    """A settled bed given one rigid translation: its binned velocity field and strain rates.
+    """A settled bed in rigid translation through DEM steps, binned as a run bins its fields.
 
-    Every grain gets the velocity ``params["velocity"]`` (no spin) and the scene is not
-    stepped; the grains are binned on an x-z grid of ``params["cell"]`` as a run bins them.
+    Every body (grains and floor) is given the velocity ``params["velocity"]`` and held
+    (all its degrees of freedom blocked, so YADE's integrator keeps that velocity and
+    moves it by it): the scene translates rigidly, with its contacts, collider and
+    forces stepped as in a run. Every ``params["every"]`` steps the scene is binned by
+    ``analysis.fields.SteadyFields.add`` relative to an axle moving with the bed, as a
+    run's sampler does, ``params["samples"]`` times; the maps are ``mean_fields``'.
+    Returned: the binned velocities' range, the largest strain rate, whether every
+    sample put each grain in the same cell, and how far the mean stress map is from the
+    first sample's.
     """
-    from analysis import fields, scene_arrays
+    from analysis import fields
     from yade_scripts.common import material_ids
     from yade_scripts.fields_sampler import read_scene
 
     O.load(params["inputs"]["bed"])
     grain = material_ids()["grain"]
     density = O.materials[grain].density
-    for clump in scene_arrays.grains(read_scene(), grain, density).ids:
-        O.bodies[int(clump)].state.vel = Vector3(*params["velocity"])
-        O.bodies[int(clump)].state.angVel = Vector3(0, 0, 0)
-    found = scene_arrays.grains(read_scene(), grain, density)
-    centres, velocities = found.centres, found.velocities
-    cell = params["cell"]
-    grid = fields.Grid.spanning(
-        (float(centres[:, 0].min()), float(centres[:, 0].max())), (0.0, float(centres[:, 2].max())), cell
+    velocity = Vector3(*params["velocity"])
+    for body in O.bodies:
+        if body is not None and not body.isClumpMember:
+            body.state.blockedDOFs = "xyzXYZ"
+            body.state.vel, body.state.angVel = velocity, Vector3(0, 0, 0)
+    # A loaded scene's contact geometry is recomputed by a step, and its restored shear forces
+    # settle once in the first (0.05 % of their sum here); from then on the boost changes nothing.
+    O.run(params["every"], True)
+    scene = read_scene()
+    centres = scene.position[fields.grains(scene, grain, density).ids]
+    surface = float(centres[:, 2].max())
+    axle = np.array([0.5 * (centres[:, 0].min() + centres[:, 0].max()), 0.0, surface + 0.05])
+    cell, half = params["cell"], 0.5 * float(np.ptp(centres[:, 0]))
+    # Edges a quarter cell inside the outermost grains' centres, so no grain sits on one.
+    across, down = int((2 * half - cell / 2) // cell), int((surface - cell / 2) // cell)
+    layout = fields.FieldLayout(
+        x_edges=-half + cell / 4 + cell * np.arange(across + 1),
+        z_edges=-cell / 4 - cell * np.arange(down + 1)[::-1],
+        band=None,
+        band_width=float(O.cell.size[1]),
+        rim_edges=None,
+        rim_radius=0.0,
+        rim_width=0.0,
+        min_samples=params["samples"],
     )
-    sums = fields.FieldSums(grid, components=2)
-    sums.add(centres[:, 0], centres[:, 2], velocities[:, [0, 2]])
-    means = sums.means(min_count=params["min_count"])
-    rates = fields.strain_rates(means[..., 0], means[..., 1], cell, cell)
-    finite = np.isfinite(rates.shear)
+    sums, first = fields.SteadyFields(layout), None
+    start, shift = O.time, np.array(params["velocity"], dtype=float)
+    for _ in range(params["samples"]):
+        sums.add(
+            read_scene(),
+            grain_material=grain,
+            density=density,
+            axle=axle + shift * (O.time - start),
+            axle_velocity=shift,
+            surface_z=surface + shift[2] * (O.time - start),
+            members=None,
+            measured=(0.0, 0.0, 0.0),
+        )
+        if first is None:
+            first = fields.mean_fields(sums)
+            first_counts = first.grain_samples.copy()  # the sums' own array, added to in place
+        O.run(params["every"], True)
+    maps = fields.mean_fields(sums)
+    kept = np.isfinite(maps.pressure)
+    rates = (maps.rates.xx, maps.rates.zz, maps.rates.xz, maps.rates.volumetric)
+    same_cells = np.array_equal(maps.grain_samples, sums.samples * first_counts)
     return {
-        "cells": int(means.mask[..., 0].size),
-        "cells_kept": int((~means.mask[..., 0]).sum()),
-        "cells_with_rates": int(finite.sum()),
-        "vx": [float(means[..., 0].min()), float(means[..., 0].max())],
-        "vz": [float(means[..., 1].min()), float(means[..., 1].max())],
-        "largest_rate": float(
-            max(np.nanmax(np.abs(r)) for r in (rates.xx, rates.zz, rates.xz, rates.volumetric, rates.shear))
-        ),
+        "travel": float(np.linalg.norm(shift) * (O.time - start)),
+        "cells": int(kept.size),
+        "cells_kept": int(kept.sum()),
+        "cells_with_rates": int(np.isfinite(maps.rates.shear).sum()),
+        "same_cells_every_sample": bool(same_cells),
+        "vx": [float(np.nanmin(maps.vx)), float(np.nanmax(maps.vx))],
+        "vz": [float(np.nanmin(maps.vz)), float(np.nanmax(maps.vz))],
+        "largest_rate": float(max(np.nanmax(np.abs(rate)) for rate in rates)),
+        "largest_pressure": float(np.nanmax(maps.pressure)),
+        "pressure_change": float(np.nanmax(np.abs(maps.pressure - first.pressure))),
     }
 
 
