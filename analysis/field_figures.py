@@ -16,17 +16,21 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.ticker  # noqa: E402
 import numpy as np  # noqa: E402
 import xarray as xr  # noqa: E402
 
 from analysis import fields_dataset, reduced_order  # noqa: E402
 from analysis.figures import COLUMN_WIDTH, MARKERS, PAGE_WIDTH, paper_style, save  # noqa: E402
 
-# The maps drawn per set and speed: variable, colour-bar label, colour map.
+# The maps drawn per set and speed: variable, colour-bar label, colour map. The first, the
+# grains' speed in the axle's frame (the stress paper's follower camera), carries the arrows.
+SPEED_MAP = "speed_number"
 MAPS = (
-    ("pressure_number", "p / (rho_bulk g l)", "viridis"),
+    (SPEED_MAP, "|v - v_axle| / √(g l)", "plasma"),
+    ("pressure_number", "p / (ρ_bulk g l)", "viridis"),
     ("mobilised_friction", "q / p", "magma"),
-    ("dilatancy_ratio", "dilatancy (tr D / shear rate)", "coolwarm"),
+    ("dilatancy_ratio", "tr D / shear rate", "coolwarm"),
     ("volume_fraction", "volume fraction", "cividis"),
 )
 
@@ -37,41 +41,72 @@ def _seed_mean(ds: xr.Dataset, name: str, **where) -> np.ndarray:
         return values.mean("seed", skipna=True).values if "seed" in values.dims else values.values
 
 
+def _column_limits(variable: str, panels: list[np.ndarray]) -> dict[str, float]:
+    """One colour scale for a column, so that the sets' maps compare by eye (2-98 % of all values).
+
+    The dilatancy ratio is centred on zero (dilation against contraction).
+    """
+    finite = np.concatenate([values[np.isfinite(values)] for values in panels])
+    if finite.size == 0:
+        return {}
+    if variable == "dilatancy_ratio":
+        bound = float(np.percentile(np.abs(finite), 95)) or 1.0
+        return {"vmin": -bound, "vmax": bound}
+    low, high = (float(v) for v in np.percentile(finite, [2, 98]))
+    return {"vmin": low, "vmax": high} if high > low else {}
+
+
 def maps_figure(ds: xr.Dataset, speed: int):
-    """Rows of sets, columns of :data:`MAPS`; arrows: the grains' velocity relative to the axle."""
+    """Rows of sets, columns of :data:`MAPS` on one colour scale a column; arrows on the speed
+    map: the grains' velocity relative to the axle."""
     sets = [str(s) for s in ds["set"].values]
-    fig, axes = plt.subplots(len(sets), len(MAPS), figsize=(PAGE_WIDTH, 1.3 * len(sets) + 0.5), squeeze=False)
+    fig, axes = plt.subplots(
+        len(sets), len(MAPS), figsize=(PAGE_WIDTH, 0.8 * len(sets) + 1.0), squeeze=False, layout="constrained"
+    )
     x, z = ds["x"].values, ds["z"].values
-    for row, name in enumerate(sets):
+    arrows, heights, panels = [], [], {variable: [] for variable, _, _ in MAPS}
+    for name in sets:
         where = {"set": name, "speed": speed}
-        u = _seed_mean(ds, "velocity_x_number", **where)
-        w = _seed_mean(ds, "velocity_z_number", **where)
-        height = float(np.nanmean(ds["axle_height"].sel(**where).values))
-        for column, (variable, label, cmap) in enumerate(MAPS):
+        u, w = (_seed_mean(ds, f"velocity_{axis}_number", **where) for axis in "xz")
+        arrows.append((u, w))
+        heights.append(float(np.nanmean(ds["axle_height"].sel(**where).values)))
+        for variable, _, _ in MAPS:
+            values = np.hypot(u, w) if variable == SPEED_MAP else _seed_mean(ds, variable, **where)
+            panels[variable].append(values)
+    for column, (variable, label, cmap) in enumerate(MAPS):
+        limits = _column_limits(variable, panels[variable])
+        for row, name in enumerate(sets):
             ax = axes[row][column]
-            values = _seed_mean(ds, variable, **where)
-            finite = values[np.isfinite(values)]
-            if variable == "dilatancy_ratio" and finite.size:
-                bound = float(np.nanpercentile(np.abs(finite), 95)) or 1.0
-                limits = {"vmin": -bound, "vmax": bound}
-            else:
-                limits = {}
-            mesh = ax.pcolormesh(x, z, values.T, shading="nearest", cmap=cmap, **limits)
-            fig.colorbar(
-                mesh, ax=ax, label=label, orientation="horizontal", location="top", shrink=0.9, aspect=25
-            )
-            if column == 0:
+            mesh = ax.pcolormesh(x, z, panels[variable][row].T, shading="nearest", cmap=cmap, **limits)
+            if row == 0:
+                column_axes = [axes[k][column] for k in range(len(sets))]
+                bar = fig.colorbar(mesh, ax=column_axes, label=label, location="top", shrink=0.9, aspect=25)
+                bar.locator = matplotlib.ticker.MaxNLocator(3)
+                bar.update_ticks()
+                bar.ax.tick_params(labelsize=7)
+            if variable == SPEED_MAP:
+                u, w = arrows[row]
                 ax.quiver(x, z, u.T, w.T, color="white", scale=None, width=0.004)
-                ax.set_ylabel(f"set {name}\nz / l")
-            if math.isfinite(height):
-                ax.add_patch(plt.Circle((0.0, height), 0.5, fill=False, color="k", lw=0.8))
+            if column == 0:
+                ax.set_ylabel("z / l")
+                ax.text(
+                    0.02,
+                    0.05,
+                    f"set {name}",
+                    transform=ax.transAxes,
+                    fontsize=7,
+                    bbox={"facecolor": "white", "alpha": 0.8, "pad": 1, "lw": 0},
+                )
+            if math.isfinite(heights[row]):
+                ax.add_patch(plt.Circle((0.0, heights[row]), 0.5, fill=False, color="k", lw=0.8))
             ax.set_aspect("equal")
             ax.set_xlim(x[0], x[-1])
             ax.set_ylim(z[0], z[-1])
+            ax.xaxis.set_major_locator(matplotlib.ticker.MultipleLocator(0.5))
+            ax.tick_params(labelsize=7)
             if row == len(sets) - 1:
                 ax.set_xlabel("x / l (travel →)")
     fig.suptitle(f"speed {speed}: seed means in the law's variables (circle: the rim at its mean height)")
-    fig.tight_layout()
     return fig
 
 
