@@ -158,24 +158,36 @@ def _percent(value: float, ci: float) -> str:
     return f"{100 * value:.1f} ± {100 * ci:.1f} %" if math.isfinite(ci) else f"{100 * value:.1f} % (one seed)"
 
 
+def _shared(row: dict, field: str) -> str:
+    """The shared part of a difference with its interval, and whether that holds zero."""
+    shared, low, high = (row[f"{field}_shared{key}"] for key in ("", "_low", "_high"))
+    if not math.isfinite(shared):
+        return "–"
+    if not (math.isfinite(low) and math.isfinite(high)):
+        return f"{100 * shared:+.1f} % (under three seeds: no interval)"
+    verdict = "holds zero" if low <= 0.0 <= high else "does NOT hold zero"
+    return f"{100 * shared:+.1f} % [{100 * low:+.1f}, {100 * high:+.1f}], {verdict}"
+
+
 def differences_html(rows: list[dict]) -> str:
-    """The field-level test as an HTML table."""
+    """The field-level test as an HTML table: a row per set, speed and field compared."""
     head = (
-        "<tr><th>set</th><th>speed</th>"
-        + "".join(
-            f"<th>{html.escape(label)}: difference</th><th>reference seeds' own</th>"
-            for label in fields_dataset.COMPARED_FIELDS.values()
-        )
-        + "</tr>"
+        "<tr><th>set</th><th>speed</th><th>field</th><th>difference</th><th>reference seeds' own</th>"
+        "<th>shared by every seed (95 %)</th></tr>"
     )
     body = []
     for row in rows:
-        cells = [html.escape(row["set"]), str(row["speed"])]
-        for field in fields_dataset.COMPARED_FIELDS:
-            cells.append(_percent(row[f"{field}_difference"], row[f"{field}_ci95"]))
+        for field, label in fields_dataset.COMPARED_FIELDS.items():
             spread = row[f"{field}_reference_spread"]
-            cells.append(f"{100 * spread:.1f} %" if math.isfinite(spread) else "–")
-        body.append("<tr>" + "".join(f"<td>{c}</td>" for c in cells) + "</tr>")
+            cells = [
+                html.escape(row["set"]),
+                str(row["speed"]),
+                html.escape(label),
+                _percent(row[f"{field}_difference"], row[f"{field}_ci95"]),
+                f"{100 * spread:.1f} %" if math.isfinite(spread) else "–",
+                _shared(row, field),
+            ]
+            body.append("<tr>" + "".join(f"<td>{c}</td>" for c in cells) + "</tr>")
     return f"<table>{head}{''.join(body)}</table>"
 
 
@@ -259,7 +271,12 @@ Data: <code>fields.nc</code>.</p>
 reference set's (<code>{html.escape(reference)}</code>) over the cells both report, seed by seed on the bed
 they share, then over seeds ± the half-width of a 95 % Student-t interval. The law says zero; a norm is
 never negative and noise alone makes it positive: "reference seeds' own" is the same norm between the
-reference set's own seeds, the size of the noise.</p>
+reference set's own seeds, the size of the noise. "Shared by every seed" is the part of the difference
+that does not average out over seeds: the mean over pairs of seeds of the product of their difference
+maps (noise, independent from seed to seed, averages to zero in it; a departure from the law, shared
+by every seed, does not), as a signed relative root-mean-square with a jackknife 95 % interval. It can
+be negative, so it can hold zero: the exact-similarity control must, and a set whose interval leaves
+zero out departs from the law in its fields.</p>
 {differences_html(rows)}
 <h2>Bekker-Wong beside the law</h2>
 <p>The Wong-Reece model fitted to the reference set's rim stresses at each speed (sinkage exponent,

@@ -212,7 +212,13 @@ def _attrs(meta: tuple[str, str]) -> dict:
 
 
 # The dimensionless fields the field-level test compares, and the norm's name for each.
-COMPARED_FIELDS = {"pressure_number": "mean pressure", "velocity_x_number": "velocity along travel"}
+COMPARED_FIELDS = {
+    "pressure_number": "mean pressure",
+    "deviatoric_number": "deviatoric stress",
+    "velocity_x_number": "velocity along travel",
+    "velocity_z_number": "upward velocity",
+    "volume_fraction": "volume fraction",
+}
 
 
 def relative_rms_difference(a: np.ndarray, b: np.ndarray) -> float:
@@ -221,6 +227,57 @@ def relative_rms_difference(a: np.ndarray, b: np.ndarray) -> float:
     if both.sum() == 0:
         return math.nan
     return math.sqrt(float(np.mean((a[both] - b[both]) ** 2)) / float(np.mean(b[both] ** 2)))
+
+
+def _signed_root(value: float) -> float:
+    return math.copysign(math.sqrt(abs(value)), value)
+
+
+def shared_difference(maps: list[np.ndarray], references: list[np.ndarray]) -> dict[str, float]:
+    """The part of a set's difference from the reference that every seed shares, with a 95 % interval.
+
+    ``maps[k]`` and ``references[k]``: seed ``k``'s map of the set and of the reference
+    (same bed). With ``d_k`` the difference over the cells every map reports, the mean
+    over pairs of seeds ``j != k`` of ``mean(d_j d_k)``, over the reference's mean
+    square, is an unbiased estimate of the squared relative size of the mean difference
+    (a U-statistic): a difference that is noise, independent from seed to seed, averages
+    to zero in it, and one the law would make, shared by every seed, does not. Unlike a
+    norm it can be negative, so it can be consistent with zero: the known-answer
+    control's test. Its standard error is the jackknife's over seeds (three or more) and
+    the interval Student's t with ``seeds - 1`` degrees of freedom. Returned as signed
+    square roots (relative root-mean-square; negative: below what noise alone gives):
+    ``shared``, ``low``, ``high``, and ``seeds`` (NaN without two seeds or a common cell).
+    """
+    seeds = len(maps)
+    empty = {"shared": math.nan, "low": math.nan, "high": math.nan, "seeds": seeds}
+    if seeds < 2:
+        return empty
+    common = np.logical_and.reduce(
+        [np.isfinite(m) & np.isfinite(r) for m, r in zip(maps, references, strict=True)]
+    )
+    if not common.any():
+        return empty
+    differences = np.array([(m - r)[common] for m, r in zip(maps, references, strict=True)])
+    scale = float(np.mean([np.mean(r[common] ** 2) for r in references]))
+    products = differences @ differences.T / common.sum() / scale
+
+    def pairs_mean(kept: np.ndarray) -> float:
+        block = products[np.ix_(kept, kept)]
+        n = len(kept)
+        return float((block.sum() - np.trace(block)) / (n * (n - 1)))
+
+    estimate = pairs_mean(np.arange(seeds))
+    if seeds < 3:
+        return {**empty, "shared": _signed_root(estimate)}
+    leave_one_out = np.array([pairs_mean(np.delete(np.arange(seeds), k)) for k in range(seeds)])
+    se = math.sqrt((seeds - 1) / seeds * float(np.sum((leave_one_out - leave_one_out.mean()) ** 2)))
+    half = student_t_quantile(0.975, seeds - 1) * se
+    return {
+        "shared": _signed_root(estimate),
+        "low": _signed_root(estimate - half),
+        "high": _signed_root(estimate + half),
+        "seeds": seeds,
+    }
 
 
 def field_differences(ds: xr.Dataset, reference: str) -> list[dict]:
@@ -232,7 +289,9 @@ def field_differences(ds: xr.Dataset, reference: str) -> list[dict]:
     the spread is unknown). The law says zero, and the exact-similarity control gives
     zero to round-off. A norm is never negative, and noise alone makes it positive: its
     scale is ``reference_spread``, the same norm between the reference's own seeds (other
-    packings, same law), which a set within the law should not exceed by much.
+    packings, same law), which a set within the law should not exceed by much. What can be
+    consistent with zero is ``shared`` (:func:`shared_difference`): the part of the
+    difference every seed shares, with its 95 % interval ``shared_low`` to ``shared_high``.
     """
     rows = []
     for name in ds["set"].values:
@@ -270,5 +329,11 @@ def field_differences(ds: xr.Dataset, reference: str) -> list[dict]:
                 row[f"{field}_ci95"] = student_t_quantile(0.975, n - 1) * se if n >= 2 else math.nan
                 row[f"{field}_seeds"] = n
                 row[f"{field}_label"] = label
+                shared = shared_difference(
+                    [values.sel(set=name, seed=seed).values for seed in seeds],
+                    [values.sel(set=reference, seed=seed).values for seed in seeds],
+                )
+                for key in ("shared", "low", "high"):
+                    row[f"{field}_shared" if key == "shared" else f"{field}_shared_{key}"] = shared[key]
             rows.append(row)
     return rows

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -350,10 +352,42 @@ def test_two_grains_pushed_apart_carry_the_stress_of_their_contact_and_the_wheel
         fields.SteadyFields.from_arrays(other, sums.arrays())
 
 
+def test_the_shared_difference_of_a_scaled_field_is_its_scale_and_noise_alone_is_consistent_with_zero():
+    from analysis.fields_dataset import shared_difference
+
+    rng = np.random.default_rng(11)
+    # The same map in every seed, scaled by 1.1: the shared part is exactly 10 %, no spread.
+    same = rng.uniform(1.0, 2.0, size=(6, 5))
+    exact = shared_difference([1.1 * same] * 3, [same] * 3)
+    assert exact["shared"] == pytest.approx(0.1) and exact["low"] == pytest.approx(0.1)
+    assert exact["high"] == pytest.approx(0.1) and exact["seeds"] == 3
+    # A shift every seed shares, under noise that differs from seed to seed: its relative
+    # size comes back (0.15 over the root-mean-square of U(1, 2), sqrt(7 / 3)).
+    references = [rng.uniform(1.0, 2.0, size=(6, 5)) for _ in range(8)]
+    shifted = [r + 0.15 + rng.normal(0.0, 0.1, r.shape) for r in references]
+    found = shared_difference(shifted, references)
+    assert found["shared"] == pytest.approx(0.15 / math.sqrt(7 / 3), rel=0.1)
+    assert found["low"] > 0.0  # resolved: the interval leaves zero out
+    # Noise alone, independent from seed to seed (what chaos makes of an exact control):
+    # the 95 % interval holds zero (a jackknife of a U-statistic errs wide: about 98 % here).
+    holds = 0
+    for _ in range(400):
+        base = [rng.uniform(1.0, 2.0, size=(6, 5)) for _ in range(3)]
+        noisy = [r + rng.normal(0.0, 0.1, r.shape) for r in base]
+        result = shared_difference(noisy, base)
+        holds += result["low"] <= 0.0 <= result["high"]
+    assert 0.93 <= holds / 400 <= 1.0
+    # One seed cannot tell shared from noise; a masked cell in any seed is left out.
+    assert math.isnan(shared_difference([same], [same])["shared"])
+    holed = same.copy()
+    holed[0, 0] = np.nan
+    assert shared_difference([1.1 * same, 1.1 * holed], [same, same])["shared"] == pytest.approx(0.1)
+
+
 def test_the_field_difference_of_a_scaled_field_is_its_scale_and_noise_is_measured_by_the_seeds():
     import xarray as xr
 
-    from analysis.fields_dataset import field_differences
+    from analysis.fields_dataset import COMPARED_FIELDS, field_differences
 
     rng = np.random.default_rng(3)
     reference = rng.uniform(1.0, 2.0, size=(2, 1, 3, 4, 5))  # (set, speed, seed, x, z)
@@ -361,7 +395,7 @@ def test_the_field_difference_of_a_scaled_field_is_its_scale_and_noise_is_measur
     reference[0, 0, 0, 0, 0] = np.nan  # a masked cell is left out, not filled
     dims = ("set", "speed", "seed", "x", "z")
     ds = xr.Dataset(
-        {name: (dims, reference) for name in ("pressure_number", "velocity_x_number")},
+        {name: (dims, reference) for name in COMPARED_FIELDS},
         coords={"set": ["1", "2"], "speed": [1], "seed": [1, 2, 3]},
     )
     (row,) = field_differences(ds, "1")
