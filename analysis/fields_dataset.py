@@ -333,7 +333,7 @@ def field_differences(ds: xr.Dataset, reference: str) -> list[dict]:
                     [values.sel(set=name, seed=seed).values for seed in seeds],
                     [values.sel(set=reference, seed=seed).values for seed in seeds],
                 )
-                for key in ("shared", "low", "high"):
-                    row[f"{field}_shared" if key == "shared" else f"{field}_shared_{key}"] = shared[key]
+                row[f"{field}_shared"] = shared["shared"]
+                row[f"{field}_shared_low"], row[f"{field}_shared_high"] = shared["low"], shared["high"]
             rows.append(row)
     return rows
