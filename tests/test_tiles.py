@@ -148,7 +148,7 @@ def test_a_fresh_tile_joins_on_without_setting_the_window_moving(tmp_path, later
     tile = json.loads((tmp_path / "tile.json").read_text())
     inputs = {"bed": str(tmp_path / "tile.yade.gz"), "meta": str(tmp_path / "tile.json")}
     keys = ("material", "timestep_safety", "rolling_radius", "gravity", "bed")
-    # Three moves: a tile joined on is released at the next move, where a missed contact would show.
+    # Three moves: a tile moved ahead is released only at the next move, where a misplaced grain shows.
     result = run_check(
         tmp_path,
         "treadmill_join",

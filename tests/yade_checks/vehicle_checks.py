@@ -416,7 +416,7 @@ def treadmill_join(params: dict) -> dict:
     tiles' kinetic energy over ``M g depth`` is sampled before the first move (the
     window's own rest) and the released tile's after each move (``after``: the largest).
     More than one move: a tile joined on ahead is released at the next move, so only
-    then does a join's flaw (a contact the collider missed) show.
+    then does a flaw of the moved tile (a grain put where its clump's pose does not hold it) show.
     """
     from yade_scripts import treadmill
 
