@@ -268,7 +268,7 @@ def test_on_a_slab_the_recorded_torque_is_the_sum_over_contacts_which_yades_own_
         samples=20,
         sample_every=20,
     )
-    assert result["periodic"] and result["mean_torque_norm"] > 0
+    assert result["periodic"] and result["mean_torque_norm"] > 0 and result["samples_in_contact"] >= 15
     assert result["max_relative_mismatch"] < 1e-3
     assert result["max_relative_mismatch_of_yade_sum"] > 0.02
 

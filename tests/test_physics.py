@@ -173,7 +173,7 @@ def test_recorded_torque_is_the_sum_over_contacts_on_a_bed(tmp_path, tiny_campai
     result, spec = bed_check(
         tmp_path, tiny_campaign, "bed_torque", outline=outline, samples=20, sample_every=20
     )
-    assert result["mean_torque_norm"] > 0
+    assert result["mean_torque_norm"] > 0 and result["samples_in_contact"] >= 15
     assert result["max_relative_mismatch"] < 1e-3
     # Rolling resistance per material pair (spec: grain-grain 0.07, grain-wheel 0.17).
     assert result["wheel_contact_eta"] == [spec["material"]["grain_wheel"]["rolling_friction"]]
@@ -254,3 +254,58 @@ def test_sinkage_reference_is_the_beds_mean_surface_under_the_track(tmp_path):
     tops = [2 * radius * n + (radius if cap else 0) for n, cap in zip(layers, caps, strict=True)]
     assert result["mean"] == pytest.approx(mean, abs=1e-9)
     assert result["tops"] == pytest.approx(tops, abs=1e-12)
+
+
+@pytest.mark.parametrize("resolve", [True, False])
+def test_a_grain_on_a_rim_edge_or_vertex_is_one_contact_as_on_a_face(tmp_path, resolve):
+    """A grain at rest over an edge or a vertex of the wheel's mesh is held by one contact.
+
+    YADE gives a sphere a contact with every facet whose edge or vertex it touches, so over
+    an edge shared by two triangles it rests on two contacts of half its weight each, and
+    sinks (1/2)^(2/3) as deep as on a face. With the runs' contact resolution it rests on
+    one, as deep as Hertz puts a sphere on a face: ``(W / kno)^(2/3)``, ``kno = 4/3 E*
+    sqrt(2r/3)`` (the facet's pseudo-radius is 2r). Without it, the check shows the
+    duplicates (so that the test knows it put the grain where they arise).
+    """
+    radius = 0.004
+    result = run_check(tmp_path, "facet_features", gravity=9.81, grain_radius=radius, resolve=resolve)
+    kno = 4 / 3 * result["effective_young"] * math.sqrt(2 * radius / 3)
+    for place in ("face", "edge", "vertex"):
+        got = result[place]
+        assert got["normal_force"] == pytest.approx(got["weight"], rel=0.01), place
+        face_overlap = (got["weight"] / kno) ** (2 / 3)
+        if resolve or place == "face":
+            assert got["contacts"] == 1, place
+            assert got["overlap"] == pytest.approx(face_overlap, rel=0.01), place
+        else:
+            assert got["contacts"] >= 2, place
+            assert got["overlap"] < 0.8 * face_overlap, place
+
+
+def test_impacts_are_resolved_at_the_time_steps_campaigns_run_with(tmp_path):
+    """A grain hitting the wheel or another grain at 1 m/s (above the wheels' tip speeds).
+
+    The coefficient of restitution is the material's 0.8 when the time step is 1/20 of
+    the P-wave step (converged), and the campaigns' safeties (0.5, 1.0) change it by less
+    than 1 % while the contact lasts at least 10 steps: the smallest sphere sets the step,
+    so every other contact is resolved better still.
+    """
+    config = config_module.validate(TINY_CONFIG)
+    result = run_check(
+        tmp_path,
+        "impacts",
+        grain_radius=0.0035,
+        speed=1.0,
+        safeties=[0.05, 0.5, 1.0],
+        material=config["material"],
+    )
+    converged = result["0.05"]
+    for pair in ("wheel", "grain"):
+        target = config["material"][f"grain_{pair}" if pair == "wheel" else "grain_grain"]["restitution"]
+        assert converged[f"{pair}_restitution"] == pytest.approx(target, rel=0.01), pair
+        for safety in ("0.5", "1.0"):
+            got = result[safety]
+            assert got[f"{pair}_restitution"] == pytest.approx(converged[f"{pair}_restitution"], rel=0.01), (
+                safety
+            )
+            assert got[f"{pair}_contact_steps"] >= 10, safety

@@ -18,7 +18,6 @@ from yade import O, Sphere
 
 from analysis import gsl, quantities
 from analysis.clumps import gibbs_surface, reference_levels, sphere_volume_below
-from yade_scripts.common import advance
 
 
 @dataclass(frozen=True)
@@ -135,11 +134,17 @@ def surface_profile(
 
 
 def step(vehicle, steps: int) -> None:
-    """Advance ``steps`` DEM steps, keeping a multi-body vehicle rigid after each one."""
-    if len(vehicle.bodies) == 1:
-        advance(steps)
-    else:
-        for _ in range(int(steps)):
-            O.step()
+    """Advance ``steps`` DEM steps, keeping a multi-body vehicle rigid after each one.
+
+    Before each step the vehicle's duplicated facet contacts are muted
+    (``vehicle_contacts``): a contact that appears in a step counts fully in that step
+    alone, and after every step each contact's recorded force is the one the step applied
+    (so a sample's forces and torques add up contact by contact).
+    """
+    coupled = len(vehicle.bodies) > 1
+    for _ in range(int(steps)):
+        vehicle.resolve_contacts()
+        O.step()
+        if coupled:
             vehicle.couple()
     vehicle.correct_rolling_limits()

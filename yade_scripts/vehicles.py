@@ -18,6 +18,7 @@ from yade.minieigenHP import Vector3
 from analysis.outlines import outer_radius
 from yade_scripts.common import rolling_limit
 from yade_scripts.geometry import SECTIONS, screw_mesh, wheel_mesh
+from yade_scripts.vehicle_contacts import FacetContacts, facet_bodies
 
 
 def axis_centred_masses(centroids: np.ndarray, axis: int) -> np.ndarray:
@@ -128,6 +129,7 @@ class _Vehicle:
         self.rolling_friction = rolling_friction
         self.facet_count = len(self.members)
         self.rebind()
+        self.contacts = FacetContacts(facet_bodies(self.members))
 
     def ids(self) -> dict:
         """What re-attaches this vehicle to a reloaded scene: its clumps' and facets' ids."""
@@ -136,6 +138,10 @@ class _Vehicle:
     def rebind(self) -> None:
         """Take the bodies afresh from ``O.bodies``: after a scene is reloaded the old handles are dead."""
         self.bodies = [O.bodies[i] for i in self.body_ids]
+
+    def resolve_contacts(self) -> None:
+        """One real contact per place a grain touches the vehicle (``vehicle_contacts``); after every step."""
+        self.contacts.resolve()
 
     def correct_rolling_limits(self) -> None:
         """Give the vehicle's contacts the grain-wheel rolling limit ``eta r |Fn|``, ``r`` the grain's radius.

@@ -191,7 +191,7 @@ def bed_torque(params: dict) -> dict:
     wheel = build_vehicle(
         spec,
         ids["wheel"],
-        np.array([spec["diameter"], 0.0, surface + 0.45 * spec["diameter"]]),
+        np.array([spec["diameter"], 0.0, surface + 0.5 * spec["diameter"]]),
         params["material"]["grain_wheel"]["rolling_friction"],
     )
     body, members = wheel.body, set(wheel.members)
@@ -218,9 +218,13 @@ def bed_torque(params: dict) -> dict:
         for i in real
         if i.id1 not in members and i.id2 not in members and hasattr(i.geom, "refR1")
     ]
+    touching = np.array(norms) > 0  # a sample of a wheel in the air has nothing to add up
     return {
-        "max_relative_mismatch": float(np.max(np.array(mismatch) / np.array(norms))),
-        "max_relative_mismatch_of_yade_sum": float(np.max(np.array(raw_mismatch) / np.array(norms))),
+        "samples_in_contact": int(touching.sum()),
+        "max_relative_mismatch": float(np.max(np.array(mismatch)[touching] / np.array(norms)[touching])),
+        "max_relative_mismatch_of_yade_sum": float(
+            np.max(np.array(raw_mismatch)[touching] / np.array(norms)[touching])
+        ),
         "periodic": bool(O.periodic),
         "mean_torque_norm": float(np.mean(norms)),
         "wheel_contact_eta": sorted({round(v, 12) for v in on_wheel}),
@@ -294,6 +298,151 @@ def facet_contact(params: dict) -> dict:
             )
         ),
     }
+
+
+def _effective_young(material: dict) -> float:
+    """The grain-wheel contact's effective Young's modulus (Hertz's E*)."""
+    grain, wheel = material["grain"], material["wheel"]
+    return 1 / ((1 - grain["poisson"] ** 2) / grain["young"] + (1 - wheel["poisson"] ** 2) / wheel["young"])
+
+
+def facet_features(params: dict) -> dict:
+    """One grain at rest on the held wheel's rim over a face, a segment edge and a rim vertex.
+
+    The grain may only sink (x, y blocked), so it settles where it is placed: above the
+    middle of the topmost rim triangle, above the middle of the topmost segment edge
+    (shared by two triangles), above the rim's topmost vertex (shared by the rim's and the
+    side disk's triangles). With ``params["resolve"]`` the run's per-step contact
+    resolution (``vehicle_contacts``) is on. Returns per place the number of contacts that
+    carry force, their total normal force, the deepest overlap and the grain's weight.
+    """
+    ids = add_materials(params["material"], params["vehicle"]["lateral"])
+    radius = params["grain_radius"]
+    O.engines = build_engines(
+        gravity=params["gravity"],
+        damping=0.5,
+        physics=contact_functor(params["material"], ids, radius),
+        extra=[],
+    )
+    wheel = build_vehicle(params["vehicle"], ids["wheel"], np.array([0.0, 0.0, 0.0]))
+    wheel.hold()
+    wheel.body.state.blockedDOFs = "xyzXYZ"
+    vertices = np.array(
+        [
+            np.array(O.bodies[m].state.pos + O.bodies[m].state.ori * v)
+            for m in wheel.members
+            for v in O.bodies[m].shape.vertices
+        ]
+    )
+    top = vertices[np.argmax(vertices[:, 2] + 1e-9 * vertices[:, 1])]  # the topmost, at +y
+    faces = [
+        np.mean(
+            [np.array(O.bodies[m].state.pos + O.bodies[m].state.ori * v) for v in O.bodies[m].shape.vertices],
+            axis=0,
+        )
+        for m in wheel.members
+    ]
+    rim_faces = [c for c in faces if abs(c[1]) < 0.45 * params["vehicle"]["width"]]
+    places = {
+        "face": max(rim_faces, key=lambda c: c[2]),
+        "edge": np.array([top[0], 0.0, top[2]]),
+        "vertex": top,
+    }
+    grain_material = params["material"]["grain"]
+    O.dt = 0.2 * radius * math.sqrt(grain_material["density"] / grain_material["young"])  # P-wave's
+    result = {}
+    for name, place in places.items():
+        grain = O.bodies.append(
+            utils.sphere(
+                (float(place[0]), float(place[1]), float(place[2]) + radius), radius, material=ids["grain"]
+            )
+        )
+        O.bodies[grain].state.blockedDOFs = "xyXYZ"
+        for _ in range(int(0.15 / O.dt) // 10):
+            if params["resolve"]:
+                step(wheel, 10)
+            else:
+                advance(10)
+        carrying = [i for i in O.interactions.withBody(grain) if i.isReal and i.phys.normalForce.norm() > 0]
+        result[name] = {
+            "contacts": len(carrying),
+            "normal_force": float(sum(i.phys.normalForce[2] for i in carrying)),
+            "overlap": float(max(i.geom.penetrationDepth for i in carrying)),
+            "weight": float(O.bodies[grain].state.mass * params["gravity"]),
+        }
+        O.bodies.erase(grain)
+    result["effective_young"] = _effective_young(params["material"])
+    return result
+
+
+def impacts(params: dict) -> dict:
+    """Head-on impacts at ``params["speed"]`` with no gravity, at each time step of ``params["safeties"]``.
+
+    A sphere of ``params["grain_radius"]`` hits the held wheel's topmost rim face, and
+    another sphere like it; the time step is each safety times the sphere's P-wave time
+    step (the runs' rule, set by their smallest sphere). Returns per safety the
+    coefficient of restitution (rebound over approach speed) and the contact's duration
+    in steps, for the grain-wheel and the grain-grain impact.
+    """
+    radius, speed = params["grain_radius"], params["speed"]
+    grain_material = params["material"]["grain"]
+    pwave = radius * math.sqrt(grain_material["density"] / grain_material["young"])
+    result = {"pwave_timestep": pwave}
+    for safety in params["safeties"]:
+        O.reset()
+        ids = add_materials(params["material"], params["vehicle"]["lateral"])
+        O.engines = build_engines(
+            gravity=0.0, damping=0.0, physics=contact_functor(params["material"], ids, radius), extra=[]
+        )
+        wheel = build_vehicle(params["vehicle"], ids["wheel"], np.array([0.0, 0.0, 0.0]))
+        wheel.hold()
+        wheel.body.state.blockedDOFs = "xyzXYZ"
+        faces = [
+            np.mean(
+                [
+                    np.array(O.bodies[m].state.pos + O.bodies[m].state.ori * v)
+                    for v in O.bodies[m].shape.vertices
+                ],
+                axis=0,
+            )
+            for m in wheel.members
+        ]
+        top = max((c for c in faces if abs(c[1]) < 0.45 * params["vehicle"]["width"]), key=lambda c: c[2])
+        gap = 0.05 * radius
+        on_wheel = O.bodies.append(
+            utils.sphere(
+                (float(top[0]), float(top[1]), float(top[2]) + radius + gap), radius, material=ids["grain"]
+            )
+        )
+        first = O.bodies.append(utils.sphere((0.3, 0.0, 0.3), radius, material=ids["grain"]))
+        second = O.bodies.append(
+            utils.sphere((0.3 + 2 * radius + 2 * gap, 0.0, 0.3), radius, material=ids["grain"])
+        )
+        O.bodies[on_wheel].state.vel = Vector3(0, 0, -speed)
+        O.bodies[first].state.vel = Vector3(speed / 2, 0, 0)
+        O.bodies[second].state.vel = Vector3(-speed / 2, 0, 0)
+        O.dt = safety * pwave
+        touching = {on_wheel: 0, first: 0}
+        for _ in range(int(20 * gap / speed / O.dt) + 200_000):
+            step(wheel, 1)
+            for body in touching:
+                if any(i.isReal for i in O.interactions.withBody(body)):
+                    touching[body] += 1
+            apart = (
+                O.bodies[on_wheel].state.vel[2] > 0
+                and O.bodies[second].state.vel[0] > O.bodies[first].state.vel[0]
+            )
+            if apart and not any(i.isReal for body in touching for i in O.interactions.withBody(body)):
+                break
+        result[str(safety)] = {
+            "wheel_restitution": float(O.bodies[on_wheel].state.vel[2] / speed),
+            "wheel_contact_steps": touching[on_wheel],
+            "grain_restitution": float(
+                (O.bodies[second].state.vel[0] - O.bodies[first].state.vel[0]) / speed
+            ),
+            "grain_contact_steps": touching[first],
+        }
+    return result
 
 
 def bed_stability(params: dict) -> dict:
@@ -590,6 +739,8 @@ CHECKS = {
     "bed_torque": bed_torque,
     "bed_stability": bed_stability,
     "facet_contact": facet_contact,
+    "facet_features": facet_features,
+    "impacts": impacts,
     "power_balance": power_balance,
     "surface": surface,
 }
