@@ -50,7 +50,9 @@ vehicle:
     - {name: moon, r: 1, s: 1, q: 0.16667}
     - {name: moon-similar, r: 1, s: 1, q: 0.16667, stiffness: similar}
 simulation:
-  timestep_safety: 0.5
+  # The P-wave time step itself, as the verification campaign (0.5 before session 12: the
+  # same campaign at 0.5 agreed within 1.1 standard errors in power and velocity; README).
+  timestep_safety: 1.0
   threads: 1
   drive: {turns: 3.0}
   steady_start: {turns: 1.0}

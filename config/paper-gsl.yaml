@@ -45,7 +45,10 @@ vehicle:
     - {name: 1L, r: 1, s: 1, q: 0.16667}
     - {name: 2L, r: 1.5, s: 3, q: 0.16667}
 simulation:
-  timestep_safety: 0.5
+  # The P-wave time step of the smallest sphere (4.9e-6 s; 0.5 of it before session 12):
+  # checked by impacts and the grains' stability margin (docs/physics.md, "Contact model"),
+  # half the published 9.6e-6 s.
+  timestep_safety: 1.0
   threads: 4
   # A 1-turn transient and windows of 2 turns at every speed (one dimensionless window
   # for all sets at a speed index: they share its Froude number).

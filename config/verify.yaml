@@ -51,7 +51,11 @@ vehicle:
     - {name: moon, r: 1, s: 1, q: 0.16667}
     - {name: moon-similar, r: 1, s: 1, q: 0.16667, stiffness: similar}
 simulation:
-  timestep_safety: 0.5
+  # The P-wave time step itself (session 12; 0.5 before): impacts of the smallest sphere at
+  # 1 m/s last 12 steps and keep their restitution within 0.5 %, and mid-drive the step is
+  # under half the stability bound of the stiffest grain's contacts (docs/physics.md,
+  # "Contact model").
+  timestep_safety: 1.0
   threads: 1
   drive: {turns: 3.0}
   steady_start: {turns: 1.0}
