@@ -14,7 +14,7 @@ SNAKEMAKE := $(VENV)/bin/snakemake
 SNAKEMAKE_FLAGS := --configfile $(CONFIG) --cores $(CORES) --rerun-incomplete --keep-going --printshellcmds
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: campaign campaign-slurm report-archive status test lint bench bench-treadmill bench-fields bench-halves bench-modes pilot verify setup yade venv dry-run clean-results
+.PHONY: campaign campaign-slurm report-archive status test lint bench bench-treadmill bench-fields bench-halves bench-coverage bench-modes pilot verify setup yade venv dry-run clean-results
 
 setup: yade venv
 
@@ -90,6 +90,9 @@ bench-treadmill: setup
 # Whether a finished campaign's within-run standard errors are right, on its own runs (split halves).
 bench-halves: setup
 	$(VENV)/bin/python -m bench.halves --configfile $(CONFIG)
+
+bench-coverage: setup
+	$(VENV)/bin/python -m bench.coverage
 
 bench-fields: setup
 	$(VENV)/bin/python -m bench.fields_cost --configfile $(CONFIG)
