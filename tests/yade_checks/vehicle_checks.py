@@ -232,6 +232,33 @@ def bed_torque(params: dict) -> dict:
     }
 
 
+def _facet_vertices(member: int) -> np.ndarray:
+    """A facet's three vertices in the scene's frame, ``(3, 3)``."""
+    body = O.bodies[member]
+    return np.array([np.array(body.state.pos + body.state.ori * v) for v in body.shape.vertices])
+
+
+def _held_wheel(params: dict, *, gravity: float, damping: float, rolling_friction: float | None = None):
+    """The check's wheel at the origin, held still, on the runs' engines; returns the material ids and it."""
+    ids = add_materials(params["material"], params["vehicle"]["lateral"])
+    O.engines = build_engines(
+        gravity=gravity,
+        damping=damping,
+        physics=contact_functor(params["material"], ids, params["grain_radius"]),
+        extra=[],
+    )
+    wheel = build_vehicle(params["vehicle"], ids["wheel"], np.array([0.0, 0.0, 0.0]), rolling_friction)
+    wheel.hold()
+    wheel.body.state.blockedDOFs = "xyzXYZ"
+    return ids, wheel
+
+
+def _top_rim_face(wheel, width: float) -> np.ndarray:
+    """The centroid of the topmost rim triangle (the side disks' lie outside the middle 90 % of the width)."""
+    centroids = [_facet_vertices(m).mean(axis=0) for m in wheel.members]
+    return max((c for c in centroids if abs(c[1]) < 0.45 * width), key=lambda c: c[2])
+
+
 def facet_contact(params: dict) -> dict:
     """One grain resting on the held wheel's rim, a torque about y rolling it: the facet contact's laws.
 
@@ -242,25 +269,10 @@ def facet_contact(params: dict) -> dict:
     moment, the normal force, the sphere's radius, the overlap and the contact's
     reference radii, from which the Hertz radius the contact runs with follows.
     """
-    ids = add_materials(params["material"], params["vehicle"]["lateral"])
     radius = params["grain_radius"]
-    O.engines = build_engines(
-        gravity=params["gravity"],
-        damping=0.0,
-        physics=contact_functor(params["material"], ids, radius),
-        extra=[],
-    )
     eta = params["material"]["grain_wheel"]["rolling_friction"]
-    wheel = build_vehicle(params["vehicle"], ids["wheel"], np.array([0.0, 0.0, 0.0]), eta)
-    wheel.hold()
-    wheel.body.state.blockedDOFs = "xyzXYZ"
-
-    # Above the middle of the topmost rim triangle, clear of its edges.
-    def centroid(member: int) -> np.ndarray:
-        body = O.bodies[member]
-        return np.mean([np.array(body.state.pos + body.state.ori * v) for v in body.shape.vertices], axis=0)
-
-    top = max((centroid(m) for m in wheel.members), key=lambda c: c[2])
+    ids, wheel = _held_wheel(params, gravity=params["gravity"], damping=0.0, rolling_friction=eta)
+    top = _top_rim_face(wheel, params["vehicle"]["width"])  # clear of its edges
     grain = O.bodies.append(
         utils.sphere((float(top[0]), float(top[1]), float(top[2]) + radius), radius, material=ids["grain"])
     )
@@ -316,35 +328,12 @@ def facet_features(params: dict) -> dict:
     resolution (``vehicle_contacts``) is on. Returns per place the number of contacts that
     carry force, their total normal force, the deepest overlap and the grain's weight.
     """
-    ids = add_materials(params["material"], params["vehicle"]["lateral"])
     radius = params["grain_radius"]
-    O.engines = build_engines(
-        gravity=params["gravity"],
-        damping=0.5,
-        physics=contact_functor(params["material"], ids, radius),
-        extra=[],
-    )
-    wheel = build_vehicle(params["vehicle"], ids["wheel"], np.array([0.0, 0.0, 0.0]))
-    wheel.hold()
-    wheel.body.state.blockedDOFs = "xyzXYZ"
-    vertices = np.array(
-        [
-            np.array(O.bodies[m].state.pos + O.bodies[m].state.ori * v)
-            for m in wheel.members
-            for v in O.bodies[m].shape.vertices
-        ]
-    )
+    ids, wheel = _held_wheel(params, gravity=params["gravity"], damping=0.5)
+    vertices = np.concatenate([_facet_vertices(m) for m in wheel.members])
     top = vertices[np.argmax(vertices[:, 2] + 1e-9 * vertices[:, 1])]  # the topmost, at +y
-    faces = [
-        np.mean(
-            [np.array(O.bodies[m].state.pos + O.bodies[m].state.ori * v) for v in O.bodies[m].shape.vertices],
-            axis=0,
-        )
-        for m in wheel.members
-    ]
-    rim_faces = [c for c in faces if abs(c[1]) < 0.45 * params["vehicle"]["width"]]
     places = {
-        "face": max(rim_faces, key=lambda c: c[2]),
+        "face": _top_rim_face(wheel, params["vehicle"]["width"]),
         "edge": np.array([top[0], 0.0, top[2]]),
         "vertex": top,
     }
@@ -390,24 +379,8 @@ def impacts(params: dict) -> dict:
     result = {"pwave_timestep": pwave}
     for safety in params["safeties"]:
         O.reset()
-        ids = add_materials(params["material"], params["vehicle"]["lateral"])
-        O.engines = build_engines(
-            gravity=0.0, damping=0.0, physics=contact_functor(params["material"], ids, radius), extra=[]
-        )
-        wheel = build_vehicle(params["vehicle"], ids["wheel"], np.array([0.0, 0.0, 0.0]))
-        wheel.hold()
-        wheel.body.state.blockedDOFs = "xyzXYZ"
-        faces = [
-            np.mean(
-                [
-                    np.array(O.bodies[m].state.pos + O.bodies[m].state.ori * v)
-                    for v in O.bodies[m].shape.vertices
-                ],
-                axis=0,
-            )
-            for m in wheel.members
-        ]
-        top = max((c for c in faces if abs(c[1]) < 0.45 * params["vehicle"]["width"]), key=lambda c: c[2])
+        ids, wheel = _held_wheel(params, gravity=0.0, damping=0.0)
+        top = _top_rim_face(wheel, params["vehicle"]["width"])
         gap = 0.05 * radius
         on_wheel = O.bodies.append(
             utils.sphere(
