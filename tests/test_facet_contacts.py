@@ -94,3 +94,28 @@ def test_the_choice_does_not_depend_on_the_order_yade_lists_contacts_in(contacts
     kept_edges = [c for c in chosen if not c.on_face]
     for edge in kept_edges:  # a kept edge or vertex contact has no kept contact on a neighbouring facet
         assert all(k.facet not in ADJ[edge.facet] for k in chosen if k is not edge)
+
+
+UP = np.array([0.0, 0.0, 1.0])
+
+
+def test_two_face_contacts_on_one_flat_face_cut_in_two_are_one_and_a_concave_fold_holds_two():
+    """An edge contact that its facet's motion made look like a face one sits microns from the real one."""
+    real = Candidate(key=10, facet=0, on_face=True, depth=2e-6, point=np.array([0.6, 0.3, 0]), normal=UP)
+    lookalike = Candidate(key=11, facet=1, on_face=True, depth=1e-6, point=np.array([0.5, 0.5, 0]), normal=UP)
+    assert real_contacts([lookalike, real], ADJ, TOL, parallel_cosine=np.cos(1e-3)) == [real]
+    folded = np.array([0.0, np.sin(0.26), np.cos(0.26)])  # 15 degrees
+    valley = Candidate(
+        key=11, facet=1, on_face=True, depth=1e-6, point=np.array([0.4, 0.6, 0]), normal=folded
+    )
+    assert real_contacts([valley, real], ADJ, TOL, parallel_cosine=np.cos(1e-3)) == [real, valley]
+
+
+def test_a_tie_in_depth_goes_to_the_contact_that_is_real_now():
+    """Two facets compute one edge's depth a few bits apart: the real one keeps its place."""
+    real = candidate(12, 1, False, 1e-6, [0.5, 0.5, 0])
+    real = Candidate(**{**real.__dict__, "real_now": True})
+    rival = candidate(10, 0, False, 1e-6 + 1e-19, [0.5, 0.5, 0])
+    assert real_contacts([rival, real], ADJ, TOL) == [real]
+    deeper = candidate(10, 0, False, 1e-6 + 1e-8, [0.5, 0.5, 0])  # deeper by more than the tolerance
+    assert real_contacts([deeper, real], ADJ, TOL) == [deeper]

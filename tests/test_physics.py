@@ -273,6 +273,7 @@ def test_a_grain_on_a_rim_edge_or_vertex_is_one_contact_as_on_a_face(tmp_path, r
     for place in ("face", "edge", "vertex"):
         got = result[place]
         assert got["normal_force"] == pytest.approx(got["weight"], rel=0.01), place
+        assert got["restored_exactly"], place
         face_overlap = (got["weight"] / kno) ** (2 / 3)
         if resolve or place == "face":
             assert got["contacts"] == 1, place

@@ -5,19 +5,20 @@ sphere near an edge or vertex shared by several facets of one rigid mesh gets a 
 with each of them, at the same or nearly the same place, and the contact law sums them.
 On a polygonal rim of 6 mm segments under grains of 7-17 mm, a grain over a segment edge
 gets two contacts, one over a wheel vertex up to six (the slab's periodic seam doubles the
-count). Measured on a verification-campaign wheel mid-drive, 22 % of the normal force on
+count). Measured on a verification-campaign wheel mid-drive, a third of the normal force on
 the wheel came from such duplicates. The same problem in other DEM codes (LIGGGHTS,
 Lethe) is solved as here: a contact on a facet's face is real; a contact on a facet's edge
 or vertex is real only if no real contact of the same grain lies on a facet sharing a
 vertex with it (the neighbouring face already holds that contact), and of several such
 edge or vertex contacts around one feature only the deepest is.
 
-Pure numpy, no YADE: the YADE side (``vehicles.FacetContacts``) reads the scene into
+Pure numpy, no YADE: the YADE side (``vehicle_contacts.FacetContacts``) reads the scene into
 :class:`Candidate` rows and mutes the contacts this module rejects.
 """
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
@@ -26,13 +27,15 @@ import numpy as np
 
 @dataclass(frozen=True)
 class Candidate:
-    """One facet contact of one grain: which facet, on its face or not, how deep, where."""
+    """One facet contact of one grain: which facet, on its face or not, how deep, where, real now or not."""
 
     key: int  # a stable tie-break (the facet's body id)
     facet: int  # index of the facet in the mesh's adjacency
     on_face: bool  # the contact normal is the facet's normal: the grain's centre projects inside it
     depth: float
     point: np.ndarray  # contact point (m)
+    normal: np.ndarray = dataclasses.field(default_factory=lambda: np.full(3, np.nan))  # unit contact normal
+    real_now: bool = False  # real before this choice: it keeps its place against ties
 
 
 def vertex_adjacency(
@@ -74,22 +77,49 @@ def real_contacts(
     adjacency: Sequence[frozenset[int]],
     tolerance: float,
     period: Sequence[float | None] = (None, None, None),
+    parallel_cosine: float = 1.0,
 ) -> list[Candidate]:
     """The contacts of one grain with one rigid facet mesh that are real, deepest first.
 
-    Face contacts are real, one per place (two facets can both report a face contact at
-    one point when the grain's centre lies over their shared edge exactly); edge and
-    vertex contacts are real unless a facet sharing a vertex with theirs already has a
-    real contact, taken deepest first. Ties are broken by ``key``, so that the choice does
-    not depend on the order YADE lists interactions in.
+    Face contacts are real, one per place: not two at one point (a grain's centre over the
+    shared edge of two facets exactly), nor two on neighbouring facets whose normals agree
+    within ``parallel_cosine`` (one flat face cut into triangles: the second is an edge
+    contact its facet's motion made look like a face one); neighbours folded by more, a
+    concave corner, hold two. Edge and vertex contacts are real unless a facet sharing a
+    vertex with theirs already has a real contact, taken deepest first. Depths equal
+    within ``tolerance`` are a tie (two facets compute one edge's depth each in its own
+    frame, a few bits apart), and a tie goes to the contact that is real now, then to the
+    smaller ``key``, so that the choice neither flickers from step to step nor depends on
+    the order YADE lists interactions in.
     """
-    ordered = sorted(candidates, key=lambda c: (-c.depth, c.key))
+    ordered = sorted(candidates, key=lambda c: (-c.depth, not c.real_now, c.key))
+    ordered = _ties_to_the_real(ordered, tolerance)
     kept: list[Candidate] = []
     for candidate in (c for c in ordered if c.on_face):
-        if all(_periodic_distance(candidate.point, k.point, period) > tolerance for k in kept):
+        if all(
+            _periodic_distance(candidate.point, k.point, period) > tolerance
+            and not (
+                k.facet in adjacency[candidate.facet]
+                and abs(float(k.normal @ candidate.normal)) >= parallel_cosine
+            )
+            for k in kept
+        ):
             kept.append(candidate)
     for candidate in (c for c in ordered if not c.on_face):
         neighbours = adjacency[candidate.facet]
         if all(k.facet not in neighbours for k in kept):
             kept.append(candidate)
     return sorted(kept, key=lambda c: (-c.depth, c.key))
+
+
+def _ties_to_the_real(ordered: list[Candidate], tolerance: float) -> list[Candidate]:
+    """``ordered`` (deepest first), each run of depths within ``tolerance`` of its first led by a real one."""
+    out: list[Candidate] = []
+    rest = list(ordered)
+    while rest:
+        head = rest[0]
+        tied = [c for c in rest if head.depth - c.depth <= tolerance]
+        tied.sort(key=lambda c: (not c.real_now, c.key))
+        out.extend(tied)
+        rest = [c for c in rest if head.depth - c.depth > tolerance]
+    return out

@@ -36,12 +36,29 @@ def _mindlin_coefficients(body1, body2, geom) -> tuple[float, float]:
     return 4.0 / 3.0 * young * math.sqrt(radius), 8 * math.sqrt(radius) * shear
 
 
-def _mindlin_functor():
-    loops = [engine for engine in O.engines if isinstance(engine, InteractionLoop)]
-    return loops[0].physDispatcher.functors[0]
+def _mindlin_functors():
+    """The scene's Hertz-Mindlin Ip2 and Law2 functors (the first of each)."""
+    loop = [engine for engine in O.engines if isinstance(engine, InteractionLoop)][0]
+    return loop.physDispatcher.functors[0], loop.lawDispatcher.functors[0]
 
 
-def _mute(phys) -> None:
+def restore_coefficients(inter, krot: float, ktwist: float) -> None:
+    """Give ``inter`` the coefficients the Ip2 functor gave it when it was created."""
+    phys = inter.phys
+    phys.kno, phys.kso = _mindlin_coefficients(O.bodies[inter.id1], O.bodies[inter.id2], inter.geom)
+    phys.kr, phys.ktw = krot, ktwist
+
+
+def _hand_over(phys, donor, normal) -> None:
+    """The elastic shear and moments of ``donor`` on ``phys``, in the tangent plane of ``normal``."""
+    for name in ("shearElastic", "usElastic", "momentBend"):
+        value = getattr(donor, name)
+        setattr(phys, name, value - normal * normal.dot(value))
+    phys.momentTwist = normal * normal.dot(donor.momentTwist)
+
+
+def mute_contact(phys) -> None:
+    """Zero a contact's Hertz-Mindlin coefficients and histories: the law then gives it nothing."""
     phys.kno = phys.kso = phys.kr = phys.ktw = 0.0
     phys.shearElastic = phys.shearForce = phys.usElastic = ZERO
     phys.momentBend = phys.momentTwist = ZERO
@@ -72,8 +89,12 @@ class FacetContacts:
             self.adjacency.append(vertex_adjacency(vertices, self.tolerance, self.period))
             for index, member in enumerate(members):
                 self.owner[member] = (body, index)
-        functor = _mindlin_functor()
-        self.krot, self.ktwist = functor.krot, functor.ktwist
+        ip2, law = _mindlin_functors()
+        # A muted contact (kno = kso = 0) is inert only if no force comes without them:
+        # no adhesion, and damping proportional to the stiffness (this YADE's betan, betas).
+        if getattr(law, "includeAdhesion", False):
+            raise SystemExit("vehicle contacts: muting duplicated facet contacts needs includeAdhesion off")
+        self.krot, self.ktwist = ip2.krot, ip2.ktwist
         self.muted_last = 0
 
     @staticmethod
@@ -97,7 +118,7 @@ class FacetContacts:
             if len(contacts) == 1:
                 member, inter = contacts[0]
                 if _is_muted(inter.phys):
-                    self._restore(inter, donor=None)
+                    restore_coefficients(inter, self.krot, self.ktwist)
                 continue
             muted += self._choose(body, contacts, face_cosines[body])
         self.muted_last = muted
@@ -115,26 +136,31 @@ class FacetContacts:
                     on_face=on_face,
                     depth=inter.geom.penetrationDepth,
                     point=np.array(inter.geom.contactPoint),
+                    normal=np.array(inter.geom.normal),
+                    real_now=not _is_muted(inter.phys),
                 )
             )
-        real = {c.key for c in real_contacts(candidates, self.adjacency[body], self.tolerance, self.period)}
+        chosen = real_contacts(
+            candidates, self.adjacency[body], self.tolerance, self.period, parallel_cosine=face_cosine
+        )
+        real = {c.key for c in chosen}
         demoted = [inter for member, inter in contacts if member not in real and not _is_muted(inter.phys)]
-        for member, inter in contacts:
-            if member in real and _is_muted(inter.phys):
-                self._restore(inter, donor=demoted[0] if len(demoted) == 1 else None)
+        promoted = [inter for member, inter in contacts if member in real and _is_muted(inter.phys)]
+        for inter in promoted:
+            restore_coefficients(inter, self.krot, self.ktwist)
+        # A contact that moved from one facet to its neighbour keeps its history: each demoted
+        # contact's goes to the promoted one nearest it (once), none is invented for the rest.
+        takers = list(promoted)
+        for donor in demoted:
+            if not takers:
+                break
+            point = donor.geom.contactPoint
+            nearest = min(takers, key=lambda inter: (inter.geom.contactPoint - point).norm())
+            takers.remove(nearest)
+            _hand_over(nearest.phys, donor.phys, nearest.geom.normal)
         for inter in demoted:
-            _mute(inter.phys)
+            mute_contact(inter.phys)
         return len(contacts) - len(real)
-
-    def _restore(self, inter, donor) -> None:
-        """The Ip2's coefficients back on ``inter``; the shear of the contact it takes over from, if one."""
-        phys = inter.phys
-        phys.kno, phys.kso = _mindlin_coefficients(O.bodies[inter.id1], O.bodies[inter.id2], inter.geom)
-        phys.kr, phys.ktw = self.krot, self.ktwist
-        if donor is not None:
-            normal = inter.geom.normal
-            shear = donor.phys.shearElastic
-            phys.shearElastic = shear - normal * normal.dot(shear)
 
 
 def facet_bodies(members: list[int]) -> dict[int, list[int]]:

@@ -140,7 +140,7 @@ class _Vehicle:
         self.bodies = [O.bodies[i] for i in self.body_ids]
 
     def resolve_contacts(self) -> None:
-        """One real contact per place a grain touches the vehicle (``vehicle_contacts``); after every step."""
+        """One real contact per place a grain touches the vehicle (``vehicle_contacts``), before each step."""
         self.contacts.resolve()
 
     def correct_rolling_limits(self) -> None:

@@ -23,6 +23,7 @@ from yade_scripts.common import (
 from yade_scripts.lowering import lower
 from yade_scripts.run_vehicle import load_bed_scene
 from yade_scripts.sampling import step
+from yade_scripts.vehicle_contacts import mute_contact, restore_coefficients
 from yade_scripts.vehicles import _force_and_torque, build_vehicle, periodic_torque_correction, vehicle_class
 
 
@@ -353,7 +354,13 @@ def facet_features(params: dict) -> dict:
             else:
                 advance(10)
         carrying = [i for i in O.interactions.withBody(grain) if i.isReal and i.phys.normalForce.norm() > 0]
+        # A contact muted and restored gets back exactly what the Ip2 functor gave it.
+        phys = carrying[0].phys
+        given = (phys.kno, phys.kso, phys.kr, phys.ktw)
+        mute_contact(phys)
+        restore_coefficients(carrying[0], wheel.contacts.krot, wheel.contacts.ktwist)
         result[name] = {
+            "restored_exactly": (phys.kno, phys.kso, phys.kr, phys.ktw) == given,
             "contacts": len(carrying),
             "normal_force": float(sum(i.phys.normalForce[2] for i in carrying)),
             "overlap": float(max(i.geom.penetrationDepth for i in carrying)),
