@@ -310,3 +310,22 @@ def test_impacts_are_resolved_at_the_time_steps_campaigns_run_with(tmp_path):
                 safety
             )
             assert got[f"{pair}_contact_steps"] >= 10, safety
+
+
+def test_a_grain_sliding_over_a_rim_edge_keeps_one_contact_and_its_friction(tmp_path):
+    """A grain slid across a segment edge of the held rim passes from one facet's contact to the next.
+
+    It keeps one contact that carries force (two for at most the step in which the next
+    appears: the resolution runs before each step) and never none, and its friction stays
+    Coulomb's ``mu |Fn|`` through the crossing: the contact that takes over gets the shear
+    of the one it replaces (without that handover the ratio reaches 2.9 at the crossing).
+    """
+    config = config_module.validate(TINY_CONFIG)
+    result = run_check(
+        tmp_path, "edge_slide", gravity=9.81, grain_radius=0.004, speed=0.05, material=config["material"]
+    )
+    assert result["steps"] > 1000
+    assert result["steps_without_contact"] == 0
+    assert result["steps_with_two_or_more"] <= 2
+    assert result["min_friction_ratio"] == pytest.approx(1.0, abs=0.01)
+    assert result["max_friction_ratio"] == pytest.approx(1.0, abs=0.01)

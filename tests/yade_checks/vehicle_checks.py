@@ -425,6 +425,49 @@ def impacts(params: dict) -> dict:
     return result
 
 
+def edge_slide(params: dict) -> dict:
+    """One grain slid at constant speed over the held wheel's topmost segment edge, resting by its weight.
+
+    The grain may only sink (z) and is driven along x at ``params["speed"]`` with its spin
+    held, so its contact slides: Coulomb's law then carries ``mu |Fn|`` of friction. It
+    starts 3 mm before the edge and ends 3 mm after it; the contact passes from one facet
+    to its neighbour on the way. Returns per step the contacts carrying force and the
+    friction over ``mu |Fn|`` of their sum, once sliding has built up.
+    """
+    radius, speed = params["grain_radius"], params["speed"]
+    ids, wheel = _held_wheel(params, gravity=params["gravity"], damping=0.0)
+    vertices = np.concatenate([_facet_vertices(m) for m in wheel.members])
+    top = vertices[np.argmax(vertices[:, 2] + 1e-9 * vertices[:, 1])]
+    start = np.array([top[0] - 0.003, 0.0, top[2] + radius])
+    grain = O.bodies.append(utils.sphere(tuple(map(float, start)), radius, material=ids["grain"]))
+    state = O.bodies[grain].state
+    state.blockedDOFs = "xyXYZ"
+    grain_material = params["material"]["grain"]
+    O.dt = 0.2 * radius * math.sqrt(grain_material["density"] / grain_material["young"])
+    O.engines[-1].damping = 0.5
+    step(wheel, int(0.05 / O.dt))  # settle on the face
+    O.engines[-1].damping = 0.0
+    state.vel = Vector3(speed, 0, float(state.vel[2]))
+    mu = params["material"]["grain_wheel"]["friction"]  # a coefficient (its angle is atan)
+    counts, ratios = [], []
+    while state.pos[0] < top[0] + 0.003:
+        step(wheel, 1)
+        carrying = [i for i in O.interactions.withBody(grain) if i.isReal and i.phys.normalForce.norm() > 0]
+        counts.append(len(carrying))
+        if carrying and state.pos[0] > start[0] + 0.0005:  # past the friction's build-up
+            normal = sum(i.phys.normalForce.norm() for i in carrying)
+            shear = sum(i.phys.shearForce.norm() for i in carrying)
+            ratios.append(shear / (mu * normal))
+    return {
+        "steps": len(counts),
+        "most_contacts": max(counts),
+        "steps_with_two_or_more": sum(1 for c in counts if c >= 2),
+        "steps_without_contact": counts.count(0),
+        "min_friction_ratio": float(min(ratios)),
+        "max_friction_ratio": float(max(ratios)),
+    }
+
+
 def bed_stability(params: dict) -> dict:
     """A settled bed under the wheel run's engines, no wheel: contacts and energy before and after."""
     load_bed_scene(params)
@@ -721,6 +764,7 @@ CHECKS = {
     "facet_contact": facet_contact,
     "facet_features": facet_features,
     "impacts": impacts,
+    "edge_slide": edge_slide,
     "power_balance": power_balance,
     "surface": surface,
 }
