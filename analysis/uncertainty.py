@@ -157,7 +157,7 @@ def paired_error(
 
 
 # With one seed there is no interval over seeds: the normal 95 % quantile on the within-run u.
-_NORMAL_95 = 1.959963984540054
+NORMAL_95 = 1.959963984540054
 
 
 def interval95(u: float, ci95: float, seeds: int) -> float:
@@ -166,7 +166,7 @@ def interval95(u: float, ci95: float, seeds: int) -> float:
     With one seed the within-run ``u`` alone is known, so its interval leaves the
     packing spread out and reads narrow: the caller says so beside it.
     """
-    return ci95 if seeds >= 2 else _NORMAL_95 * u
+    return ci95 if seeds >= 2 else NORMAL_95 * u
 
 
 def consistent_with_zero(error: float, u: float, ci95: float, seeds: int) -> bool:

@@ -18,9 +18,7 @@ import math
 import numpy as np
 
 from analysis.steady import effective_samples, mean_and_se
-from analysis.uncertainty import student_t_quantile
-
-NORMAL_95 = 1.959963984540054
+from analysis.uncertainty import NORMAL_95, student_t_quantile
 
 
 def ar1(rng: np.random.Generator, n: int, tau: float, burn: int = 500) -> np.ndarray:

@@ -92,8 +92,7 @@ def real_contacts(
     smaller ``key``, so that the choice neither flickers from step to step nor depends on
     the order YADE lists interactions in.
     """
-    ordered = sorted(candidates, key=lambda c: (-c.depth, not c.real_now, c.key))
-    ordered = _ties_to_the_real(ordered, tolerance)
+    ordered = _ties_to_the_real(sorted(candidates, key=lambda c: (-c.depth, c.key)), tolerance)
     kept: list[Candidate] = []
     for candidate in (c for c in ordered if c.on_face):
         if all(

@@ -95,7 +95,6 @@ class FacetContacts:
         if getattr(law, "includeAdhesion", False):
             raise SystemExit("vehicle contacts: muting duplicated facet contacts needs includeAdhesion off")
         self.krot, self.ktwist = ip2.krot, ip2.ktwist
-        self.muted_last = 0
 
     @staticmethod
     def _global_vertices(member: int) -> list[list[float]]:
@@ -110,7 +109,6 @@ class FacetContacts:
                 if inter.isReal:
                     grain = inter.id2 if inter.id1 == member else inter.id1
                     groups.setdefault((grain, body), []).append((member, inter))
-        muted = 0
         # A face contact's normal is its facet's as the facet stood when YADE computed the
         # contact, before this step moved it: allow twice the step's rotation.
         face_cosines = [math.cos(2 * O.bodies[c].state.angVel.norm() * O.dt + 1e-6) for c in self.clumps]
@@ -120,10 +118,9 @@ class FacetContacts:
                 if _is_muted(inter.phys):
                     restore_coefficients(inter, self.krot, self.ktwist)
                 continue
-            muted += self._choose(body, contacts, face_cosines[body])
-        self.muted_last = muted
+            self._choose(body, contacts, face_cosines[body])
 
-    def _choose(self, body: int, contacts: list, face_cosine: float) -> int:
+    def _choose(self, body: int, contacts: list, face_cosine: float) -> None:
         candidates = []
         for member, inter in contacts:
             facet = O.bodies[member]
@@ -160,7 +157,6 @@ class FacetContacts:
             _hand_over(nearest.phys, donor.phys, nearest.geom.normal)
         for inter in demoted:
             mute_contact(inter.phys)
-        return len(contacts) - len(real)
 
 
 def facet_bodies(members: list[int]) -> dict[int, list[int]]:

@@ -303,13 +303,7 @@ def facet_contact(params: dict) -> dict:
         "grain_radius": radius,
         "ref_radii": sorted([float(geom.refR1), float(geom.refR2)]),
         "overlap": float(geom.penetrationDepth),
-        "effective_young": float(
-            1
-            / (
-                (1 - params["material"]["grain"]["poisson"] ** 2) / params["material"]["grain"]["young"]
-                + (1 - params["material"]["wheel"]["poisson"] ** 2) / params["material"]["wheel"]["young"]
-            )
-        ),
+        "effective_young": _effective_young(params["material"]),
     }
 
 
