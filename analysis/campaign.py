@@ -169,11 +169,6 @@ def derive_sets(config: dict) -> list[dict]:
     return sets
 
 
-def _settled_box(bed: dict) -> dict:
-    """The box a bed job settles: the bed itself, or for a treadmill one tile of it."""
-    return {**bed, "length": bed["tile_length"]} if bed["mode"] == "treadmill" else bed
-
-
 def duration_tau(duration: dict, *, omega: float, gravity: float, length: float) -> float:
     """A config duration (``{turns: n}`` or ``{tau: t}``) as ``t sqrt(g/l)`` for a run at ``omega``."""
     ((unit, value),) = duration.items()
@@ -301,7 +296,9 @@ def expand(config: dict) -> Campaign:
 
     campaign = Campaign(config=config, name=config["campaign"], sets=sets)
     bed_common = {
-        "bed": _settled_box(config["bed"]),
+        # A treadmill's bed is settled periodic along x at the window's length; its run cuts it
+        # into the tiles it moves (yade_scripts/treadmill.py).
+        "bed": config["bed"],
         **({"periodic_x": True} if config["bed"]["mode"] == "treadmill" else {}),
         "timestep_safety": sim["timestep_safety"],
         "rolling_radius": smallest_member_radius(material["clumps"]),

@@ -134,3 +134,22 @@ def generated_sphere_count(bed: dict, clumps: dict) -> int:
     """Spheres (clump members) of a freshly generated bed."""
     counts = generated_clump_counts(bed, clumps)
     return 2 * counts["bispheres"] + len(TETRA_DIRECTIONS) * counts["tetraspheres"]
+
+
+def cut_tiles(
+    grains: list[list[list[float]]], tile_length: float, count: int
+) -> list[list[list[list[float]]]]:
+    """A bed settled periodic along x over ``count`` tiles, cut into its tiles.
+
+    ``grains``: each clump's members as ``[x, y, z, r]``. Each clump goes to the tile its
+    members' mean centre lies in, its members' x taken from that tile's start: tile ``k``
+    laid with its start at ``x0`` is its grains at ``x + x0``, and the tiles laid in
+    order, ``L`` apart, give back the settled bed, whose last tile joins its first as the
+    settled period did.
+    """
+    tiles: list[list[list[list[float]]]] = [[] for _ in range(count)]
+    for members in grains:
+        k = math.floor(math.fsum(m[0] for m in members) / len(members) / tile_length)
+        start = k * tile_length
+        tiles[k % count].append([[m[0] - start, m[1], m[2], m[3]] for m in members])
+    return tiles

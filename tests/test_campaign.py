@@ -396,11 +396,12 @@ def test_a_duration_takes_exactly_one_unit(tiny_config, duration):
         config_module.validate(tiny_config)
 
 
-def test_a_treadmill_bed_settles_one_periodic_tile_and_runs_drive_the_window(tiny_config):
+def test_a_treadmill_bed_settles_periodic_over_the_window_the_runs_drive(tiny_config):
     tiny_config["bed"].update(mode="treadmill", tile_length=0.06, length=0.3)
     c = expand(config_module.validate(tiny_config))
     (bed,) = c.beds.values()
-    assert bed["periodic_x"] and bed["bed"]["length"] == 0.06 and bed["bed"]["mode"] == "treadmill"
+    # The whole window, cut into its five tiles by the runs: not one tile copied five times.
+    assert bed["periodic_x"] and bed["bed"]["length"] == 0.3 and bed["bed"]["mode"] == "treadmill"
     run = c.runs["set1_speed1_seed1"]
     assert run["bed"]["length"] == 0.3 and run["bed"]["tile_length"] == 0.06
     fixed = expand(config_module.validate({**tiny_config, "bed": {**tiny_config["bed"], "mode": "fixed"}}))

@@ -119,7 +119,8 @@ def test_a_masked_cell_spoils_only_its_neighbours_rates():
 
 @pytest.fixture(scope="module")
 def slab_tile(tmp_path_factory):
-    """A settled tile periodic along x (a tile) and across (a slab), nine grains deep: (folder, spec)."""
+    """A settled treadmill bed periodic along x (a window of tiles) and across (a slab), nine grains
+    deep: (folder, spec)."""
     if not yade_available():
         pytest.skip("YADE not installed")
     where = tmp_path_factory.mktemp("slab-tile")
@@ -202,8 +203,11 @@ def test_rim_stresses_of_contacts_at_their_bins_centres_integrate_back_to_the_fo
 
 def _slab_config() -> dict:
     """The config the module's slab tile was settled from (``slab_tile``)."""
-    config = treadmill_config(0.1, 5)
+    # Five tiles, closer to the window's held end tiles than a campaign may go: the rim's
+    # books balance at any clearance, and the bed is settled over the whole window.
+    config = treadmill_config(0.05, 5)
     config["bed"].update(lateral="periodic", width=0.06, depth=0.14)
+    config["bed"]["clearance"]["ends"] = 0.1
     return config
 
 
@@ -221,10 +225,6 @@ def test_a_smooth_wheels_rim_stresses_integrate_to_its_measured_contact_force_an
 
     bed, _ = slab_tile
     config = _slab_config()
-    # Four copies of the tile, closer to the window's held end tiles than a campaign may go:
-    # the rim's books balance at any clearance.
-    config["bed"]["length"] = 0.4
-    config["bed"]["clearance"]["ends"] = 0.1
     config["vehicle"].update(outline={"type": "smooth"}, segments=72)
     config["material"]["grain_wheel"] = {"restitution": 0.8, "friction": 0.57, "rolling_friction": 0.0}
     config["simulation"].update(drive={"tau": 1.6}, steady_start={"tau": 0.6})

@@ -118,10 +118,9 @@ def test_the_cost_model_knows_the_modes(tiny_config):
 
     walls, symmetry = work(), work(lateral="symmetry")
     assert symmetry == pytest.approx([w / 2 for w in walls], rel=0.01)
-    # A treadmill settles one tile and runs its window: work of the window, bed of a tile.
+    # A treadmill settles its window periodic along x and runs it: the fixed bed's work.
     window = work(mode="treadmill", tile_length=0.06)
-    assert window[:2] == pytest.approx(walls[:2], rel=0.01)
-    assert window[2] == pytest.approx(walls[2] / 5, rel=0.02)
+    assert window == pytest.approx(walls, rel=0.01)
     lines = describe.cost_lines(expand(config_module.validate(tiny_config)))
     assert "core-hours" in lines[-1] and f"{2 * walls[1]:.3g}" in lines[0]
 

@@ -8,7 +8,14 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from analysis import config as config_module
-from analysis.clumps import gibbs_surface, mean_clump_volume, reference_levels, split_kinds, top_up_count
+from analysis.clumps import (
+    cut_tiles,
+    gibbs_surface,
+    mean_clump_volume,
+    reference_levels,
+    split_kinds,
+    top_up_count,
+)
 from tests.conftest import TINY_CONFIG
 
 
@@ -74,3 +81,38 @@ def test_the_gibbs_surface_of_a_simple_cubic_stack_is_its_top():
 def test_a_shallow_bed_is_measured_in_its_upper_half():
     low, z_ref = reference_levels(0.06, 0.015)
     assert (low, z_ref) == pytest.approx((0.015, 0.03))
+
+
+@given(
+    tiles=st.integers(3, 8),
+    clumps=st.lists(
+        st.tuples(st.floats(0.0, 0.999999), st.integers(1, 4), st.floats(-0.4, 0.4)), min_size=1, max_size=40
+    ),
+)
+def test_tiles_cut_from_a_periodic_bed_laid_in_order_give_the_bed_back(tiles, clumps):
+    length = 0.05
+    period = tiles * length
+    # Clumps of 1-4 members around centres anywhere in the period, members up to 0.4 tile
+    # lengths off their centre (so some stick out across a cut or the period's end); y names
+    # the clump.
+    grains = [
+        [
+            [x * period + spread * length * (j - (members - 1) / 2), float(i), 0.02, 0.005]
+            for j in range(members)
+        ]
+        for i, (x, members, spread) in enumerate(clumps)
+    ]
+    cut = cut_tiles(grains, length, tiles)
+    assert len(cut) == tiles
+    laid = {}
+    for k, tile in enumerate(cut):
+        for clump in tile:
+            # In the tile its mean centre lies in.
+            assert -1e-9 <= sum(m[0] for m in clump) / len(clump) < length + 1e-9
+            laid[int(clump[0][1])] = [[m[0] + k * length, *m[1:]] for m in clump]
+    assert sorted(laid) == list(range(len(grains)))  # every clump once
+    # Where the bed had it, up to a whole period, members kept together.
+    for i, clump in laid.items():
+        shifts = [(a[0] - b[0]) / period for a, b in zip(clump, grains[i], strict=True)]
+        assert all(abs(shift - round(shifts[0])) < 1e-9 for shift in shifts)
+        assert [m[1:] for m in clump] == [m[1:] for m in grains[i]]

@@ -84,6 +84,11 @@ def test_a_similar_set_at_a_quarter_gravity_is_the_reference_bit_for_bit(tmp_pat
     for key in ("porosity", "surface_z", "max_top_z", "iterations", "clumps", "packing_porosity"):
         assert beds["similar"][key] == beds["1"][key], key
     assert beds["similar"]["settle_time"] == Q**-0.5 * beds["1"]["settle_time"]
+    # The same contacts and overlaps, every force times q.
+    contacts = {name: bed["grain_contacts"] for name, bed in beds.items()}
+    for key in ("count", "mean_overlap", "overlap_power_sum"):
+        assert contacts["similar"][key] == contacts["1"][key], key
+    assert contacts["similar"]["normal_force_sum"] == Q * contacts["1"]["normal_force_sum"]
     # The fields under the vehicle in the law's variables: the same numbers, and a field-level
     # difference of exactly zero.
     with xr.open_dataset(results / "fields.nc") as fields:

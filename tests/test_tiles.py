@@ -40,21 +40,35 @@ def treadmill_config(tile_length: float, tiles: int) -> dict:
     return config
 
 
-def test_a_tile_settles_periodic_and_its_copies_join_without_a_seam(tmp_path):
-    spec = settle(tmp_path, treadmill_config(0.1, 5))  # a tile some seven grains long
-    assert spec["periodic_x"] and spec["bed"]["length"] == 0.1
-    meta = json.loads((tmp_path / "tile.json").read_text())
+WINDOW = (0.06, 5)  # tiles four grains long, the fewest the tiny wheel's clearances allow
+
+
+@pytest.fixture(scope="module")
+def window_bed(tmp_path_factory):
+    """The settled bed of a treadmill window of :data:`WINDOW`, shared by the tests that only read it."""
+    folder = tmp_path_factory.mktemp("window-bed")
+    spec = settle(folder, treadmill_config(*WINDOW))
+    return folder, spec
+
+
+def test_a_treadmill_bed_settles_periodic_over_its_window_and_joins_itself_without_a_seam(
+    tmp_path, window_bed
+):
+    folder, spec = window_bed
+    length = WINDOW[0] * WINDOW[1]
+    assert spec["periodic_x"] and spec["bed"]["length"] == pytest.approx(length)
+    meta = json.loads((folder / "tile.json").read_text())
     assert meta["kinetic_over_potential"] < meta["kinetic_tolerance"]  # at rest, trimmed, as a bed is
     assert meta["max_top_z"] <= spec["bed"]["depth"] and meta["removed_above_surface"] > 0
     assert 0.3 < meta["porosity"] < 0.8
     grain = mean_grain_size(spec["material"]["clumps"])
-    result = run_check(tmp_path, "tile_joins", inputs={"bed": str(tmp_path / "tile.yade.gz")}, reach=grain)
-    assert result["periodic"] and result["cell_length"] == pytest.approx(0.1)
-    # No end walls: the grains fill the tile from end to end, and meet their images across it.
-    assert result["x_range"][0] < 0.25 * grain and result["x_range"][1] > 0.1 - 0.25 * grain
+    result = run_check(tmp_path, "tile_joins", inputs={"bed": str(folder / "tile.yade.gz")}, reach=grain)
+    assert result["periodic"] and result["cell_length"] == pytest.approx(length)
+    # No end walls: the grains fill the bed from end to end, and meet their images across it.
+    assert result["x_range"][0] < 0.25 * grain and result["x_range"][1] > length - 0.25 * grain
     assert result["spheres_at_join"] > 10
-    # Copies laid end to end overlap across the join no more than touching grains inside the
-    # tile do (elastic contact overlaps of the settled packing), and under 1 % of a grain.
+    # Its last tile laid before its first overlaps across the join no more than touching
+    # grains inside do (elastic contact overlaps of the settled packing), and under 1 % of a grain.
     assert 0 < result["across_join"] < 0.01 * grain
     assert result["across_join"] <= 1.5 * result["inside"]
 
@@ -63,8 +77,9 @@ def test_a_bed_generated_too_thin_is_topped_up_from_its_own_packing(tmp_path):
     """An expected porosity far too high generates too little; the bed ends as a well-guessed one does."""
     metas = {}
     for guess in (0.6, 0.75):
-        config = treadmill_config(0.1, 5)
-        config["bed"]["expected_porosity"] = guess
+        # A slab three grains wide (the narrowest allowed): half the fixture's grains.
+        config = treadmill_config(*WINDOW)
+        config["bed"].update(expected_porosity=guess, lateral="periodic", width=0.0465)
         where = tmp_path / str(guess)
         where.mkdir()
         spec = settle(where, config)
@@ -105,14 +120,14 @@ def drive(tmp_path, config: dict, bed=None) -> tuple[dict, dict]:
     return run, json.loads((tmp_path / "summary.json").read_text())
 
 
-def test_a_treadmill_run_drives_past_its_window_with_a_constant_number_of_spheres(tmp_path):
-    config = treadmill_config(0.06, 5)
+def test_a_treadmill_run_drives_past_its_window_with_a_constant_number_of_spheres(tmp_path, window_bed):
+    config = treadmill_config(*WINDOW)
     config["simulation"]["drive"] = {"tau": 20.0}
-    run, summary = drive(tmp_path, config)
-    tile = json.loads((tmp_path / "tile.json").read_text())
+    run, summary = drive(tmp_path, config, bed=window_bed[0])
+    tile = json.loads((window_bed[0] / "tile.json").read_text())
     assert summary["bed_mode"] == "treadmill" and summary["termination"] == "duration"
     assert summary["treadmill_tiles_moved"] >= 2
-    assert summary["spheres"] == 5 * tile["spheres"]
+    assert summary["spheres"] == tile["spheres"]  # the settled bed is the window
     moved = re.findall(
         r"treadmill: window moved to x = \S+ m \((\d+) tiles\), (\d+) spheres",
         (tmp_path / "run.log").read_text(),
@@ -140,13 +155,16 @@ def test_a_treadmill_run_drives_past_its_window_with_a_constant_number_of_sphere
 
 
 @pytest.mark.parametrize("lateral", ["walls", "periodic"])
-def test_a_fresh_tile_joins_on_without_setting_the_window_moving(tmp_path, lateral):
-    config = treadmill_config(0.06, 5)
-    config["bed"].update(lateral=lateral, width=0.06 if lateral == "periodic" else config["bed"]["width"])
-    settle(tmp_path, config)
+def test_a_fresh_tile_joins_on_without_setting_the_window_moving(tmp_path, lateral, window_bed):
+    config = treadmill_config(*WINDOW)
+    folder = window_bed[0]
+    if lateral == "periodic":
+        config["bed"].update(lateral=lateral, width=0.06)
+        settle(tmp_path, config)
+        folder = tmp_path
     run = campaign.expand(config_module.validate(config)).runs["set1_speed1_seed1"]
-    tile = json.loads((tmp_path / "tile.json").read_text())
-    inputs = {"bed": str(tmp_path / "tile.yade.gz"), "meta": str(tmp_path / "tile.json")}
+    tile = json.loads((folder / "tile.json").read_text())
+    inputs = {"bed": str(folder / "tile.yade.gz"), "meta": str(folder / "tile.json")}
     keys = ("material", "timestep_safety", "rolling_radius", "gravity", "bed")
     # Three moves: a tile moved ahead is released only at the next move, where a misplaced grain shows.
     result = run_check(
@@ -159,9 +177,11 @@ def test_a_fresh_tile_joins_on_without_setting_the_window_moving(tmp_path, later
         moves=3,
     )
     assert result["moved"] == 3 and result["tiles"] == 5
-    # The window of copies rests about as its tile did (1.3e-4 of M g h against the tile's
-    # 1.0e-4 here: the window stands on walls, the tile settled on facets), and the tile
-    # released against a fresh copy gains less than the bed's at-rest tolerance: no spike.
+    # Five different tiles, cut from the bed settled over the window: not one tile five times.
+    assert result["distinct_tiles"] == 5
+    # The window's tiles, laid with fresh contacts, rest about as the settled bed did (each
+    # tile's kinetic energy over its own M g h under twice the bed's at-rest tolerance), and
+    # the tile released against a fresh one gains less than that tolerance over them: no spike.
     tolerance = tile["kinetic_tolerance"]
     assert tile["kinetic_over_potential"] < tolerance and result["before"] < 2 * tolerance, result
     assert result["after"] - result["before"] < tolerance, result

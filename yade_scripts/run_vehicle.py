@@ -58,16 +58,18 @@ from yade_scripts.vehicles import attach_vehicle, build_vehicle, vehicle_class
 def load_bed_scene(params: dict) -> tuple[dict[str, int], float, dict]:
     """Load the settled bed, add the wheel material, set the run's engines and time step.
 
-    A treadmill bed is built from its tile instead (``treadmill.build_window``), its
+    A treadmill bed is built from its settled tiles instead (``treadmill.build_window``), its
     state left in ``params["treadmill"]``. Returns the material ids, the critical time
     step and the bed's metadata.
     """
     bed = params["bed"]
     bed_meta = read_bed_meta(params)
     if bed["mode"] == "treadmill":
-        grains, cell_height = treadmill.read_tile(params["inputs"]["bed"])
+        grains, cell_length, cell_height = treadmill.read_settled_bed(params["inputs"]["bed"])
         ids = add_materials(params["material"], bed["lateral"])
-        params["treadmill"] = treadmill.build_window(grains, bed=bed, ids=ids, cell_height=cell_height)
+        params["treadmill"] = treadmill.build_window(
+            grains, bed=bed, ids=ids, cell_length=cell_length, cell_height=cell_height
+        )
     else:
         O.load(params["inputs"]["bed"])
         ids = material_ids()
@@ -208,7 +210,7 @@ def main() -> None:
     if moving:
 
         def surface_at(x: float) -> float:
-            return treadmill.periodic_surface(x, xs, zs, moving["tile_length"])
+            return treadmill.periodic_surface(x, xs, zs, params["bed"]["length"])
     else:
 
         def surface_at(x: float) -> float:

@@ -355,6 +355,23 @@ def top_up(params: dict, state: dict) -> int:
     return count
 
 
+def grain_contacts() -> dict:
+    """The grain-grain contacts of the scene: how many, their mean overlap (m), the sum of their
+    normal forces (N) and of their overlaps to the power 3/2 (m^1.5: Hertz's force over ``kno``)."""
+    contacts = [
+        (i.geom.penetrationDepth, i.phys.normalForce.norm())
+        for i in O.interactions
+        if i.isReal and all(isinstance(O.bodies[k].shape, Sphere) for k in (i.id1, i.id2))
+    ]
+    depths = [depth for depth, _ in contacts]
+    return {
+        "count": len(contacts),
+        "mean_overlap": math.fsum(depths) / len(depths) if depths else math.nan,
+        "normal_force_sum": math.fsum(force for _, force in contacts),
+        "overlap_power_sum": math.fsum(max(depth, 0.0) ** 1.5 for depth in depths),
+    }
+
+
 def main() -> None:
     started = time.time()
     params = load_params(sys.argv)
@@ -438,6 +455,7 @@ def main() -> None:
         "kinetic_tolerance": bed["kinetic_tolerance"],
         "unbalanced_force": relax["unbalanced_force"],
         "settle_time": state["fall"]["time"] + state["refill"]["time"] + relax["time"],
+        "grain_contacts": grain_contacts(),
         "timestep": O.dt,
         "timestep_ratio": params["timestep_safety"],
         "iterations": O.iter,

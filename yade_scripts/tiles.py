@@ -1,10 +1,10 @@
-"""Bed tiles: a bed settled periodic along x, whose copies laid end to end join without a seam.
+"""Bed tiles: a bed settled periodic along x, cut into tiles that join without a seam.
 
-A tile's grains, each clump's members with its centre wrapped into ``[0, L)``,
-placed at ``x + k L`` for ``k = 0, 1, ...``, give a bed in which every join is
-the tile's own periodic boundary: the grains across it are the ones that
-touched across it while the tile settled. This is what a treadmill bed joins on
-ahead of the vehicle (issue 13). Runs inside YADE.
+A bed's grains, each clump's members with its centre wrapped into ``[0, P)``, cut
+at whole tile lengths ``L`` (``P = n L``) into ``n`` tiles: laid in order and
+again from the first, every join is one the bed settled with, inside it or across
+its own periodic boundary. This is what a treadmill bed joins on ahead of the
+vehicle (issue 13). Runs inside YADE.
 """
 
 from __future__ import annotations

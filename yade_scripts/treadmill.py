@@ -1,20 +1,24 @@
 """The treadmill bed: a window of bed tiles that moves with the vehicle.
 
-The window is ``n`` copies of a tile settled periodic along x
-(``yade_scripts/tiles.py``) laid end to end on a bottom and two side walls. Its
-rearmost and frontmost tiles are held still (every degree of freedom blocked):
-the front one keeps the exact settled state the next tile joins on, the rear
-one holds the rut's end. Once the vehicle is one tile further from the rear
-edge than where it started, the rear tile's clumps are moved ahead of the front
-one and put back exactly as the settled tile had them (positions, orientations,
-at rest, their contacts dropped): a fresh copy, joined on and held in its turn,
-while the next tile becomes the held rear one and the old front tile is released.
-Moved, not erased and appended: YADE keeps a slot of its body container, and of
-the collider's and force container's arrays, for every body ever inserted (about
-1.6 KiB a body with steps between the moves, measured on this build), so a window
-that erased and appended its tiles grew in memory with the distance driven. The
-number of spheres, the bodies' ids, the memory and the cost of a step stay those
-of the window however far the vehicle drives. Runs inside YADE.
+The window is a bed settled periodic along x at the window's own length, cut into
+its ``n`` tiles (``yade_scripts/tiles.py``) and laid end to end on a bottom and
+two side walls. Its rearmost and frontmost tiles are held still (every degree of
+freedom blocked): the front one keeps the exact settled state the next tile joins
+on, the rear one holds the rut's end. Once the vehicle is one tile further from
+the rear edge than where it started, the rear tile's clumps are moved ahead of the
+front one and put back exactly as the settled bed had them (positions,
+orientations, at rest, their contacts dropped): a fresh copy of that tile, whose
+back face is the one the front tile's front face settled against across the
+period. The next tile becomes the held rear one and the old front tile is released.
+So the vehicle drives on ``n`` different tiles, the settled bed again each window
+length, not on one tile over and over (a soil periodic at the tile's few grains,
+whose runs would sample the packing of a single tile). Moved, not erased and
+appended: YADE keeps a slot of its body container, and of the collider's and force
+container's arrays, for every body ever inserted (about 1.6 KiB a body with steps
+between the moves, measured on this build), so a window that erased and appended
+its tiles grew in memory with the distance driven. The number of spheres, the
+bodies' ids, the memory and the cost of a step stay those of the window however
+far the vehicle drives. Runs inside YADE.
 """
 
 from __future__ import annotations
@@ -27,6 +31,7 @@ from yade import O, utils
 from yade.minieigenHP import Matrix3, Quaternion, Vector3
 
 from analysis import lateral
+from analysis.clumps import cut_tiles
 from yade_scripts.common import facet_rectangle, side_walls
 from yade_scripts.rigid import rigid_fit
 from yade_scripts.tiles import tile_grains
@@ -34,16 +39,17 @@ from yade_scripts.tiles import tile_grains
 HELD = "xyzXYZ"
 
 
-def read_tile(path: str) -> tuple[list[list[list[float]]], float]:
-    """The grains of a settled tile file, as JSON-able ``[x, y, z, r]`` members per clump (clears ``O``).
+def read_settled_bed(path: str) -> tuple[list[list[list[float]]], float, float]:
+    """The grains of a settled bed file (periodic along x), as JSON-able ``[x, y, z, r]`` members
+    per clump (clears ``O``).
 
-    Also returns the height of the periodic cell the tile settled in.
+    Also returns the length and the height of the periodic cell it settled in.
     """
     O.load(path)
     grains = [[[*map(float, centre), radius] for centre, radius in clump] for clump in tile_grains()]
-    height = float(O.cell.size[2])
+    length, height = float(O.cell.size[0]), float(O.cell.size[2])
     O.reset()
-    return grains, height
+    return grains, length, height
 
 
 def append_tile(grains: list, offset: float, material_id: int) -> list[int]:
@@ -110,8 +116,13 @@ def _hold(clump_ids: list[int], held: bool) -> None:
             _bring_to_rest(state)
 
 
-def build_window(grains: list, *, bed: dict, ids: dict[str, int], cell_height: float) -> dict:
+def build_window(
+    grains: list, *, bed: dict, ids: dict[str, int], cell_length: float, cell_height: float
+) -> dict:
     """The window's walls and its tiles from x = 0 (``bed.length`` over ``bed.tile_length``).
+
+    ``grains``: the settled bed's (:func:`read_settled_bed`), periodic along x over ``cell_length``,
+    which must be the window's length.
 
     On a plane-strain slab (``bed.lateral: periodic``) the scene is a periodic cell as
     the tile's was, ``cell_height`` high, the slab's period wide and twice the window
@@ -129,11 +140,17 @@ def build_window(grains: list, *, bed: dict, ids: dict[str, int], cell_height: f
         O.bodies.append(utils.wall((0, 0, 0), 2, material=material_id))
         for y, material in side_walls(bed, ids):
             O.bodies.append(utils.wall((0, y, 0), 1, material=material))
+    if not math.isclose(cell_length, bed["length"], rel_tol=1e-9):
+        raise SystemExit(
+            f"treadmill: the bed file settled periodic over {cell_length:.6g} m, not over the window's "
+            f"bed.length {bed['length']} m (a bed of an older layout: settle it again)"
+        )
     tiles = int(round(bed["length"] / tile_length))
-    window = [append_tile(grains, k * tile_length, material_id) for k in range(tiles)]
+    patterns = cut_tiles(grains, tile_length, tiles)
+    window = [append_tile(pattern, k * tile_length, material_id) for k, pattern in enumerate(patterns)]
     _hold(window[0], True)
     _hold(window[-1], True)
-    return {"tile_length": tile_length, "x_rear": 0.0, "tiles": window, "shifts": 0, "grains": grains}
+    return {"tile_length": tile_length, "x_rear": 0.0, "tiles": window, "patterns": patterns, "shifts": 0}
 
 
 def follow(state: dict, vehicle_x: float, behind: float) -> int:
@@ -142,14 +159,15 @@ def follow(state: dict, vehicle_x: float, behind: float) -> int:
     Returns the number of tiles moved (0 almost always).
     """
     length, moved = state["tile_length"], 0
-    window = state["tiles"]
+    window, patterns = state["tiles"], state["patterns"]
     while vehicle_x - state["x_rear"] >= behind + length:
-        rear = window.pop(0)
+        rear, pattern = window.pop(0), patterns.pop(0)
         _hold(window[0], True)
         _hold(window[-1], False)
         state["x_rear"] += length
-        move_tile(rear, state["grains"], state["x_rear"] + len(window) * length)
+        move_tile(rear, pattern, state["x_rear"] + len(window) * length)
         window.append(rear)
+        patterns.append(pattern)
         _hold(window[-1], True)
         state["shifts"] += 1
         if state.get("watch"):  # a move before the last one's watch ended: keep what it saw
@@ -196,10 +214,7 @@ def clump_kinetic_ratio(clump_ids: list[int], gravity: float, height: float) -> 
     return kinetic / (mass * gravity * height)
 
 
-def periodic_surface(x: float, xs: np.ndarray, zs: np.ndarray, tile_length: float) -> float:
-    """The bed surface at ``x`` from the window's initial profile: every tile is the same tile.
-
-    Read in the window's second tile (the first is held), shifted by whole tiles.
-    """
-    shifted = tile_length + math.fmod(x - tile_length, tile_length) % tile_length
-    return float(np.interp(shifted, xs, zs))
+def periodic_surface(x: float, xs: np.ndarray, zs: np.ndarray, period: float) -> float:
+    """The bed surface at ``x`` from the window's initial profile: the bed comes round every ``period``
+    (the window's length), its profile interpolated across the period's end as across any bin."""
+    return float(np.interp(x, xs, zs, period=period))

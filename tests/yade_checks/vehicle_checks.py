@@ -578,9 +578,10 @@ def tile_joins(params: dict) -> dict:
 def treadmill_join(params: dict) -> dict:
     """A treadmill window with no vehicle, moved on ``moves`` tiles: does a join set the released tile moving?
 
-    The window is built and run as a run builds it (``load_bed_scene``); its free
-    tiles' kinetic energy over ``M g depth`` is sampled before the first move (the
-    window's own rest) and the released tile's after each move (``after``: the largest).
+    The window is built and run as a run builds it (``load_bed_scene``); each free
+    tile's kinetic energy over its ``M g depth`` is sampled before the first move (the
+    window's own rest, the largest of any tile) and the released tile's after each move
+    (``after``: the largest).
     More than one move: a tile joined on ahead is released at the next move, so only
     then does a flaw of the moved tile (a grain put where its clump's pose does not hold it) show.
     """
@@ -590,25 +591,29 @@ def treadmill_join(params: dict) -> dict:
     state, bed = params["treadmill"], params["bed"]
     gravity, depth = params["gravity"], bed["depth"]
 
-    def largest(clumps: list[int], samples: int) -> float:
+    def largest(tiles: list[list[int]], samples: int) -> float:
+        """The largest kinetic ratio of any one of ``tiles`` over ``samples`` samples."""
         ratios = []
         for _ in range(samples):
             advance(params["sample_every"])
-            ratios.append(treadmill.clump_kinetic_ratio(clumps, gravity, depth))
+            ratios.extend(treadmill.clump_kinetic_ratio(clumps, gravity, depth) for clumps in tiles)
         return max(ratios)
 
-    free = [clump for tile in state["tiles"][1:-1] for clump in tile]
-    before = largest(free, params["samples"])
+    distinct = len({json.dumps(pattern) for pattern in state["patterns"]})
+    # Each free tile alone, as the released tile is watched alone: a window laid from fresh
+    # copies starts with every contact's shear history lost, and each tile relaxes from it.
+    before = largest(state["tiles"][1:-1], params["samples"])
     behind, moved, after = 0.0, 0, []
     for move in range(params.get("moves", 1)):
         moved += treadmill.follow(state, behind + (move + 1) * state["tile_length"], behind)
-        after.append(largest(state["tiles"][-2], params["samples"]))
+        after.append(largest([state["tiles"][-2]], params["samples"]))
     return {
         "moved": moved,
         "before": before,
         "after": max(after),
         "afters": after,
         "tiles": len(state["tiles"]),
+        "distinct_tiles": distinct,
     }
 
 
