@@ -125,14 +125,19 @@ def build_window(
     which must be the window's length.
 
     On a plane-strain slab (``bed.lateral: periodic``) the scene is a periodic cell as
-    the tile's was, ``cell_height`` high, the slab's period wide and twice the window
+    the settled bed's was, ``cell_height`` high, the slab's period wide and twice the window
     long: its floor, facets in pieces under half the cell, is under the window wherever
     the window has moved to, and no side walls. Returns the treadmill's state.
     """
+    if not math.isclose(cell_length, bed["length"], rel_tol=1e-9):
+        raise SystemExit(
+            f"treadmill: the bed file settled periodic over {cell_length:.6g} m, not over the window's "
+            f"bed.length {bed['length']} m (a bed of an older layout: settle it again)"
+        )
     material_id, tile_length = ids["grain"], bed["tile_length"]
     if lateral.is_periodic_across(bed):
         O.periodic = True
-        O.bodies.enableRedirection = False  # as the tile's scene had it (see settle_bed)
+        O.bodies.enableRedirection = False  # as the settled bed's scene had it (see settle_bed)
         O.cell.setBox(2 * bed["length"], bed["width"], cell_height)
         low, _ = lateral.span(bed)
         facet_rectangle((0, low, 0), (2 * bed["length"], 0, 0), (0, bed["width"], 0), 8, 4, material_id)
@@ -140,11 +145,6 @@ def build_window(
         O.bodies.append(utils.wall((0, 0, 0), 2, material=material_id))
         for y, material in side_walls(bed, ids):
             O.bodies.append(utils.wall((0, y, 0), 1, material=material))
-    if not math.isclose(cell_length, bed["length"], rel_tol=1e-9):
-        raise SystemExit(
-            f"treadmill: the bed file settled periodic over {cell_length:.6g} m, not over the window's "
-            f"bed.length {bed['length']} m (a bed of an older layout: settle it again)"
-        )
     tiles = int(round(bed["length"] / tile_length))
     patterns = cut_tiles(grains, tile_length, tiles)
     window = [append_tile(pattern, k * tile_length, material_id) for k, pattern in enumerate(patterns)]
