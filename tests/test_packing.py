@@ -86,15 +86,15 @@ def test_a_shallow_bed_is_measured_in_its_upper_half():
 @given(
     tiles=st.integers(3, 8),
     clumps=st.lists(
-        st.tuples(st.floats(0.0, 0.999999), st.integers(1, 4), st.floats(-0.4, 0.4)), min_size=1, max_size=40
+        st.tuples(st.floats(-0.2, 1.2), st.integers(1, 4), st.floats(-0.4, 0.4)), min_size=1, max_size=40
     ),
 )
 def test_tiles_cut_from_a_periodic_bed_laid_in_order_give_the_bed_back(tiles, clumps):
     length = 0.05
     period = tiles * length
-    # Clumps of 1-4 members around centres anywhere in the period, members up to 0.4 tile
-    # lengths off their centre (so some stick out across a cut or the period's end); y names
-    # the clump.
+    # Clumps of 1-4 members around centres anywhere in the period or just past its ends (a
+    # centre wrapped by mass, a cut by the members' mean), members up to 0.4 tile lengths off
+    # their centre (so some stick out across a cut or the period's end); y names the clump.
     grains = [
         [
             [x * period + spread * length * (j - (members - 1) / 2), float(i), 0.02, 0.005]
@@ -114,5 +114,5 @@ def test_tiles_cut_from_a_periodic_bed_laid_in_order_give_the_bed_back(tiles, cl
     # Where the bed had it, up to a whole period, members kept together.
     for i, clump in laid.items():
         shifts = [(a[0] - b[0]) / period for a, b in zip(clump, grains[i], strict=True)]
-        assert all(abs(shift - round(shifts[0])) < 1e-9 for shift in shifts)
+        assert all(abs(shift - round(shifts[0])) < 1e-9 for shift in shifts) and abs(round(shifts[0])) <= 1
         assert [m[1:] for m in clump] == [m[1:] for m in grains[i]]

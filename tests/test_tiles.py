@@ -177,14 +177,15 @@ def test_a_fresh_tile_joins_on_without_setting_the_window_moving(tmp_path, later
         moves=3,
     )
     assert result["moved"] == 3 and result["tiles"] == 5
-    # Five different tiles, cut from the bed settled over the window: not one tile five times.
-    assert result["distinct_tiles"] == 5
+    # Five different tiles, cut from the bed settled over the window: not one tile five times;
+    # each moved ahead is laid as its own pattern, in the cut's order.
+    assert result["distinct_tiles"] == 5 and result["misplaced_moves"] == 0
     # The window's tiles, laid with fresh contacts, rest about as the settled bed did (each
     # tile's kinetic energy over its own M g h under twice the bed's at-rest tolerance), and
     # the tile released against a fresh one gains less than that tolerance over them: no spike.
     tolerance = tile["kinetic_tolerance"]
     assert tile["kinetic_over_potential"] < tolerance and result["before"] < 2 * tolerance, result
-    assert result["after"] - result["before"] < tolerance, result
+    assert result["after"] - result["before"] < tolerance and result["after"] < 2 * tolerance, result
 
 
 def test_a_plane_strain_slab_is_periodic_across_and_its_wheel_carries_its_share(tmp_path):

@@ -68,6 +68,9 @@ def job_key(params: dict) -> str:
     # Where the samples are kept: a checkpoint that held them in its state (before the side
     # file) would resume with its earlier samples silently dropped.
     parts["series_storage"] = "side-file"
+    # A treadmill's tiles: cut from a bed settled over the window, read from the bed file
+    # (before session 13, copies of one tile whose pattern the state held).
+    parts["treadmill_layout"] = "window-cut"
     meta = params.get("inputs", {}).get("meta")
     if meta:
         with open(meta, "rb") as handle:

@@ -55,21 +55,22 @@ from yade_scripts.sampling import read_vehicle, sample_row, step, surface_profil
 from yade_scripts.vehicles import attach_vehicle, build_vehicle, vehicle_class
 
 
-def load_bed_scene(params: dict) -> tuple[dict[str, int], float, dict]:
+def load_bed_scene(
+    params: dict, tiles: tuple[list, float] | None = None
+) -> tuple[dict[str, int], float, dict]:
     """Load the settled bed, add the wheel material, set the run's engines and time step.
 
-    A treadmill bed is built from its settled tiles instead (``treadmill.build_window``), its
-    state left in ``params["treadmill"]``. Returns the material ids, the critical time
-    step and the bed's metadata.
+    A treadmill bed is built from its settled tiles instead (``treadmill.build_window``;
+    ``tiles``: what :func:`treadmill.read_tiles` gave, read here if None), its state left in
+    ``params["treadmill"]``. Returns the material ids, the critical time step and the bed's
+    metadata.
     """
     bed = params["bed"]
     bed_meta = read_bed_meta(params)
     if bed["mode"] == "treadmill":
-        grains, cell_length, cell_height = treadmill.read_settled_bed(params["inputs"]["bed"])
+        patterns, cell_height = tiles or treadmill.read_tiles(params["inputs"]["bed"], bed)
         ids = add_materials(params["material"], bed["lateral"])
-        params["treadmill"] = treadmill.build_window(
-            grains, bed=bed, ids=ids, cell_length=cell_length, cell_height=cell_height
-        )
+        params["treadmill"] = treadmill.build_window(patterns, bed=bed, ids=ids, cell_height=cell_height)
     else:
         O.load(params["inputs"]["bed"])
         ids = material_ids()
@@ -94,19 +95,24 @@ def read_bed_meta(params: dict) -> dict:
         return json.load(handle)
 
 
-def start_run(params: dict, vehicle_class):
+def start_run(params: dict, vehicle_class, tiles: tuple[list, float] | None):
     """A fresh run: the bed loaded, its surface profiled, the vehicle placed above it and held.
 
-    Returns the vehicle and the run's resumable state.
+    ``tiles``: a treadmill bed's (:func:`treadmill.read_tiles`). Returns the vehicle and the
+    run's resumable state.
     """
     spec, bed = params["vehicle"], params["bed"]
-    ids, critical, _ = load_bed_scene(params)
+    ids, critical, _ = load_bed_scene(params, tiles)
     grain_size = params["grain_size"]
     track = params["track"]  # where the vehicle drives (analysis.clearance)
     reach = track["reach"]
     period = bed["width"] if lateral.is_periodic_across(bed) else None
     xs, surface, tops = surface_profile(
-        (track["y_min"], track["y_max"]), grain_size, bed["length"], period=period
+        (track["y_min"], track["y_max"]),
+        grain_size,
+        bed["length"],
+        period=period,
+        periodic_x=bed["mode"] == "treadmill",
     )
     x0 = track["start_x"]  # clear of the rear wall or held rear tile
     under = np.abs(xs - x0) <= reach
@@ -163,9 +169,11 @@ def main() -> None:
     grain_size = params["grain_size"]
     vehicle_type = vehicle_class(kind.name)
     checkpoint = Checkpointer(params, drive["safe_point_steps"])
+    # A treadmill's tiles come from its bed file, read before a checkpoint's scene is loaded.
+    tiles = treadmill.read_tiles(params["inputs"]["bed"], bed) if bed["mode"] == "treadmill" else None
     state = checkpoint.resume()
     if state is None:
-        vehicle, state = start_run(params, vehicle_type)
+        vehicle, state = start_run(params, vehicle_type, tiles)
     else:
         vehicle = attach_vehicle(
             spec, state["vehicle"], params["material"]["grain_wheel"]["rolling_friction"]
@@ -267,7 +275,7 @@ def main() -> None:
             join = treadmill.watch_join(moving, gravity=gravity, depth=bed["depth"])
             if join is not None:
                 log(f"treadmill: released tile's kinetic energy after the join at most {join:.2g} of M g h")
-        if moving and treadmill.follow(moving, x, state["start_x"]):
+        if moving and treadmill.follow(moving, tiles[0], x, state["start_x"]):
             # Where and when, and what the window holds: the benchmark's DEM steps per
             # second, sphere count, memory and body slots (ids ever given) against distance.
             moving.setdefault("moves", []).append(

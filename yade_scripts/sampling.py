@@ -83,7 +83,11 @@ def read_vehicle(vehicle, *, time: float, gravity: float, omega: float, surface_
 
 
 def surface_profile(
-    track: tuple[float, float], cell: float, length: float, period: float | None = None
+    track: tuple[float, float],
+    cell: float,
+    length: float,
+    period: float | None = None,
+    periodic_x: bool = False,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The bed's surface along x under the vehicle's track ``(y_min, y_max)``, from its own grains.
 
@@ -102,7 +106,9 @@ def surface_profile(
     above the mean surface (where a vehicle can be placed without touching a grain).
     A symmetry bed's track is the half at ``y >= 0``, so that no cell straddles the
     plane half empty. ``period``: a scene periodic across the track of that width
-    (positions are not wrapped into the cell; they are here).
+    (positions are not wrapped into the cell; they are here). ``periodic_x``: a bed that
+    comes round every ``length`` along x (a treadmill's), its spheres past either end binned
+    at the other.
 
     Returns the bins' centres, the mean surface and the top envelope.
     """
@@ -117,7 +123,10 @@ def surface_profile(
             rows.append((p[0], y, p[2], b.shape.radius))
     x, y, z, radius = np.asarray(rows, dtype=float).T
     nx, ny = max(1, int(length / cell)), max(1, int((high - low) / cell))
-    ix = np.clip((x / length * nx).astype(int), 0, nx - 1)
+    if periodic_x:
+        ix = np.floor(x / length * nx).astype(int) % nx
+    else:
+        ix = np.clip((x / length * nx).astype(int), 0, nx - 1)
     iy = np.clip(((y - low) / (high - low) * ny).astype(int), 0, ny - 1)
     grid = np.full((nx, ny), np.nan)
     for i, j, top in zip(ix, iy, z + radius, strict=True):

@@ -33,10 +33,10 @@ def tile_grains() -> list[list[tuple[np.ndarray, float]]]:
 
 
 def join_overlaps(grains: list[list[tuple[np.ndarray, float]]], length: float, reach: float) -> dict:
-    """Overlaps between the spheres of two copies of a tile laid end to end, against those inside one.
+    """Overlaps across a bed's periodic end (its last tile laid before its first), against those inside.
 
     Only spheres within ``reach`` of the join are compared (numpy, all pairs). Returns
-    the largest overlap across the join and the largest between clumps inside the tile.
+    the largest overlap across the join and the largest between clumps inside the bed.
     """
     centres, radii, owner = [], [], []
     for k, members in enumerate(grains):

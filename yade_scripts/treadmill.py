@@ -39,17 +39,23 @@ from yade_scripts.tiles import tile_grains
 HELD = "xyzXYZ"
 
 
-def read_settled_bed(path: str) -> tuple[list[list[list[float]]], float, float]:
-    """The grains of a settled bed file (periodic along x), as JSON-able ``[x, y, z, r]`` members
-    per clump (clears ``O``).
+def read_tiles(path: str, bed: dict) -> tuple[list, float]:
+    """The tiles of a settled treadmill bed file, cut as the window lays them (clears ``O``).
 
-    Also returns the length and the height of the periodic cell it settled in.
+    Returns each tile's clumps (members as JSON-able ``[x, y, z, r]``, x from the tile's
+    start: :func:`analysis.clumps.cut_tiles`) and the height of the periodic cell the bed
+    settled in. The bed must have settled periodic over the window's ``bed.length``.
     """
     O.load(path)
     grains = [[[*map(float, centre), radius] for centre, radius in clump] for clump in tile_grains()]
     length, height = float(O.cell.size[0]), float(O.cell.size[2])
     O.reset()
-    return grains, length, height
+    if not math.isclose(length, bed["length"], rel_tol=1e-9):
+        raise SystemExit(
+            f"treadmill: the bed file settled periodic over {length:.6g} m, not over the window's "
+            f"bed.length {bed['length']} m (a bed of an older layout: settle it again)"
+        )
+    return cut_tiles(grains, bed["tile_length"], int(round(bed["length"] / bed["tile_length"]))), height
 
 
 def append_tile(grains: list, offset: float, material_id: int) -> list[int]:
@@ -116,24 +122,16 @@ def _hold(clump_ids: list[int], held: bool) -> None:
             _bring_to_rest(state)
 
 
-def build_window(
-    grains: list, *, bed: dict, ids: dict[str, int], cell_length: float, cell_height: float
-) -> dict:
+def build_window(patterns: list, *, bed: dict, ids: dict[str, int], cell_height: float) -> dict:
     """The window's walls and its tiles from x = 0 (``bed.length`` over ``bed.tile_length``).
 
-    ``grains``: the settled bed's (:func:`read_settled_bed`), periodic along x over ``cell_length``,
-    which must be the window's length.
-
-    On a plane-strain slab (``bed.lateral: periodic``) the scene is a periodic cell as
-    the settled bed's was, ``cell_height`` high, the slab's period wide and twice the window
-    long: its floor, facets in pieces under half the cell, is under the window wherever
-    the window has moved to, and no side walls. Returns the treadmill's state.
+    ``patterns``: the settled bed's tiles (:func:`read_tiles`). On a plane-strain slab
+    (``bed.lateral: periodic``) the scene is a periodic cell as the settled bed's was,
+    ``cell_height`` high, the slab's period wide and twice the window long: its floor,
+    facets in pieces under half the cell, is under the window wherever the window has
+    moved to, and no side walls. Returns the treadmill's state (the tiles' clump ids, not
+    their patterns: those are the bed file's, read again on a resume).
     """
-    if not math.isclose(cell_length, bed["length"], rel_tol=1e-9):
-        raise SystemExit(
-            f"treadmill: the bed file settled periodic over {cell_length:.6g} m, not over the window's "
-            f"bed.length {bed['length']} m (a bed of an older layout: settle it again)"
-        )
     material_id, tile_length = ids["grain"], bed["tile_length"]
     if lateral.is_periodic_across(bed):
         O.periodic = True
@@ -145,29 +143,28 @@ def build_window(
         O.bodies.append(utils.wall((0, 0, 0), 2, material=material_id))
         for y, material in side_walls(bed, ids):
             O.bodies.append(utils.wall((0, y, 0), 1, material=material))
-    tiles = int(round(bed["length"] / tile_length))
-    patterns = cut_tiles(grains, tile_length, tiles)
     window = [append_tile(pattern, k * tile_length, material_id) for k, pattern in enumerate(patterns)]
     _hold(window[0], True)
     _hold(window[-1], True)
-    return {"tile_length": tile_length, "x_rear": 0.0, "tiles": window, "patterns": patterns, "shifts": 0}
+    return {"tile_length": tile_length, "x_rear": 0.0, "tiles": window, "shifts": 0}
 
 
-def follow(state: dict, vehicle_x: float, behind: float) -> int:
+def follow(state: dict, patterns: list, vehicle_x: float, behind: float) -> int:
     """Move the window on while the vehicle is more than ``behind`` plus a tile from its rear edge.
 
-    Returns the number of tiles moved (0 almost always).
+    ``patterns``: the bed's tiles in their cut order (:func:`read_tiles`); after ``shifts``
+    moves the rear tile is tile ``shifts mod n``. Returns the number of tiles moved (0
+    almost always).
     """
     length, moved = state["tile_length"], 0
-    window, patterns = state["tiles"], state["patterns"]
+    window = state["tiles"]
     while vehicle_x - state["x_rear"] >= behind + length:
-        rear, pattern = window.pop(0), patterns.pop(0)
+        rear = window.pop(0)
         _hold(window[0], True)
         _hold(window[-1], False)
         state["x_rear"] += length
-        move_tile(rear, pattern, state["x_rear"] + len(window) * length)
+        move_tile(rear, patterns[state["shifts"] % len(patterns)], state["x_rear"] + len(window) * length)
         window.append(rear)
-        patterns.append(pattern)
         _hold(window[-1], True)
         state["shifts"] += 1
         if state.get("watch"):  # a move before the last one's watch ended: keep what it saw

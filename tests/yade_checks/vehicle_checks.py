@@ -558,7 +558,7 @@ def surface(params: dict) -> dict:
 
 
 def tile_joins(params: dict) -> dict:
-    """A settled tile: periodic, at rest, and two copies of it laid end to end join without a seam."""
+    """A settled treadmill bed: periodic along x, its last tile laid before its first without a seam."""
     from yade_scripts.tiles import join_overlaps, tile_grains
 
     O.load(params["inputs"]["bed"])
@@ -587,9 +587,11 @@ def treadmill_join(params: dict) -> dict:
     """
     from yade_scripts import treadmill
 
-    load_bed_scene(params)
+    tiles = treadmill.read_tiles(params["inputs"]["bed"], params["bed"])
+    load_bed_scene(params, tiles)
     state, bed = params["treadmill"], params["bed"]
     gravity, depth = params["gravity"], bed["depth"]
+    patterns = tiles[0]
 
     def largest(tiles: list[list[int]], samples: int) -> float:
         """The largest kinetic ratio of any one of ``tiles`` over ``samples`` samples."""
@@ -599,14 +601,31 @@ def treadmill_join(params: dict) -> dict:
             ratios.extend(treadmill.clump_kinetic_ratio(clumps, gravity, depth) for clumps in tiles)
         return max(ratios)
 
-    distinct = len({json.dumps(pattern) for pattern in state["patterns"]})
+    distinct = len({json.dumps(pattern) for pattern in patterns})
     # Each free tile alone, as the released tile is watched alone: a window laid from fresh
     # copies starts with every contact's shear history lost, and each tile relaxes from it.
     before = largest(state["tiles"][1:-1], params["samples"])
-    behind, moved, after = 0.0, 0, []
+    behind, moved, after, misplaced = 0.0, 0, [], 0
     for move in range(params.get("moves", 1)):
-        moved += treadmill.follow(state, behind + (move + 1) * state["tile_length"], behind)
+        moved += treadmill.follow(state, patterns, behind + (move + 1) * state["tile_length"], behind)
         after.append(largest([state["tiles"][-2]], params["samples"]))
+        # The tile moved ahead is its pattern, laid at the window's new front end.
+        front = state["x_rear"] + (len(state["tiles"]) - 1) * state["tile_length"]
+        expected = sorted(
+            (round(m[0] + front, 9), round(m[1], 9), round(m[2], 9))
+            for clump in patterns[(state["shifts"] - 1) % len(patterns)]
+            for m in clump
+        )
+        laid = sorted(
+            (
+                round(float(b.state.pos[0]), 9),
+                round(float(b.state.pos[1]), 9),
+                round(float(b.state.pos[2]), 9),
+            )
+            for clump_id in state["tiles"][-1]
+            for b in (O.bodies[member] for member in O.bodies[clump_id].shape.members)
+        )
+        misplaced += int(laid != expected)
     return {
         "moved": moved,
         "before": before,
@@ -614,6 +633,7 @@ def treadmill_join(params: dict) -> dict:
         "afters": after,
         "tiles": len(state["tiles"]),
         "distinct_tiles": distinct,
+        "misplaced_moves": misplaced,
     }
 
 
