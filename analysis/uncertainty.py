@@ -206,3 +206,80 @@ def seeds_needed(u: float, within_u: float, seeds: int, target: float) -> SeedsN
         same_windows=max(math.ceil(seeds * u**2 / target**2), 2),
         endless_windows=max(math.ceil(seeds * between / target**2), 2),
     )
+
+
+@dataclass(frozen=True)
+class MeasuredComparison:
+    """One paired error as a campaign measured it, for designing the next campaign.
+
+    ``speed``: the speed it was compared at (a key of the costs); ``u``, ``within_u``: its
+    standard uncertainty over ``seeds`` and the within-run part, from windows of
+    ``window_turns`` turns.
+    """
+
+    speed: str
+    u: float
+    within_u: float
+    seeds: int
+    window_turns: float
+
+
+@dataclass(frozen=True)
+class Design:
+    """A campaign design: seeds, each speed's window in turns, and what it costs (CPU seconds)."""
+
+    seeds: int
+    windows: dict[str, float]
+    cpu_seconds: float
+
+
+def cheapest_design(
+    comparisons: list[MeasuredComparison],
+    *,
+    turn_cost: dict[str, float],
+    transient_turns: float,
+    seed_cost: float,
+    target: float,
+    min_seeds: int = 3,
+    min_window_turns: float = 2.0,
+    max_seeds: int = 1000,
+) -> Design | None:
+    """The fewest CPU seconds that bring every comparison's standard uncertainty to ``target``.
+
+    Each comparison's single-seed variance splits as in :func:`seeds_needed`: a packing
+    part ``b`` that only seeds average, and the runs' own noise ``w``, inversely
+    proportional to the window, so with ``n`` seeds and windows of ``W`` turns
+    ``u^2 = (b + w W0 / W) / n``. Every set at one speed shares its window in turns
+    (the law's "same window"), so a speed's window is its most demanding comparison's,
+    at least ``min_window_turns``. The cost of ``n`` seeds is
+    ``n (seed_cost + sum over speeds of (transient_turns + W) turn_cost)``, with
+    ``turn_cost[speed]`` the CPU seconds a turn of every set at that speed costs on one
+    seed and ``seed_cost`` a seed's beds. None if no seed count up to ``max_seeds`` does
+    it. An order of magnitude, as the variances it starts from are (see
+    :func:`seeds_needed`: from 3 seeds, a factor 0.27 to 39.5 either way).
+    """
+    if target <= 0 or not comparisons:
+        raise ValueError("cheapest design: a positive target and at least one comparison")
+    parts = []
+    for c in comparisons:
+        if c.seeds < 2 or not (np.isfinite(c.u) and np.isfinite(c.within_u)) or c.window_turns <= 0:
+            raise ValueError(
+                f"cheapest design: the comparison at {c.speed} needs two seeds, finite u, a window"
+            )
+        if c.speed not in turn_cost:
+            raise ValueError(f"cheapest design: no turn cost for speed {c.speed}")
+        within = min(c.within_u, c.u) ** 2 * c.seeds
+        parts.append((c.speed, c.u**2 * c.seeds - within, within * c.window_turns))
+    best: Design | None = None
+    for n in range(max(min_seeds, 2), max_seeds + 1):
+        windows: dict[str, float] = {}
+        for speed, between, within_turns in parts:
+            room = n * target**2 - between
+            if room <= 0:
+                break
+            windows[speed] = max(windows.get(speed, min_window_turns), within_turns / room)
+        else:
+            cost = n * (seed_cost + sum((transient_turns + w) * turn_cost[s] for s, w in windows.items()))
+            if best is None or cost < best.cpu_seconds:
+                best = Design(seeds=n, windows=windows, cpu_seconds=cost)
+    return best

@@ -25,7 +25,7 @@ import xarray as xr
 from analysis import errors, quantities
 from analysis.config import load_config
 from analysis.figure_checks import validity_map_problems
-from analysis.uncertainty import consistent_with_zero, seeds_needed
+from analysis.uncertainty import MeasuredComparison, cheapest_design, consistent_with_zero, seeds_needed
 
 ROOT = Path(__file__).resolve().parents[1]
 DEFAULT = ROOT / "config" / "verify.yaml"
@@ -45,6 +45,71 @@ def job_seconds(results: Path) -> dict[str, float]:
     beds = [pd.read_csv(p, sep="\t") for p in sorted((results / "benchmarks" / "beds").glob("*.tsv"))]
     beds_wall = float(sum(frame["s"].sum() for frame in beds))
     return {"runs_wall": runs_wall, "runs_cpu": float(runs_cpu), "beds_wall": beds_wall}
+
+
+def run_costs(results: Path) -> pd.DataFrame:
+    """Each finished run's speed, CPU seconds per turn driven, and turns of transient and window."""
+    rows = []
+    for path in sorted((results / "runs").glob("*/summary.json")):
+        summary = json.loads(path.read_text())
+        params = json.loads((path.parent / "params.json").read_text())
+        turns = params["vehicle"]["omega"] * summary["drive_time"] / (2 * math.pi)
+        rows.append(
+            {
+                "set": params["set"],
+                "seed": int(params["seed"]),
+                "speed": int(params["speed"]),
+                "cpu_per_turn": summary["cpu_time_s"] / turns,
+                "transient_turns": turns - summary["window_revolutions"],
+                "window_turns": summary["window_revolutions"],
+            }
+        )
+    return pd.DataFrame(rows)
+
+
+def design_line(
+    frame: pd.DataFrame, costs: pd.DataFrame, names: tuple[str, ...], target_u: float, beds_cpu: float
+):
+    """What the cheapest design meeting ``target_u`` on every comparison would cost, from this one.
+
+    Every compared quantity's paired error at each speed, with its seed spread and
+    within-run part as measured (``analysis.uncertainty.cheapest_design``); the turn cost
+    of a speed is every set's CPU seconds a turn on one seed, a seed's beds its share of
+    the beds' time. None without two seeds or finished runs.
+    """
+    if costs.empty or int(frame["seeds_paired"].min()) < 2:
+        return None
+    per_set = costs.groupby(["speed", "set"]).mean(numeric_only=True)
+    turn_cost = {str(k): float(v) for k, v in per_set["cpu_per_turn"].groupby("speed").sum().items()}
+    comparisons = [
+        MeasuredComparison(
+            speed=str(int(row["speed"])),
+            u=float(row[f"{q}_error_u"]),
+            within_u=float(row[f"{q}_error_within_u"]),
+            seeds=int(row["seeds_paired"]),
+            window_turns=float(costs.loc[costs["speed"] == row["speed"], "window_turns"].mean()),
+        )
+        for _, row in frame.iterrows()
+        for q in names
+    ]
+    design = cheapest_design(
+        comparisons,
+        turn_cost=turn_cost,
+        transient_turns=float(costs["transient_turns"].mean()),
+        seed_cost=beds_cpu / costs["seed"].nunique(),
+        target=target_u,
+    )
+    if design is None:
+        return f"no design of up to 1000 seeds brings every u to {target_u:g} %"
+    windows = ", ".join(
+        f"{float(frame.loc[frame['speed'] == int(k), 'reference_rpm'].iloc[0]):g} rpm {w:.1f} turns"
+        for k, w in sorted(design.windows.items())
+    )
+    return (
+        f"cheapest design for u <= {target_u:g} % on every comparison, from these variances "
+        f"(an order of magnitude): {design.seeds} seeds, windows of {windows}: "
+        f"{design.cpu_seconds / 3600:.1f} CPU hours ({design.cpu_seconds / 7200:.1f} h on 2 cores)"
+    )
 
 
 def verdicts(frame: pd.DataFrame, quantities: tuple[str, ...], target_u: float) -> list[str]:
@@ -95,6 +160,9 @@ def main(argv: list[str] | None = None) -> int:
     frame = errors.error_frame(table)
     names = tuple(q.name for q in quantities.COMPARED)
     print("\n".join(verdicts(frame, names, args.target_u)))
+    design = design_line(frame, run_costs(results), names, args.target_u, spent["beds_wall"])
+    if design:
+        print(design)
     # The report's validity map is drawn from this data: its points are the error table's.
     problems = validity_map_problems(summary, table)
     print("validity map: every point where the error table puts it" if not problems else "\n".join(problems))

@@ -96,3 +96,38 @@ def test_the_verification_verdicts_check_the_uncertainty_target_and_the_similar_
     # A seed's variance 3 x 16 %^2, a quarter of it the runs' own noise: 6 seeds, 4 with endless windows.
     assert "6 seeds for the target at these windows, 4 with endless ones" in real
     assert "NOT consistent with 0" in off and "2 seeds" in off
+
+
+def test_the_verification_prints_the_cheapest_design_its_own_variances_imply():
+    import pandas as pd
+
+    from bench.verify import design_line
+
+    # One comparison a speed, all of its spread the runs' own noise (u = within-run part).
+    frame = pd.DataFrame(
+        [
+            {"set": "moon", "speed": 1, "reference_rpm": 40.0, "power_error_u": 6.0},
+            {"set": "moon", "speed": 2, "reference_rpm": 80.0, "power_error_u": 3.0},
+        ]
+    ).assign(power_error_within_u=lambda f: f["power_error_u"], seeds_paired=3)
+    # Two sets, 3 seeds, 3 turns driven (1 of transient, 2 of window): 10 CPU s a turn each at 40 rpm.
+    costs = pd.DataFrame(
+        [
+            {
+                "set": name,
+                "seed": seed,
+                "speed": speed,
+                "cpu_per_turn": per_turn,
+                "transient_turns": 1.0,
+                "window_turns": 2.0,
+            }
+            for name in ("1", "moon")
+            for seed in (1, 2, 3)
+            for speed, per_turn in ((1, 10.0), (2, 5.0))
+        ]
+    )
+    line = design_line(frame, costs, ("power",), target_u=3.0, beds_cpu=0.0)
+    # 40 rpm needs 24 seed-turns of window (216 / 9), 80 rpm meets the target at 2 turns on 3 seeds:
+    # 3 seeds, 8 and 2 turns, 3 x ((1 + 8) x 20 + (1 + 2) x 10) = 630 CPU s.
+    assert "3 seeds, windows of 40 rpm 8.0 turns, 80 rpm 2.0 turns: 0.2 CPU hours" in line
+    assert design_line(frame.assign(seeds_paired=1), costs, ("power",), 3.0, 0.0) is None

@@ -140,3 +140,46 @@ def test_the_seeds_a_target_needs_split_the_runs_noise_from_the_packings_spread(
     assert seeds_needed(1.0, 0.5, 5, 3.0).same_windows == 2
     with pytest.raises(ValueError, match="two seeds"):
         seeds_needed(6.0, 3.0, 1, 3.0)
+
+
+def test_the_cheapest_design_trades_seeds_against_windows_at_the_exact_optimum():
+    from analysis.uncertainty import MeasuredComparison, cheapest_design
+
+    # Runs' noise only (no packing spread): u^2 = w W0 / (n W) with w = 3 * 6^2 at W0 = 2 turns.
+    noise_only = MeasuredComparison("40", u=6.0, within_u=6.0, seeds=3, window_turns=2.0)
+    design = cheapest_design(
+        [noise_only], turn_cost={"40": 10.0}, transient_turns=1.0, seed_cost=0.0, target=3.0
+    )
+    # n W = 216 / 9 = 24 turns of window are needed; each seed also pays its 1-turn transient,
+    # so the fewest seeds allowed (3, windows of 8 turns) is cheapest: 3 * (1 + 8) * 10.
+    assert design.seeds == 3 and design.windows["40"] == pytest.approx(8.0)
+    assert design.cpu_seconds == pytest.approx(270.0)
+    # A packing spread of b = 3 * (6^2 - 3^2) = 81 needs n > 9 seeds whatever the windows.
+    spread = MeasuredComparison("40", u=6.0, within_u=3.0, seeds=3, window_turns=2.0)
+    design = cheapest_design([spread], turn_cost={"40": 10.0}, transient_turns=1.0, seed_cost=0.0, target=3.0)
+    assert design.seeds >= 10
+    w = 27 * 2.0 / (design.seeds * 9.0 - 81)
+    assert design.windows["40"] == pytest.approx(max(2.0, w))
+    # Every candidate seed count costs at least the one chosen.
+    for n in range(10, 60):
+        window = max(2.0, 54.0 / (9.0 * n - 81))
+        assert n * (1.0 + window) * 10.0 >= design.cpu_seconds - 1e-9
+    # One speed's window is set by its most demanding comparison; beds add per seed.
+    both = cheapest_design(
+        [noise_only, MeasuredComparison("40", u=3.0, within_u=3.0, seeds=3, window_turns=2.0)],
+        turn_cost={"40": 10.0},
+        transient_turns=1.0,
+        seed_cost=5.0,
+        target=3.0,
+    )
+    assert both.windows["40"] == pytest.approx(216 / (both.seeds * 9.0))
+    # A spread no number of seeds up to the cap brings under the target: no design.
+    hopeless = MeasuredComparison("80", u=60.0, within_u=1.0, seeds=3, window_turns=2.0)
+    assert (
+        cheapest_design(
+            [hopeless], turn_cost={"80": 1.0}, transient_turns=1.0, seed_cost=0.0, target=3.0, max_seeds=50
+        )
+        is None
+    )
+    with pytest.raises(ValueError, match="no turn cost"):
+        cheapest_design([noise_only], turn_cost={}, transient_turns=1.0, seed_cost=0.0, target=3.0)
