@@ -135,6 +135,20 @@ def material_tag(config: dict, material: dict) -> str:
     return "_m" + hashlib.sha256(json.dumps(bed_material(material), sort_keys=True).encode()).hexdigest()[:8]
 
 
+def bed_gravity_and_material(config: dict, derived_set: dict) -> tuple[float, dict]:
+    """The gravity and material a set's bed settles at: its own, except a similar set's treadmill bed.
+
+    A treadmill bed is geometry only (its run lays the tiles anew with the run's own
+    material, every contact fresh). A ``stiffness: similar`` set's settled bed is the
+    reference's in the law's units (the same overlaps, every force times q), so it drives
+    on the reference's bed itself: the control then shares its packing with the reference
+    exactly, where one settled at q g would differ from it by the settling's chaos.
+    """
+    if config["bed"]["mode"] == "treadmill" and derived_set["stiffness"] == "similar":
+        return config["gravity"], derived_set["packing_material"]
+    return derived_set["gravity"], derived_set["material"]
+
+
 def derive_sets(config: dict) -> list[dict]:
     """Every set's scalars, geometry, gravity, speeds, shape and footprint, by the law."""
     vehicle = config["vehicle"]
@@ -307,15 +321,16 @@ def expand(config: dict) -> Campaign:
     for seed in seeds_of(config):
         for s in sets:
             rng_seed = bed_seed(config, seed, s["packing_material"])
-            bed_id = f"g{s['gravity']:.6g}{material_tag(config, s['material'])}_seed{seed}"
+            gravity, bed_material_of_set = bed_gravity_and_material(config, s)
+            bed_id = f"g{gravity:.6g}{material_tag(config, bed_material_of_set)}_seed{seed}"
             campaign.beds.setdefault(
                 bed_id,
                 {
                     **bed_common,
-                    "material": s["material"],
+                    "material": bed_material_of_set,
                     "seed": rng_seed,
                     "replicate": seed,
-                    "gravity": s["gravity"],
+                    "gravity": gravity,
                 },
             )
             for k, (ref_rpm, rpm, omega) in enumerate(zip(config["rpm"], s["rpm"], s["omega"], strict=True)):

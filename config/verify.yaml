@@ -7,8 +7,9 @@
 # that a drive of 3 turns costs no more bed than one of a tenth of a turn.
 # Sets: the Earth reference, the Moon (q = 1/6) with the real material, and the Moon
 # with the grain and wheel stiffness scaled by q (stiffness: similar), which is the
-# reference's dimensionless problem exactly: its error must be consistent with zero,
-# and the real Moon's difference from it is the stiffness effect. A heavier wheel
+# reference's dimensionless problem exactly (on the treadmill it drives on the reference's
+# own bed: the same packing exactly, in the law's units): its error must be consistent
+# with zero, and the real Moon's difference from it is the stiffness effect. A heavier wheel
 # (s != 1 at r = 1) is left out: on a slab it is, per unit width, the reference
 # itself (the law holds trivially). Each run: 1 turn of transient, then a window of
 # exactly 2 turns (early stop off: every set is averaged over the same turns).

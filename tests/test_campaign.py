@@ -181,7 +181,8 @@ def test_a_similar_set_scales_both_stiffnesses_with_gravity_and_shares_the_packi
     assert {k: v for k, v in similar.items() if k not in ("grain", "wheel")} == {
         k: v for k, v in reference.items() if k not in ("grain", "wheel")
     }
-    # Its own bed (the stiffness differs), settled from the same generated packing as the others.
+    # On a fixed bed its own bed (the bed's contacts carry the stiffness), settled from the same
+    # generated packing as the others.
     beds = {name: run["bed_id"] for name, run in runs.items()}
     assert len(set(beds.values())) == 3 and re.fullmatch(campaign.BED_ID_PATTERN, beds["moon-similar"])
     assert c.beds[beds["moon-similar"]]["material"] == similar
@@ -190,6 +191,15 @@ def test_a_similar_set_scales_both_stiffnesses_with_gravity_and_shares_the_packi
     assert (
         rows["moon-similar"]["stiffness"] == "similar" and rows["moon-similar"]["grain_young"] == 0.25 * grain
     )
+    # On a treadmill (a bed is its grains' places only, its contacts laid anew by the run) the
+    # similar set drives on the reference's own bed, settled at g with the unscaled material.
+    tiny_config["bed"].update(mode="treadmill", tile_length=0.06, length=0.3)
+    c = expand(tiny_config)
+    runs = {run["set"]: run for run in c.runs.values()}
+    assert runs["moon-similar"]["bed_id"] == runs["1"]["bed_id"] != runs["moon"]["bed_id"]
+    assert len(c.beds) == 2 and c.beds[runs["1"]["bed_id"]]["gravity"] == tiny_config["gravity"]
+    assert c.beds[runs["1"]["bed_id"]]["material"] == reference
+    assert runs["moon-similar"]["material"] == similar and runs["moon-similar"]["gravity"] == 0.25 * 9.81
 
 
 def test_similar_stiffness_is_refused_where_the_grains_would_need_scaling_too(tiny_config):

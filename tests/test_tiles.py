@@ -6,6 +6,7 @@ import copy
 import json
 import re
 
+import numpy as np
 import pytest
 
 from analysis import campaign
@@ -98,8 +99,8 @@ def test_a_bed_generated_too_thin_is_topped_up_from_its_own_packing(tmp_path):
     assert good["mean_surface_z"] < good["surface_z"]  # the highest tops stand above the mean surface
 
 
-def drive(tmp_path, config: dict, bed=None) -> tuple[dict, dict]:
-    """Drive ``config``'s reference run at its first speed: (run spec, summary).
+def drive(tmp_path, config: dict, bed=None, run_id: str = "set1_speed1_seed1") -> tuple[dict, dict]:
+    """Drive ``config``'s run ``run_id`` (the reference's at its first speed): (run spec, summary).
 
     On the settled tile in ``bed``, or (None) on one settled here first.
     """
@@ -107,7 +108,7 @@ def drive(tmp_path, config: dict, bed=None) -> tuple[dict, dict]:
     if bed is None:
         settle(tmp_path, config)
         bed = tmp_path
-    run = campaign.expand(config_module.validate(config)).runs["set1_speed1_seed1"]
+    run = campaign.expand(config_module.validate(config)).runs[run_id]
     params = {
         **run,
         "job_id": "run",
@@ -205,3 +206,36 @@ def test_a_plane_strain_slab_is_periodic_across_and_its_wheel_carries_its_share(
     assert run["vehicle"]["section_fraction"] == pytest.approx(2.4)
     assert 0.85 < summary["lowering_weight_ratio"] < 1.15, summary["lowering_time"]
     assert summary["power_mean"] > 0 and summary["velocity_mean"] > 0
+
+
+def test_a_similar_set_on_the_treadmill_drives_the_references_own_bed_bit_for_bit(tmp_path, window_bed):
+    """At q = 1/4 with its stiffness scaled, a set is the reference's problem: on the treadmill it
+    is laid from the reference's own settled bed, and its run, tile moves and joins included,
+    is the reference's in the law's units to the last bit (power times q^3/2, velocity q^1/2)."""
+    config = treadmill_config(*WINDOW)
+    config["vehicle"]["sets"] = [
+        {"name": "1", "r": 1, "s": 1},
+        {"name": "similar", "r": 1, "s": 1, "q": 0.25, "stiffness": "similar"},
+    ]
+    config["simulation"].update(drive={"tau": 10.0}, steady_start={"tau": 3.0}, threads=1)
+    expanded = campaign.expand(config_module.validate(config))
+    assert expanded.runs["setsimilar_speed1_seed1"]["bed_id"] == expanded.runs["set1_speed1_seed1"]["bed_id"]
+    summaries, series = {}, {}
+    for name in ("1", "similar"):
+        where = tmp_path / name
+        where.mkdir()
+        _, summaries[name] = drive(
+            where, copy.deepcopy(config), bed=window_bed[0], run_id=f"set{name}_speed1_seed1"
+        )
+        series[name] = read_series(where / "timeseries.csv")
+    assert summaries["1"]["treadmill_tiles_moved"] >= 1
+    assert summaries["similar"]["treadmill_tiles_moved"] == summaries["1"]["treadmill_tiles_moved"]
+    assert len(series["similar"]) == len(series["1"]) > 20
+    for name, factor in {"tau": 1.0, "x": 1.0, "sinkage": 1.0, "power": 0.125, "velocity": 0.5}.items():
+        mismatch = np.flatnonzero(series["similar"][name].to_numpy() != factor * series["1"][name].to_numpy())
+        assert mismatch.size == 0, f"{name} differs first at sample {mismatch[:1]}"
+    assert summaries["similar"]["power_mean"] == 0.125 * summaries["1"]["power_mean"]
+    assert (
+        summaries["similar"]["treadmill_join_kinetic_ratios"]
+        == summaries["1"]["treadmill_join_kinetic_ratios"]
+    )
