@@ -149,6 +149,17 @@ def bed_gravity_and_material(config: dict, derived_set: dict) -> tuple[float, di
     return derived_set["gravity"], derived_set["material"]
 
 
+def settled_bed(bed: dict) -> dict:
+    """What a bed job settles: the bed itself, or for a treadmill its soil, ``bed.settled_length`` long.
+
+    The tiles a treadmill window is laid from and moves ahead are cut from this soil
+    (``yade_scripts/treadmill.py``), so the soil comes round after that much travel.
+    """
+    if bed["mode"] != "treadmill":
+        return bed
+    return {**bed, "length": bed.get("settled_length", bed["length"])}
+
+
 def derive_sets(config: dict) -> list[dict]:
     """Every set's scalars, geometry, gravity, speeds, shape and footprint, by the law."""
     vehicle = config["vehicle"]
@@ -312,7 +323,7 @@ def expand(config: dict) -> Campaign:
     bed_common = {
         # A treadmill's bed is settled periodic along x at the window's length; its run cuts it
         # into the tiles it moves (yade_scripts/treadmill.py).
-        "bed": config["bed"],
+        "bed": settled_bed(config["bed"]),
         **({"periodic_x": True} if config["bed"]["mode"] == "treadmill" else {}),
         "timestep_safety": sim["timestep_safety"],
         "rolling_radius": smallest_member_radius(material["clumps"]),

@@ -153,3 +153,33 @@ def cut_tiles(
         start = k * tile_length
         tiles[k % count].append([[m[0] - start, m[1], m[2], m[3]] for m in members])
     return tiles
+
+
+def clump_kind(members: list) -> str:
+    """A clump's kind: its members' radii in order (clumps of one kind are congruent).
+
+    Every clump of a kind is a copy of one template (:func:`clump_members`, members in
+    its order), so any clump of the kind can be put where another was, its pose fitted
+    to the place (a treadmill's, ``yade_scripts/treadmill.py``).
+    """
+    return ",".join(f"{float(member[-1]):.12g}" for member in members)
+
+
+def spares_needed(patterns: list, window: int) -> dict[str, int]:
+    """Per clump kind, the most clumps any ``window`` consecutive tiles of the soil hold (cyclically).
+
+    The window holds ``window`` consecutive tiles of the soil's ``N`` at every moment, so
+    that many clumps of each kind, laid or parked, let it lay any tile ahead.
+    """
+    counts = [{} for _ in patterns]
+    for count, pattern in zip(counts, patterns, strict=True):
+        for clump in pattern:
+            count[clump_kind(clump)] = count.get(clump_kind(clump), 0) + 1
+    kinds = {kind for count in counts for kind in count}
+    return {
+        kind: max(
+            sum(counts[(start + k) % len(patterns)].get(kind, 0) for k in range(window))
+            for start in range(len(patterns))
+        )
+        for kind in sorted(kinds)
+    }

@@ -131,12 +131,24 @@ def check_box(config: dict, sets: list[dict], grain: float) -> None:
     """The bed box is wide, long and deep enough for every set (``analysis.clearance``)."""
     bed = config["bed"]
     check_lateral(config, grain)
+    if bed["mode"] != "treadmill" and "settled_length" in bed:
+        raise ConfigError("config key bed.settled_length: only a treadmill bed (bed.mode: treadmill) has one")
     if bed["mode"] == "treadmill":
         tiles = bed["length"] / bed["tile_length"]
         if abs(tiles - round(tiles)) > 1e-9 * tiles or round(tiles) < 3:
             raise ConfigError(
                 f"config key bed.tile_length: {bed['tile_length']} m must divide bed.length "
                 f"({bed['length']} m) into a whole number of tiles, at least 3"
+            )
+        settled = bed.get("settled_length", bed["length"])
+        settled_tiles = settled / bed["tile_length"]
+        if abs(settled_tiles - round(settled_tiles)) > 1e-9 * settled_tiles or settled < bed["length"] * (
+            1 - 1e-9
+        ):
+            raise ConfigError(
+                f"config key bed.settled_length: {settled} m must be a whole number of tiles "
+                f"(bed.tile_length {bed['tile_length']} m) and at least the window's bed.length "
+                f"({bed['length']} m)"
             )
         if bed["tile_length"] < 3 * grain:
             raise ConfigError(

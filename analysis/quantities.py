@@ -108,6 +108,11 @@ RUN_SCALARS: dict[str, tuple[str, str]] = {
     "window_samples": ("1", "number of samples in the averaging window"),
     "window_revolutions": ("1", "turns of the vehicle during the averaging window"),
     "window_travel_grains": ("1", "distance driven during the averaging window, in mean grain diameters"),
+    "soil_rounds": (
+        "1",
+        "distance driven from the drive's start to the window's end over the treadmill soil's length "
+        "(bed.settled_length); above 1 the vehicle drove again on soil it had met (NaN: a fixed bed)",
+    ),
     "window_tau_needed": (
         "1",
         "averaging window the early-stop tolerance would need, t sqrt(g/l), extrapolated from this one",

@@ -83,6 +83,13 @@ def summarize(series: np.ndarray, params: dict) -> dict:
     # effective samples.
     travel = abs(at(-1, "x") - at(0, "x")) if len(window) else 0.0
     out["window_travel_grains"] = travel / params["grain_size"]
+    # A treadmill's soil comes round after its settled length: past one round the vehicle
+    # drives on soil it has met before, a correlation the effective samples do not see.
+    bed = params["bed"]
+    driven = abs(at(-1, "x") - float(series[0, COLUMN["x"]])) if len(window) else 0.0
+    out["soil_rounds"] = (
+        driven / float(bed.get("settled_length", bed["length"])) if bed["mode"] == "treadmill" else math.nan
+    )
     for quantity in quantities.AVERAGED:
         column = window[:, COLUMN[quantity.name]]
         mean, se = steady.mean_and_se(column)

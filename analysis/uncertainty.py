@@ -188,6 +188,17 @@ class SeedsNeeded:
     endless_windows: int
 
 
+def single_seed_variances(u: float, within_u: float, seeds: int) -> tuple[float, float]:
+    """A single seed's paired-error variance ``u**2 seeds``, split: (packing spread, runs' noise).
+
+    The runs' own noise is the within-run part ``within_u**2 seeds`` (never more than the
+    whole), which longer windows shrink; the rest is the packing spread, which only more
+    seeds average.
+    """
+    noise = min(within_u, u) ** 2 * seeds
+    return u**2 * seeds - noise, noise
+
+
 def seeds_needed(u: float, within_u: float, seeds: int, target: float) -> SeedsNeeded:
     """Seeds for a standard uncertainty ``target``, from ``u`` (over ``seeds``) and its within-run part.
 
@@ -201,10 +212,10 @@ def seeds_needed(u: float, within_u: float, seeds: int, target: float) -> SeedsN
     """
     if seeds < 2 or not (np.isfinite(u) and np.isfinite(within_u)) or target <= 0:
         raise ValueError("seeds needed: two seeds or more, finite uncertainties and a positive target")
-    between = max(u**2 - within_u**2, 0.0)
+    between, _ = single_seed_variances(u, within_u, seeds)
     return SeedsNeeded(
         same_windows=max(math.ceil(seeds * u**2 / target**2), 2),
-        endless_windows=max(math.ceil(seeds * between / target**2), 2),
+        endless_windows=max(math.ceil(between / target**2), 2),
     )
 
 
@@ -268,8 +279,8 @@ def cheapest_design(
             )
         if c.speed not in turn_cost:
             raise ValueError(f"cheapest design: no turn cost for speed {c.speed}")
-        within = min(c.within_u, c.u) ** 2 * c.seeds
-        parts.append((c.speed, c.u**2 * c.seeds - within, within * c.window_turns))
+        between, within = single_seed_variances(c.u, c.within_u, c.seeds)
+        parts.append((c.speed, between, within * c.window_turns))
     best: Design | None = None
     for n in range(max(min_seeds, 2), max_seeds + 1):
         windows: dict[str, float] = {}

@@ -56,6 +56,7 @@ def window_rows(summary: xr.Dataset) -> list[dict]:
                     "tolerance_met": bool(int(run["tolerance_met"])),
                     "steady": bool(int(run["steady"])),
                     "steady_reason": str(run["steady_reason"].values),
+                    "soil_rounds": float(run["soil_rounds"]) if "soil_rounds" in run else math.nan,
                 }
                 for name in (q.name for q in quantities.COMPARED):
                     mean, se = float(run[f"{name}_mean"]), float(run[f"{name}_se"])
@@ -103,6 +104,14 @@ def window_notes(summary: xr.Dataset) -> list[str]:
                 f"{len(few)} runs average fewer than {least} effective samples of power or velocity: "
                 "their standard errors are themselves uncertain and likely read low (see analysis/steady.py)."
             )
+    rounds = [r for r in rows if r["soil_rounds"] > 1]
+    if rounds:
+        notes.append(
+            f"{len(rounds)} of {len(rows)} runs drove further than their treadmill's soil is long "
+            f"(up to {max(r['soil_rounds'] for r in rounds):.2f} times; bed.settled_length): part of their "
+            "window is on soil they had driven on, a correlation their effective samples do not count, "
+            "so their standard errors may read low. Runs: " + ", ".join(r["run"] for r in rounds) + "."
+        )
     partial = [r["run"] for r in rows if r["window_revolutions"] < 1]
     if partial:
         notes.append(

@@ -90,9 +90,9 @@ def mode_config(base: dict, mode: str, *, transient: float, window: float, seeds
     return config
 
 
-def mode_job(config: dict, mode: str, seed: int) -> dict:
-    """Settle the bed and drive the reference run of one mode and seed (each skipped if done)."""
-    return job(config, RUN_ID.format(seed=seed), OUT / mode / f"seed{seed}", f"{mode}-seed{seed}")
+def mode_job(config: dict, mode: str, seed: int, out: Path = OUT) -> dict:
+    """Settle the bed and drive the reference run of one mode and seed in ``out`` (each skipped if done)."""
+    return job(config, RUN_ID.format(seed=seed), out / mode / f"seed{seed}", f"{mode}-seed{seed}")
 
 
 def seed_statistics(values: list[float], within: list[float]) -> tuple[float, float, float]:
@@ -180,6 +180,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--tile", type=float, default=0.09, help="treadmill tile length, m")
     parser.add_argument("--cores", type=int, default=2)
     parser.add_argument(
+        "--out", type=Path, default=OUT, help="where the jobs run (one folder per transient and window)"
+    )
+    parser.add_argument(
         "--report", action="store_true", help="print the table of the jobs done so far; run nothing"
     )
     args = parser.parse_args(argv)
@@ -202,11 +205,11 @@ def main(argv: list[str] | None = None) -> int:
         done = [
             (mode, json.loads(path.read_text()))
             for mode, seed in tasks
-            if (path := OUT / mode / f"seed{seed}" / "summary.json").exists()
+            if (path := args.out / mode / f"seed{seed}" / "summary.json").exists()
         ]
     else:
         with ThreadPoolExecutor(max_workers=args.cores) as pool:
-            done = list(pool.map(lambda task: (task[0], mode_job(configs[task[0]], *task)), tasks))
+            done = list(pool.map(lambda task: (task[0], mode_job(configs[task[0]], *task, args.out)), tasks))
     summaries: dict[str, list[dict]] = {mode: [] for mode in args.modes}
     for mode, summary in done:
         summaries[mode].append(summary)

@@ -48,18 +48,24 @@ def job_seconds(results: Path) -> dict[str, float]:
 
 
 def run_costs(results: Path) -> pd.DataFrame:
-    """Each finished run's speed, CPU seconds per turn driven, and turns of transient and window."""
+    """Each finished run's speed, CPU seconds a turn driven and of lowering, turns of transient and window.
+
+    The run's CPU time is split between lowering and driving by their sphere-steps (a
+    step costs about the same in both): the lowering is a cost per run, not per turn.
+    """
     rows = []
     for path in sorted((results / "runs").glob("*/summary.json")):
         summary = json.loads(path.read_text())
         params = json.loads((path.parent / "params.json").read_text())
         turns = params["vehicle"]["omega"] * summary["drive_time"] / (2 * math.pi)
+        driving = summary["cpu_time_s"] * summary["sphere_steps"] / summary["sphere_steps_total"]
         rows.append(
             {
                 "set": params["set"],
                 "seed": int(params["seed"]),
                 "speed": int(params["speed"]),
-                "cpu_per_turn": summary["cpu_time_s"] / turns,
+                "cpu_per_turn": driving / turns,
+                "lowering_cpu": summary["cpu_time_s"] - driving,
                 "transient_turns": turns - summary["window_revolutions"],
                 "window_turns": summary["window_revolutions"],
             }
@@ -96,7 +102,8 @@ def design_line(
         comparisons,
         turn_cost=turn_cost,
         transient_turns=float(costs["transient_turns"].mean()),
-        seed_cost=beds_cpu / costs["seed"].nunique(),
+        # A seed's beds and the lowering of every run on them.
+        seed_cost=(beds_cpu + float(costs["lowering_cpu"].sum())) / costs["seed"].nunique(),
         target=target_u,
     )
     if design is None:

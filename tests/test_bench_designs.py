@@ -118,6 +118,7 @@ def test_the_verification_prints_the_cheapest_design_its_own_variances_imply():
                 "seed": seed,
                 "speed": speed,
                 "cpu_per_turn": per_turn,
+                "lowering_cpu": 1.0,
                 "transient_turns": 1.0,
                 "window_turns": 2.0,
             }
@@ -126,8 +127,9 @@ def test_the_verification_prints_the_cheapest_design_its_own_variances_imply():
             for speed, per_turn in ((1, 10.0), (2, 5.0))
         ]
     )
-    line = design_line(frame, costs, ("power",), target_u=3.0, beds_cpu=0.0)
     # 40 rpm needs 24 seed-turns of window (216 / 9), 80 rpm meets the target at 2 turns on 3 seeds:
-    # 3 seeds, 8 and 2 turns, 3 x ((1 + 8) x 20 + (1 + 2) x 10) = 630 CPU s.
-    assert "3 seeds, windows of 40 rpm 8.0 turns, 80 rpm 2.0 turns: 0.2 CPU hours" in line
+    # 3 seeds, 8 and 2 turns, 3 x ((1 + 8) x 20 + (1 + 2) x 10) = 630 CPU s, with 1 CPU s of
+    # lowering a run (4 a seed) and 3600 s of beds (1200 a seed): 630 + 3 x 1204 = 4242 s.
+    line = design_line(frame, costs, ("power",), target_u=3.0, beds_cpu=3600.0)
+    assert "3 seeds, windows of 40 rpm 8.0 turns, 80 rpm 2.0 turns: 1.2 CPU hours" in line
     assert design_line(frame.assign(seeds_paired=1), costs, ("power",), 3.0, 0.0) is None

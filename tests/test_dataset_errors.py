@@ -259,7 +259,9 @@ def test_runs_table_shows_each_window_and_flags_the_untrustworthy(tiny_config, t
     summaries[short_run].update(
         termination="duration", tolerance_met=False, velocity_n_eff=4.0, window_revolutions=0.3
     )
-    summaries[unsteady_run].update(steady=False, steady_reason="power still drifting in the window")
+    summaries[unsteady_run].update(
+        steady=False, steady_reason="power still drifting in the window", soil_rounds=1.4
+    )
     ds = dataset.build_summary(table, summaries, PROVENANCE)
     assert ds.attrs["early_stop_tolerance"] == 0.05 and ds.attrs["min_effective_samples"] == 20
     rows = {row["run"]: row for row in windows.window_rows(ds)}
@@ -271,10 +273,13 @@ def test_runs_table_shows_each_window_and_flags_the_untrustworthy(tiny_config, t
     assert windows.window_row_class(rows[unsteady_run]) == "bad"
     assert "drifting" in rows[unsteady_run]["steady_txt"]
     notes = windows.window_notes(ds)
-    assert len(notes) == 3
+    assert len(notes) == 4
     assert f"1 of {len(table)} runs ended without" in notes[0] and short_run in notes[0]
     assert "fewer than 20 effective samples" in notes[1]
-    assert "less than one turn" in notes[2]
+    # Only the run that drove past its treadmill soil's length (the others' are NaN or under 1).
+    assert f"1 of {len(table)} runs drove further" in notes[2] and "1.40 times" in notes[2]
+    assert unsteady_run in notes[2] and short_run not in notes[2]
+    assert "less than one turn" in notes[3]
 
     series = {}
     for run_id in table["run_id"]:

@@ -77,6 +77,25 @@ def test_the_treadmill_start_stays_a_vehicle_length_clear_of_its_held_tiles(tiny
 
 
 @pytest.mark.parametrize(
+    ("bed", "words"),
+    [
+        ({"mode": "treadmill", "tile_length": 0.06, "length": 0.48, "settled_length": 0.45}, "whole number"),
+        ({"mode": "treadmill", "tile_length": 0.06, "length": 0.48, "settled_length": 0.42}, "at least"),
+        ({"settled_length": 0.6}, "only a treadmill"),
+    ],
+    ids=["part-tile", "shorter", "fixed"],
+)
+def test_a_treadmill_soil_that_is_not_whole_tiles_as_long_as_the_window_is_refused(tiny_config, bed, words):
+    tiny_config["bed"].update(bed)
+    with pytest.raises(config_module.ConfigError, match=rf"config key bed\.settled_length: .*{words}"):
+        expand(config_module.validate(tiny_config))
+    tiny_config["bed"]["mode"] = "treadmill"
+    tiny_config["bed"].update(tile_length=0.06, length=0.48, settled_length=0.96)
+    bed_spec = next(iter(expand(config_module.validate(tiny_config)).beds.values()))
+    assert bed_spec["bed"]["length"] == pytest.approx(0.96)  # the soil is what a bed job settles
+
+
+@pytest.mark.parametrize(
     ("bed", "key", "words"),
     [
         ({"length": 0.3, "clearance": {"ends": 1.0}}, "bed.length", "under one vehicle length"),
@@ -121,6 +140,9 @@ def test_the_cost_model_knows_the_modes(tiny_config):
     # A treadmill settles its window periodic along x and runs it: the fixed bed's work.
     window = work(mode="treadmill", tile_length=0.06)
     assert window == pytest.approx(walls, rel=0.01)
+    # A soil twice the window: twice the bed's work, the same run's.
+    soil = work(mode="treadmill", tile_length=0.06, settled_length=0.6)
+    assert soil[:2] == pytest.approx(walls[:2], rel=0.01) and soil[2] == pytest.approx(2 * walls[2], rel=0.01)
     lines = describe.cost_lines(expand(config_module.validate(tiny_config)))
     assert "core-hours" in lines[-1] and f"{2 * walls[1]:.3g}" in lines[0]
 

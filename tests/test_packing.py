@@ -9,10 +9,12 @@ from hypothesis import strategies as st
 
 from analysis import config as config_module
 from analysis.clumps import (
+    clump_kind,
     cut_tiles,
     gibbs_surface,
     mean_clump_volume,
     reference_levels,
+    spares_needed,
     split_kinds,
     top_up_count,
 )
@@ -116,3 +118,29 @@ def test_tiles_cut_from_a_periodic_bed_laid_in_order_give_the_bed_back(tiles, cl
         shifts = [(a[0] - b[0]) / period for a, b in zip(clump, grains[i], strict=True)]
         assert all(abs(shift - round(shifts[0])) < 1e-9 for shift in shifts) and abs(round(shifts[0])) <= 1
         assert [m[1:] for m in clump] == [m[1:] for m in grains[i]]
+
+
+BI, TETRA = [[0, 0, 0, 0.0035]] * 2, [[0, 0, 0, 0.004]] * 4
+
+
+def test_a_treadmill_pool_holds_the_most_clumps_of_each_kind_any_window_of_the_soil_holds():
+    # Four tiles of a soil, bispheres 2, 0, 1, 3 and tetraspheres 1, 1, 1, 0; windows of two tiles.
+    counts = [(2, 1), (0, 1), (1, 1), (3, 0)]
+    patterns = [[BI] * bi + [TETRA] * tetra for bi, tetra in counts]
+    needed = spares_needed(patterns, 2)
+    # Bispheres: tiles 3 and 0 (the window round the soil's end) hold 5; tetraspheres 2 anywhere but there.
+    assert needed == {clump_kind(BI): 5, clump_kind(TETRA): 2}
+    # A window as long as the soil lays every tile as itself: exactly its own clumps.
+    assert spares_needed(patterns, 4) == {clump_kind(BI): 6, clump_kind(TETRA): 3}
+    assert clump_kind(BI) != clump_kind(TETRA)
+
+
+@given(st.lists(st.tuples(st.integers(0, 6), st.integers(0, 6)), min_size=3, max_size=12), st.data())
+def test_every_window_of_the_soil_fits_in_the_pool(counts, data):
+    window = data.draw(st.integers(1, len(counts)))
+    patterns = [[BI] * bi + [TETRA] * tetra for bi, tetra in counts]
+    needed = spares_needed(patterns, window)
+    for start in range(len(counts)):
+        held = [counts[(start + k) % len(counts)] for k in range(window)]
+        assert sum(bi for bi, _ in held) <= needed.get(clump_kind(BI), 0)
+        assert sum(tetra for _, tetra in held) <= needed.get(clump_kind(TETRA), 0)

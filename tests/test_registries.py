@@ -108,8 +108,21 @@ def test_every_summary_variable_is_what_a_run_summary_holds():
         "min_window_samples": 40,
         "early_stop": {"tolerance": 0.1, "min_window_tau": 2.0, "min_effective_samples": 20},
     }
-    params = {"drive": drive, "vehicle": {"omega": 2.0}, "grain_size": 0.01}
+    params = {
+        "drive": drive,
+        "vehicle": {"omega": 2.0},
+        "grain_size": 0.01,
+        "bed": {"mode": "fixed", "length": 1},
+    }
     summary = run_summary.summarize(series, params)
+    assert math.isnan(summary["soil_rounds"])
+    # On a treadmill: the drive from x = 0.1 to 1.3 m over a soil of 0.6 m is two rounds of it.
+    series[:, run_summary.COLUMN["x"]] = np.linspace(0.1, 1.3, n)
+    treadmill = {"mode": "treadmill", "length": 0.3, "settled_length": 0.6}
+    assert run_summary.summarize(series, {**params, "bed": treadmill})["soil_rounds"] == pytest.approx(2.0)
+    assert run_summary.summarize(series, {**params, "bed": {**treadmill, "settled_length": 1.2}})[
+        "soil_rounds"
+    ] == pytest.approx(1.0)
     declared = {k for k in SUMMARY_VARIABLES if k not in quantities.RUN_SCALARS}
     assert declared <= set(summary)
     for quantity in quantities.AVERAGED:

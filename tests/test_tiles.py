@@ -42,21 +42,29 @@ def treadmill_config(tile_length: float, tiles: int) -> dict:
 
 
 WINDOW = (0.06, 5)  # tiles four grains long, the fewest the tiny wheel's clearances allow
+# The shared bed's soil is twice the window (bed.settled_length): its runs meet new soil for
+# two window lengths, and lay tiles with other clump counts than the rear tile's.
+SOIL_TILES = 2 * WINDOW[1]
+
+
+def window_config() -> dict:
+    """The treadmill of :data:`WINDOW` on a soil of :data:`SOIL_TILES` tiles (the shared bed's config)."""
+    config = treadmill_config(*WINDOW)
+    config["bed"]["settled_length"] = SOIL_TILES * WINDOW[0]
+    return config
 
 
 @pytest.fixture(scope="module")
 def window_bed(tmp_path_factory):
-    """The settled bed of a treadmill window of :data:`WINDOW`, shared by the tests that only read it."""
+    """The settled soil of :func:`window_config`, shared by the tests that only read it."""
     folder = tmp_path_factory.mktemp("window-bed")
-    spec = settle(folder, treadmill_config(*WINDOW))
+    spec = settle(folder, window_config())
     return folder, spec
 
 
-def test_a_treadmill_bed_settles_periodic_over_its_window_and_joins_itself_without_a_seam(
-    tmp_path, window_bed
-):
+def test_a_treadmill_bed_settles_periodic_over_its_soil_and_joins_itself_without_a_seam(tmp_path, window_bed):
     folder, spec = window_bed
-    length = WINDOW[0] * WINDOW[1]
+    length = WINDOW[0] * SOIL_TILES  # the soil is settled, not the window
     assert spec["periodic_x"] and spec["bed"]["length"] == pytest.approx(length)
     meta = json.loads((folder / "tile.json").read_text())
     assert meta["kinetic_over_potential"] < meta["kinetic_tolerance"]  # at rest, trimmed, as a bed is
@@ -122,13 +130,14 @@ def drive(tmp_path, config: dict, bed=None, run_id: str = "set1_speed1_seed1") -
 
 
 def test_a_treadmill_run_drives_past_its_window_with_a_constant_number_of_spheres(tmp_path, window_bed):
-    config = treadmill_config(*WINDOW)
+    config = window_config()
     config["simulation"]["drive"] = {"tau": 20.0}
     run, summary = drive(tmp_path, config, bed=window_bed[0])
     tile = json.loads((window_bed[0] / "tile.json").read_text())
     assert summary["bed_mode"] == "treadmill" and summary["termination"] == "duration"
     assert summary["treadmill_tiles_moved"] >= 2
-    assert summary["spheres"] == tile["spheres"]  # the settled bed is the window
+    # The window is half the soil: its tiles and the pool it lays the soil's other tiles from.
+    assert tile["spheres"] / 2 < summary["spheres"] < 0.75 * tile["spheres"]
     moved = re.findall(
         r"treadmill: window moved to x = \S+ m \((\d+) tiles\), (\d+) spheres",
         (tmp_path / "run.log").read_text(),
@@ -146,23 +155,29 @@ def test_a_treadmill_run_drives_past_its_window_with_a_constant_number_of_sphere
     assert [row[0] for row in records] == sorted(row[0] for row in records)
     series = read_series(tmp_path / "timeseries.csv")
     # Further than a fixed bed of the window's length lets a vehicle drive between its clearances.
-    fixed = campaign.expand(config_module.validate({**config, "bed": {**config["bed"], "mode": "fixed"}}))
+    fixed_bed = {key: value for key, value in config["bed"].items() if key != "settled_length"}
+    fixed = campaign.expand(config_module.validate({**config, "bed": {**fixed_bed, "mode": "fixed"}}))
     assert series["x"].iloc[-1] > fixed.runs["set1_speed1_seed1"]["track"]["stop_x"]
     assert summary["power_mean"] > 0 and summary["velocity_mean"] > 0
     assert series.notna().all().all()
+    # How far round its soil it drove (twice the window long: not once round).
+    driven = series["x"].iloc[-1] - series["x"].iloc[0]
+    assert summary["soil_rounds"] == pytest.approx(driven / (SOIL_TILES * WINDOW[0]), rel=1e-6)
+    assert 0 < summary["soil_rounds"] < 1
     # Each move's released tile is watched (all but a move too near the drive's end).
     joins = summary["treadmill_join_kinetic_ratios"]
     assert len(joins) >= summary["treadmill_tiles_moved"] - 1 and joins and min(joins) >= 0
 
 
-@pytest.mark.parametrize("lateral", ["walls", "periodic"])
-def test_a_fresh_tile_joins_on_without_setting_the_window_moving(tmp_path, lateral, window_bed):
+def test_a_fresh_tile_joins_on_a_slab_without_setting_the_window_moving(tmp_path):
+    """On a soil as long as the window (no bed.settled_length), each tile laid again as itself.
+
+    The shared bed's soil, twice its window, with walls: the next test.
+    """
     config = treadmill_config(*WINDOW)
-    folder = window_bed[0]
-    if lateral == "periodic":
-        config["bed"].update(lateral=lateral, width=0.06)
-        settle(tmp_path, config)
-        folder = tmp_path
+    config["bed"].update(lateral="periodic", width=0.06)
+    settle(tmp_path, config)
+    folder = tmp_path
     run = campaign.expand(config_module.validate(config)).runs["set1_speed1_seed1"]
     tile = json.loads((folder / "tile.json").read_text())
     inputs = {"bed": str(folder / "tile.yade.gz"), "meta": str(folder / "tile.json")}
@@ -189,6 +204,63 @@ def test_a_fresh_tile_joins_on_without_setting_the_window_moving(tmp_path, later
     assert result["after"] - result["before"] < tolerance and result["after"] < 2 * tolerance, result
 
 
+def test_a_soil_longer_than_the_window_lays_each_of_its_tiles_in_turn_from_a_fixed_pool(tmp_path, window_bed):
+    """``bed.settled_length`` twice the window: the vehicle meets new soil for two window lengths.
+
+    The tiles moved ahead are the soil's next ones, each with its own clumps of each kind;
+    the window takes them from the rear tile and a parked pool, so the bodies stay those
+    of the scene at its building and no grain is ever erased or appended.
+    """
+    tile_length, tiles = WINDOW
+    config = window_config()
+    folder, spec = window_bed
+    run = campaign.expand(config_module.validate(config)).runs["set1_speed1_seed1"]
+    assert run["bed"]["length"] == pytest.approx(tiles * tile_length)  # the run lays the window
+    tile = json.loads((folder / "tile.json").read_text())
+    inputs = {"bed": str(folder / "tile.yade.gz"), "meta": str(folder / "tile.json")}
+    keys = ("material", "timestep_safety", "rolling_radius", "gravity", "bed")
+    moves = tiles + 1  # round the whole soil and onto its first tile again
+
+    def watch(first_tile: int, moves: int) -> dict:
+        (tmp_path / f"from{first_tile}").mkdir()
+        return run_check(
+            tmp_path / f"from{first_tile}",
+            "treadmill_join",
+            **{k: run[k] for k in keys},
+            inputs=inputs,
+            samples=20,
+            sample_every=50,
+            moves=moves,
+            first_tile=first_tile,
+        )
+
+    result = watch(0, moves)
+    assert result["moved"] == moves and result["tiles"] == tiles and result["distinct_tiles"] == 2 * tiles
+    # Tiles 5 .. 9 of the soil, then its first again: each laid exactly as the soil settled it.
+    assert result["laid_patterns"] == [*range(tiles, 2 * tiles), 0] and result["misplaced_moves"] == 0
+    assert sum(result["from_pool"]) > 0  # the pool was drawn on
+    assert result["body_slots"][0] == result["body_slots"][1]
+    # The parked pool is out of the soil: colliding with nothing, under the floor, not in the window.
+    assert result["parked_in_window"] == 0 and result["masked_spheres"] == result["parked_spheres"]
+    assert result["masked_top_z"] < 0
+    assert result["soil_spheres_by_mask"] == result["window_spheres"]
+    assert result["interactions_of_masked"] == 0
+    # A join is judged against the same tile's own rest: the window started at the soil's
+    # fifth tile has tiles 5-7 free from the start. Tiles differ in how much they relax once
+    # their contacts are fresh (on the soil this was written on, tile 5 reached 2.2e-4 M g h
+    # at rest and 1.8e-4 at its join, every other tile 2e-5 to 8e-5).
+    rests = {int(k): v for k, v in watch(tiles - 1, 1)["rest_by_tile"].items()}
+    rests.update({int(k): v for k, v in result["rest_by_tile"].items()})
+    assert sorted(rests) == [1, 2, 3, 5, 6, 7]
+    tolerance = tile["kinetic_tolerance"]
+    joins = dict(zip(result["released_tiles"], result["afters"], strict=True))
+    assert sorted(joins) == list(range(tiles - 1, 2 * tiles))
+    for k in (5, 6, 7):
+        assert joins[k] - rests[k] < tolerance, (k, joins[k], rests[k])
+    assert max(joins.values()) - max(rests.values()) < tolerance, (joins, rests)
+    assert max(rests.values()) < 3 * tolerance, rests
+
+
 def test_a_plane_strain_slab_is_periodic_across_and_its_wheel_carries_its_share(tmp_path):
     config = copy.deepcopy(TINY_CONFIG)
     config["bed"].update(lateral="periodic", width=0.06)
@@ -212,7 +284,7 @@ def test_a_similar_set_on_the_treadmill_drives_the_references_own_bed_bit_for_bi
     """At q = 1/4 with its stiffness scaled, a set is the reference's problem: on the treadmill it
     is laid from the reference's own settled bed, and its run, tile moves and joins included,
     is the reference's in the law's units to the last bit (power times q^3/2, velocity q^1/2)."""
-    config = treadmill_config(*WINDOW)
+    config = window_config()
     config["vehicle"]["sets"] = [
         {"name": "1", "r": 1, "s": 1},
         {"name": "similar", "r": 1, "s": 1, "q": 0.25, "stiffness": "similar"},

@@ -98,7 +98,7 @@ def read_bed_meta(params: dict) -> dict:
 def start_run(params: dict, vehicle_class, tiles: tuple[list, float] | None):
     """A fresh run: the bed loaded, its surface profiled, the vehicle placed above it and held.
 
-    ``tiles``: a treadmill bed's (:func:`treadmill.read_tiles`). Returns the vehicle and the
+    ``tiles``: a treadmill bed's (:func:`treadmill.read_tiles`; required for one). Returns the vehicle and the
     run's resumable state.
     """
     spec, bed = params["vehicle"], params["bed"]
@@ -107,13 +107,22 @@ def start_run(params: dict, vehicle_class, tiles: tuple[list, float] | None):
     track = params["track"]  # where the vehicle drives (analysis.clearance)
     reach = track["reach"]
     period = bed["width"] if lateral.is_periodic_across(bed) else None
-    xs, surface, tops = surface_profile(
-        (track["y_min"], track["y_max"]),
-        grain_size,
-        bed["length"],
-        period=period,
-        periodic_x=bed["mode"] == "treadmill",
-    )
+    if bed["mode"] == "treadmill":
+        # The whole soil's profile, periodic over its length: the vehicle drives onto tiles
+        # that are not laid yet.
+        soil = treadmill.soil_spheres(tiles[0], bed["tile_length"])
+        xs, surface, tops = surface_profile(
+            (track["y_min"], track["y_max"]),
+            grain_size,
+            treadmill.soil_length(bed),
+            period=period,
+            periodic_x=True,
+            spheres=soil,
+        )
+    else:
+        xs, surface, tops = surface_profile(
+            (track["y_min"], track["y_max"]), grain_size, bed["length"], period=period
+        )
     x0 = track["start_x"]  # clear of the rear wall or held rear tile
     under = np.abs(xs - x0) <= reach
     z0 = float(np.nanmax(tops[under])) + vehicle_class.depth_of(spec) + 0.25 * grain_size
@@ -218,7 +227,7 @@ def main() -> None:
     if moving:
 
         def surface_at(x: float) -> float:
-            return treadmill.periodic_surface(x, xs, zs, params["bed"]["length"])
+            return treadmill.periodic_surface(x, xs, zs, treadmill.soil_length(params["bed"]))
     else:
 
         def surface_at(x: float) -> float:

@@ -88,6 +88,7 @@ def surface_profile(
     length: float,
     period: float | None = None,
     periodic_x: bool = False,
+    spheres: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The bed's surface along x under the vehicle's track ``(y_min, y_max)``, from its own grains.
 
@@ -108,20 +109,26 @@ def surface_profile(
     plane half empty. ``period``: a scene periodic across the track of that width
     (positions are not wrapped into the cell; they are here). ``periodic_x``: a bed that
     comes round every ``length`` along x (a treadmill's), its spheres past either end binned
-    at the other.
+    at the other. ``spheres``: rows ``[x, y, z, r]`` to profile instead of the scene's
+    spheres (a treadmill's whole soil, most of which is not in the scene).
 
     Returns the bins' centres, the mean surface and the top envelope.
     """
     low, high = track
-    rows = []
-    for b in O.bodies:
-        if b is None or not isinstance(b.shape, Sphere):
-            continue
-        p = b.state.pos
-        y = p[1] if period is None else (p[1] + period / 2) % period - period / 2
-        if low <= y <= high:
-            rows.append((p[0], y, p[2], b.shape.radius))
-    x, y, z, radius = np.asarray(rows, dtype=float).T
+    if spheres is None:
+        spheres = np.array(
+            [
+                (b.state.pos[0], b.state.pos[1], b.state.pos[2], b.shape.radius)
+                for b in O.bodies
+                if b is not None and isinstance(b.shape, Sphere)
+            ],
+            dtype=float,
+        )
+    x, y, z, radius = np.asarray(spheres, dtype=float).T
+    if period is not None:
+        y = (y + period / 2) % period - period / 2
+    inside = (low <= y) & (y <= high)
+    x, y, z, radius = x[inside], y[inside], z[inside], radius[inside]
     nx, ny = max(1, int(length / cell)), max(1, int((high - low) / cell))
     if periodic_x:
         ix = np.floor(x / length * nx).astype(int) % nx

@@ -10,7 +10,7 @@ import math
 import sys
 
 import numpy as np
-from yade import O, utils
+from yade import O, Sphere, utils
 from yade.minieigenHP import Vector3
 
 from yade_scripts.common import (
@@ -588,32 +588,52 @@ def treadmill_join(params: dict) -> dict:
     from yade_scripts import treadmill
 
     tiles = treadmill.read_tiles(params["inputs"]["bed"], params["bed"])
+    # The window may start at another tile of the soil (its tiles' order is cyclic, every
+    # join kept): so a tile met only at a move can also be watched at rest in the window.
+    first = params.get("first_tile", 0)
+    tiles = (tiles[0][first:] + tiles[0][:first], tiles[1])
     load_bed_scene(params, tiles)
     state, bed = params["treadmill"], params["bed"]
     gravity, depth = params["gravity"], bed["depth"]
     patterns = tiles[0]
 
-    def largest(tiles: list[list[int]], samples: int) -> float:
-        """The largest kinetic ratio of any one of ``tiles`` over ``samples`` samples."""
-        ratios = []
+    def largest_each(tiles: list[list[int]], samples: int) -> list[float]:
+        """Each of ``tiles``' largest kinetic ratio over ``samples`` samples."""
+        ratios = [0.0] * len(tiles)
         for _ in range(samples):
             advance(params["sample_every"])
-            ratios.extend(treadmill.clump_kinetic_ratio(clumps, gravity, depth) for clumps in tiles)
-        return max(ratios)
+            ratios = [
+                max(r, treadmill.clump_kinetic_ratio(c, gravity, depth))
+                for r, c in zip(ratios, tiles, strict=True)
+            ]
+        return ratios
+
+    def largest(tiles: list[list[int]], samples: int) -> float:
+        return max(largest_each(tiles, samples))
+
+    def soil_tile(window_index: int) -> int:
+        """The soil's tile (in the bed file's order) at a place of the window now."""
+        return (window_index + state["shifts"] + first) % len(patterns)
 
     distinct = len({json.dumps(pattern) for pattern in patterns})
     # Each free tile alone, as the released tile is watched alone: a window laid from fresh
     # copies starts with every contact's shear history lost, and each tile relaxes from it.
-    before = largest(state["tiles"][1:-1], params["samples"])
-    behind, moved, after, misplaced = 0.0, 0, [], 0
+    rests = largest_each(state["tiles"][1:-1], params["samples"])
+    before = max(rests)
+    rest_by_tile = {soil_tile(k + 1): ratio for k, ratio in enumerate(rests)}
+    slots = len(O.bodies)
+    behind, moved, after, misplaced, laid_patterns = 0.0, 0, [], 0, []
+    from_pool, released = [], []
     for move in range(params.get("moves", 1)):
-        moved += treadmill.follow(state, patterns, behind + (move + 1) * state["tile_length"], behind)
+        was_parked = {c for ids in state.get("parked", {}).values() for c in ids}
+        moved += treadmill.follow(state, patterns, behind + (move + 1.5) * state["tile_length"], behind)
         after.append(largest([state["tiles"][-2]], params["samples"]))
+        released.append(soil_tile(len(state["tiles"]) - 2))
         # The tile moved ahead is its pattern, laid at the window's new front end.
         front = state["x_rear"] + (len(state["tiles"]) - 1) * state["tile_length"]
         expected = sorted(
             (round(m[0] + front, 9), round(m[1], 9), round(m[2], 9))
-            for clump in patterns[(state["shifts"] - 1) % len(patterns)]
+            for clump in patterns[(len(state["tiles"]) + state["shifts"] - 1) % len(patterns)]
             for m in clump
         )
         laid = sorted(
@@ -626,6 +646,11 @@ def treadmill_join(params: dict) -> dict:
             for b in (O.bodies[member] for member in O.bodies[clump_id].shape.members)
         )
         misplaced += int(laid != expected)
+        from_pool.append(len(was_parked & set(state["tiles"][-1])))
+        laid_patterns.append(soil_tile(len(state["tiles"]) - 1))
+    in_window = {c for tile in state["tiles"] for c in tile}
+    parked = [c for ids in state.get("parked", {}).values() for c in ids]
+    spheres = [b for b in O.bodies if b is not None and isinstance(b.shape, Sphere)]
     return {
         "moved": moved,
         "before": before,
@@ -634,6 +659,25 @@ def treadmill_join(params: dict) -> dict:
         "tiles": len(state["tiles"]),
         "distinct_tiles": distinct,
         "misplaced_moves": misplaced,
+        # The soil's tile each move laid ahead (the window first held tiles 0 .. n-1).
+        "laid_patterns": laid_patterns,
+        "body_slots": [slots, len(O.bodies)],
+        "parked": len(parked),
+        "from_pool": from_pool,
+        # Each free tile's rest in the window as built, and the tile each move released, by
+        # the soil's tile (the bed file's order).
+        "rest_by_tile": rest_by_tile,
+        "released_tiles": released,  # clumps of each moved tile that came from the parked pool
+        "parked_spheres": sum(len(O.bodies[c].shape.members) for c in parked),
+        "parked_in_window": len(in_window & set(parked)),
+        # Grains out of the soil: colliding with nothing, and where they are.
+        "masked_spheres": sum(1 for b in spheres if b.groupMask == 0),
+        "masked_top_z": max((float(b.state.pos[2]) for b in spheres if b.groupMask == 0), default=-1.0),
+        "soil_spheres_by_mask": sum(1 for b in spheres if b.groupMask != 0),
+        "window_spheres": sum(len(O.bodies[c].shape.members) for c in in_window),
+        "interactions_of_masked": sum(
+            1 for i in O.interactions if O.bodies[i.id1].groupMask == 0 or O.bodies[i.id2].groupMask == 0
+        ),
     }
 
 

@@ -117,6 +117,7 @@ properties:
         default: walls
         description: "walls: the whole bed between side walls and the whole vehicle; symmetry: the half at y >= 0 of both against a frictionless plane at the vehicle's mid-width (a wheel's half, one screw of the pair), half the spheres; periodic: a plane-strain slab periodic across its width bed.width, spanned by a wheel without side disks (smooth or straight grousers); reported forces, torques and powers are the whole vehicle's"
       tile_length: {$ref: "#/$defs/positive", default: 0.1, description: "treadmill: length of the periodic tile the window is made of, m; bed.length must be a whole number (3 or more) of tiles"}
+      settled_length: {$ref: "#/$defs/positive", description: "treadmill: length of the soil settled periodic along x that the window's tiles are cut from, m, a whole number of tiles and at least bed.length (default bed.length); the vehicle meets soil it has driven on before only after travelling this far, so a drive longer than the window should have it at least its travel"}
       clearance:
         type: object
         additionalProperties: false
