@@ -5,6 +5,7 @@ from __future__ import annotations
 import copy
 import json
 import re
+import subprocess
 
 import numpy as np
 import pytest
@@ -17,6 +18,9 @@ from analysis.series_io import read_series
 from tests.conftest import TINY_CONFIG, yade_available
 from tests.test_physics import run_check
 from workflows.yade_launch import run_yade
+
+# The environment variable YADE jobs read their injected faults from (yade_scripts/common.py).
+TEST_FAULTS_ENV = "GSL_TEST_FAULTS"
 
 pytestmark = [pytest.mark.yade, pytest.mark.skipif(not yade_available(), reason="YADE not installed")]
 
@@ -129,10 +133,23 @@ def drive(tmp_path, config: dict, bed=None, run_id: str = "set1_speed1_seed1") -
     return run, json.loads((tmp_path / "summary.json").read_text())
 
 
-def test_a_treadmill_run_drives_past_its_window_with_a_constant_number_of_spheres(tmp_path, window_bed):
+def window_run_config() -> dict:
     config = window_config()
     config["simulation"]["drive"] = {"tau": 20.0}
-    run, summary = drive(tmp_path, config, bed=window_bed[0])
+    return config
+
+
+@pytest.fixture(scope="module")
+def window_run(tmp_path_factory, window_bed):
+    """A run on the shared soil, uninterrupted: its folder, spec and summary."""
+    folder = tmp_path_factory.mktemp("window-run")
+    run, summary = drive(folder, window_run_config(), bed=window_bed[0])
+    return folder, run, summary
+
+
+def test_a_treadmill_run_drives_past_its_window_with_a_constant_number_of_spheres(window_bed, window_run):
+    tmp_path, run, summary = window_run
+    config = window_run_config()
     tile = json.loads((window_bed[0] / "tile.json").read_text())
     assert summary["bed_mode"] == "treadmill" and summary["termination"] == "duration"
     assert summary["treadmill_tiles_moved"] >= 2
@@ -167,6 +184,37 @@ def test_a_treadmill_run_drives_past_its_window_with_a_constant_number_of_sphere
     # Each move's released tile is watched (all but a move too near the drive's end).
     joins = summary["treadmill_join_kinetic_ratios"]
     assert len(joins) >= summary["treadmill_tiles_moved"] - 1 and joins and min(joins) >= 0
+
+
+def test_a_treadmill_run_stopped_between_its_tile_moves_resumes_to_the_last_bit(
+    tmp_path, window_bed, window_run, monkeypatch
+):
+    """Stopped (an injected SIGTERM) after the window laid tiles from its pool, resumed from
+    its checkpoint: the treadmill's state (tiles, parked clumps, their masks) comes back whole."""
+    _, _, uninterrupted = window_run
+    moves = [row[0] for row in uninterrupted["treadmill_moves"]]  # iterations of the tile moves
+    assert len(moves) >= 2
+    monkeypatch.setenv(TEST_FAULTS_ENV, json.dumps({"run": {"stop_after_steps": moves[1] + 1}}))
+    with pytest.raises(subprocess.CalledProcessError):
+        drive(tmp_path, window_run_config(), bed=window_bed[0])
+    assert (tmp_path / "checkpoint.yade.gz").exists() and not (tmp_path / "summary.json").exists()
+    monkeypatch.delenv(TEST_FAULTS_ENV)
+    _, resumed = drive(tmp_path, window_run_config(), bed=window_bed[0])
+    assert resumed["resumes"] and resumed["resumes"][0]["iteration"] > moves[1]
+    assert resumed["treadmill_moves"][-1][0] == uninterrupted["treadmill_moves"][-1][0]
+    for key in (
+        "power_mean",
+        "velocity_mean",
+        "sinkage_mean",
+        "soil_rounds",
+        "treadmill_join_kinetic_ratios",
+    ):
+        assert resumed[key] == uninterrupted[key], key
+    ours = read_series(tmp_path / "timeseries.csv")
+    theirs = read_series(window_run[0] / "timeseries.csv")
+    assert ours.shape == theirs.shape
+    for name in ("tau", "x", "sinkage", "power", "velocity"):
+        np.testing.assert_array_equal(ours[name].to_numpy(), theirs[name].to_numpy(), err_msg=name)
 
 
 def test_a_fresh_tile_joins_on_a_slab_without_setting_the_window_moving(tmp_path):
