@@ -34,9 +34,10 @@ bed:
   lateral: periodic
   tile_length: 0.0465
   length: 0.465
-  # The soil the window's tiles come from: 26 tiles (1.209 m), more than the 3 turns' travel
-  # at no slip (3 pi D = 1.169 m), so no run drives on soil it has met (soil_rounds < 1).
-  settled_length: 1.209
+  # The soil the window's tiles come from: 34 tiles (1.581 m), more than the 3 turns' travel
+  # at the grouser tips' radius (6 pi x 0.079 m = 1.49 m: the wheel rides on its grousers,
+  # faster than its rim turns), so no run drives on soil it has met (soil_rounds < 1).
+  settled_length: 1.581
   width: 0.0465
   depth: 0.062
   # Half the schema's clearances: a window of 10 tiles instead of 14, half the depth.

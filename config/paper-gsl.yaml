@@ -29,9 +29,10 @@ bed:
   lateral: symmetry
   tile_length: 0.1
   length: 1.3
-  # The soil the tiles come from: more than the 0.32 m wheel's 3 turns at no slip (3.02 m),
-  # so no run drives on soil it has met; it costs only the beds' settling (2.4 times).
-  settled_length: 3.1
+  # The soil the tiles come from: more than the 0.32 m wheel's 3 turns at its grouser tips'
+  # radius (6 pi x 0.173 m = 3.26 m), so no run drives on soil it has met; it costs only
+  # the beds' settling (2.7 times).
+  settled_length: 3.5
   width: 0.4
   depth: 0.225
   max_settle_tau: 45.0
