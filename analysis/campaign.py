@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from analysis import clearance, config_checks, fields, gsl, lateral
-from analysis.clumps import mean_grain_size, smallest_member_radius
+from analysis.clumps import mean_grain_size, smallest_member_radius, soil_length
 from analysis.config import load_config
 
 # The grammar of run and bed ids (see `expand`), for Snakemake's wildcard constraints.
@@ -157,7 +157,7 @@ def settled_bed(bed: dict) -> dict:
     """
     if bed["mode"] != "treadmill":
         return bed
-    return {**bed, "length": bed.get("settled_length", bed["length"])}
+    return {**bed, "length": soil_length(bed)}
 
 
 def derive_sets(config: dict) -> list[dict]:

@@ -136,6 +136,12 @@ def generated_sphere_count(bed: dict, clumps: dict) -> int:
     return 2 * counts["bispheres"] + len(TETRA_DIRECTIONS) * counts["tetraspheres"]
 
 
+def soil_length(bed: dict) -> float:
+    """A treadmill's soil: the settled length its window's tiles are cut from (``bed.settled_length``,
+    by default the window's ``bed.length``), the travel after which the vehicle meets soil it has met."""
+    return float(bed.get("settled_length", bed["length"]))
+
+
 def cut_tiles(
     grains: list[list[list[float]]], tile_length: float, count: int
 ) -> list[list[list[list[float]]]]:

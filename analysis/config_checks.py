@@ -9,6 +9,7 @@ from __future__ import annotations
 import math
 
 from analysis import clearance, kinds, lateral
+from analysis.clumps import soil_length
 from analysis.config import ConfigError
 
 REL_TOL = 1e-6
@@ -140,7 +141,7 @@ def check_box(config: dict, sets: list[dict], grain: float) -> None:
                 f"config key bed.tile_length: {bed['tile_length']} m must divide bed.length "
                 f"({bed['length']} m) into a whole number of tiles, at least 3"
             )
-        settled = bed.get("settled_length", bed["length"])
+        settled = soil_length(bed)
         settled_tiles = settled / bed["tile_length"]
         if abs(settled_tiles - round(settled_tiles)) > 1e-9 * settled_tiles or settled < bed["length"] * (
             1 - 1e-9

@@ -12,6 +12,7 @@ import math
 import numpy as np
 
 from analysis import quantities, steady, validity
+from analysis.clumps import soil_length
 
 # Summary keys that depend on the process and machine, not on the run's parameters: two runs
 # of the same parameters differ in these only.
@@ -87,9 +88,7 @@ def summarize(series: np.ndarray, params: dict) -> dict:
     # drives on soil it has met before, a correlation the effective samples do not see.
     bed = params["bed"]
     driven = abs(at(-1, "x") - float(series[0, COLUMN["x"]])) if len(window) else 0.0
-    out["soil_rounds"] = (
-        driven / float(bed.get("settled_length", bed["length"])) if bed["mode"] == "treadmill" else math.nan
-    )
+    out["soil_rounds"] = driven / soil_length(bed) if bed["mode"] == "treadmill" else math.nan
     for quantity in quantities.AVERAGED:
         column = window[:, COLUMN[quantity.name]]
         mean, se = steady.mean_and_se(column)

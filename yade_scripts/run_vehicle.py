@@ -27,6 +27,7 @@ from yade import O
 from yade.minieigenHP import Vector3
 
 from analysis import gsl, kinds, lateral, quantities, run_summary, series_io
+from analysis.clumps import soil_length
 from analysis.series_io import Series
 from yade_scripts import treadmill
 from yade_scripts.checkpoint import Checkpointer
@@ -114,7 +115,7 @@ def start_run(params: dict, vehicle_class, tiles: tuple[list, float] | None):
         xs, surface, tops = surface_profile(
             (track["y_min"], track["y_max"]),
             grain_size,
-            treadmill.soil_length(bed),
+            soil_length(bed),
             period=period,
             periodic_x=True,
             spheres=soil,
@@ -227,7 +228,7 @@ def main() -> None:
     if moving:
 
         def surface_at(x: float) -> float:
-            return treadmill.periodic_surface(x, xs, zs, treadmill.soil_length(params["bed"]))
+            return treadmill.periodic_surface(x, xs, zs, soil_length(params["bed"]))
     else:
 
         def surface_at(x: float) -> float:

@@ -31,7 +31,7 @@ from yade import O, utils
 from yade.minieigenHP import Matrix3, Quaternion, Vector3
 
 from analysis import lateral
-from analysis.clumps import clump_kind, cut_tiles, spares_needed
+from analysis.clumps import clump_kind, cut_tiles, soil_length, spares_needed
 from yade_scripts.common import facet_rectangle, side_walls
 from yade_scripts.rigid import rigid_fit
 from yade_scripts.tiles import tile_grains
@@ -45,7 +45,7 @@ def read_tiles(path: str, bed: dict) -> tuple[list, float]:
     Returns each tile's clumps (members as JSON-able ``[x, y, z, r]``, x from the tile's
     start: :func:`analysis.clumps.cut_tiles`) and the height of the periodic cell the bed
     settled in. The bed must have settled periodic over the soil's length
-    (:func:`soil_length`).
+    (:func:`analysis.clumps.soil_length`).
     """
     O.load(path)
     grains = [[[*map(float, centre), radius] for centre, radius in clump] for clump in tile_grains()]
@@ -57,11 +57,6 @@ def read_tiles(path: str, bed: dict) -> tuple[list, float]:
             f"{soil_length(bed):.6g} m (bed.settled_length, or bed.length without it: settle it again)"
         )
     return cut_tiles(grains, bed["tile_length"], round(soil_length(bed) / bed["tile_length"])), height
-
-
-def soil_length(bed: dict) -> float:
-    """The length of soil the window's tiles are cut from: the travel after which the soil comes round."""
-    return float(bed.get("settled_length", bed["length"]))
 
 
 def soil_spheres(patterns: list, tile_length: float) -> np.ndarray:
@@ -362,5 +357,5 @@ def clump_kinetic_ratio(clump_ids: list[int], gravity: float, height: float) -> 
 
 def periodic_surface(x: float, xs: np.ndarray, zs: np.ndarray, period: float) -> float:
     """The bed surface at ``x`` from the soil's profile: the soil comes round every ``period``
-    (:func:`soil_length`), its profile interpolated across the period's end as across any bin."""
+    (:func:`analysis.clumps.soil_length`), its profile interpolated across the period's end."""
     return float(np.interp(x, xs, zs, period=period))
