@@ -142,23 +142,71 @@ def soil_length(bed: dict) -> float:
     return float(bed.get("settled_length", bed["length"]))
 
 
+def tile_places(grains: list[list[list[float]]], tile_length: float, count: int) -> list[tuple[int, int]]:
+    """Where :func:`cut_tiles` puts each clump: its tile along x and its index in that tile.
+
+    The tile is ``floor`` of the clump's members' mean x over ``tile_length``, not
+    reduced modulo ``count`` (a clump wrapped into the cell may lie a tile outside it);
+    the index counts the clumps before it in tile ``k mod count``, in ``grains``' order.
+    """
+    filled = [0] * count
+    places = []
+    for members in grains:
+        k = math.floor(math.fsum(m[0] for m in members) / len(members) / tile_length)
+        places.append((k, filled[k % count]))
+        filled[k % count] += 1
+    return places
+
+
 def cut_tiles(
     grains: list[list[list[float]]], tile_length: float, count: int
 ) -> list[list[list[list[float]]]]:
     """A bed settled periodic along x over ``count`` tiles, cut into its tiles.
 
     ``grains``: each clump's members as ``[x, y, z, r]``. Each clump goes to the tile its
-    members' mean centre lies in, its members' x taken from that tile's start: tile ``k``
-    laid with its start at ``x0`` is its grains at ``x + x0``, and the tiles laid in
-    order, ``L`` apart, give back the settled bed, whose last tile joins its first as the
-    settled period did.
+    members' mean centre lies in (:func:`tile_places`), its members' x taken from that
+    tile's start: tile ``k`` laid with its start at ``x0`` is its grains at ``x + x0``,
+    and the tiles laid in order, ``L`` apart, give back the settled bed, whose last tile
+    joins its first as the settled period did.
     """
     tiles: list[list[list[list[float]]]] = [[] for _ in range(count)]
-    for members in grains:
-        k = math.floor(math.fsum(m[0] for m in members) / len(members) / tile_length)
+    for members, (k, _) in zip(grains, tile_places(grains, tile_length, count), strict=True):
         start = k * tile_length
         tiles[k % count].append([[m[0] - start, m[1], m[2], m[3]] for m in members])
     return tiles
+
+
+def soil_contacts(
+    places: list[tuple[int, int]], count: int, contacts: list[tuple]
+) -> tuple[list[list[tuple]], int]:
+    """The settled bed's contacts, each given to the tile that lays it, oriented to be laid again.
+
+    ``places``: each clump's tile and index (:func:`tile_places`); ``contacts``: the
+    settled grain-grain contacts as ``(clump a, member of a, clump b, member of b, periods,
+    history, stiffness)``, ``periods`` the whole soil periods the image of ``b`` touching
+    ``a`` lies ahead of ``a``'s cell (its clump's wrap and the contact's cell distance),
+    ``history`` the contact's vectors (elastic shear force, bending and twisting moments)
+    as YADE holds them for ``a`` first (``id1``; they change sign with the order), and
+    ``stiffness`` whatever the history is to be scaled by (passed on as it is). A contact
+    belongs to the later of its two tiles (the ``owner``, laid after or with the
+    ``partner``, ``d`` = 0 or 1 tiles behind it), and is returned per owner tile as ``(d,
+    partner clump index, member, owner clump index, member, history, stiffness)``, the
+    history for the partner's grain first (negated where ``a`` was the owner's). Contacts
+    more than one tile apart (none on tiles longer than a clump) are left out and counted.
+    """
+    owned: list[list[tuple]] = [[] for _ in range(count)]
+    skipped = 0
+    for clump_a, member_a, clump_b, member_b, periods, history, stiffness in contacts:
+        (tile_a, index_a), (tile_b, index_b) = places[clump_a], places[clump_b]
+        d = tile_b + periods * count - tile_a
+        if d in (0, 1):
+            owned[tile_b % count].append((d, index_a, member_a, index_b, member_b, list(history), stiffness))
+        elif d == -1:
+            turned = [-v for v in history]
+            owned[tile_a % count].append((1, index_b, member_b, index_a, member_a, turned, stiffness))
+        else:
+            skipped += 1
+    return owned, skipped
 
 
 def clump_kind(members: list) -> str:

@@ -14,8 +14,10 @@ from analysis.clumps import (
     gibbs_surface,
     mean_clump_volume,
     reference_levels,
+    soil_contacts,
     spares_needed,
     split_kinds,
+    tile_places,
     top_up_count,
 )
 from tests.conftest import TINY_CONFIG
@@ -118,6 +120,40 @@ def test_tiles_cut_from_a_periodic_bed_laid_in_order_give_the_bed_back(tiles, cl
         shifts = [(a[0] - b[0]) / period for a, b in zip(clump, grains[i], strict=True)]
         assert all(abs(shift - round(shifts[0])) < 1e-9 for shift in shifts) and abs(round(shifts[0])) <= 1
         assert [m[1:] for m in clump] == [m[1:] for m in grains[i]]
+
+
+def test_each_settled_contact_goes_to_the_later_of_its_tiles_oriented_from_the_earlier_one():
+    """The contacts a treadmill lays again with their history (``analysis.clumps.soil_contacts``).
+
+    Three tiles 0.05 m long; clumps named by y. A contact inside a tile stays as YADE held it;
+    one whose first grain is in the later tile is turned round (history negated); one across
+    the soil's period (the second grain's image a period ahead) joins the last tile to the
+    first; one two tiles apart is counted, not kept.
+    """
+    length, count = 0.05, 3
+    # Clumps (one member each) at x: tile 0, tile 0, tile 1, tile 2, and a clump wrapped just below 0.
+    grains = [[[x, float(i), 0.0, 0.005]] for i, x in enumerate([0.01, 0.04, 0.06, 0.13, -0.001])]
+    places = tile_places(grains, length, count)
+    assert places == [(0, 0), (0, 1), (1, 0), (2, 0), (-1, 1)]  # the last is tile 2's second
+    cut = cut_tiles(grains, length, count)
+    for clump, (k, index) in zip(grains, places, strict=True):  # the same places as the cut's
+        assert cut[k % count][index][0][1] == clump[0][1]
+    history = [1.0, 2.0, 3.0, 0.1, 0.2, 0.3, 0.01, 0.02, 0.03]
+    negated = [-v for v in history]
+    k = (5.0, 0.5, 0.05)  # the contact's stiffnesses, passed on
+    contacts = [
+        (0, 0, 1, 0, 0, history, k),  # inside tile 0
+        (2, 0, 1, 0, 0, history, k),  # tile 1's grain first, tile 0's second: turned round
+        (1, 0, 2, 0, 0, history, k),  # tile 0 to tile 1
+        (3, 0, 0, 0, 1, history, k),  # tile 2 to tile 0's image a period ahead
+        (4, 0, 3, 0, -1, history, k),  # the wrapped clump and tile 2's image a period behind: one tile
+        (0, 0, 3, 0, 0, history, k),  # tiles 0 and 2 in one period: two tiles apart
+    ]
+    owned, skipped = soil_contacts(places, count, contacts)
+    assert skipped == 1
+    assert owned[0] == [(0, 0, 0, 1, 0, history, k), (1, 0, 0, 0, 0, history, k)]
+    assert owned[1] == [(1, 1, 0, 0, 0, negated, k), (1, 1, 0, 0, 0, history, k)]
+    assert owned[2] == [(0, 1, 0, 0, 0, history, k)]
 
 
 BI, TETRA = [[0, 0, 0, 0.0035]] * 2, [[0, 0, 0, 0.004]] * 4

@@ -181,6 +181,9 @@ def test_a_treadmill_run_drives_past_its_window_with_a_constant_number_of_sphere
     driven = series["x"].iloc[-1] - series["x"].iloc[0]
     assert summary["soil_rounds"] == pytest.approx(driven / (SOIL_TILES * WINDOW[0]), rel=1e-6)
     assert 0 < summary["soil_rounds"] < 1
+    # Every tile it laid found its settled contacts again and gave them their history.
+    laid, missing = summary["treadmill_contacts_laid"]
+    assert laid > 0 and missing == 0
     # Each move's released tile is watched (all but a move too near the drive's end).
     joins = summary["treadmill_join_kinetic_ratios"]
     assert len(joins) >= summary["treadmill_tiles_moved"] - 1 and joins and min(joins) >= 0
@@ -208,6 +211,7 @@ def test_a_treadmill_run_stopped_between_its_tile_moves_resumes_to_the_last_bit(
         "sinkage_mean",
         "soil_rounds",
         "treadmill_join_kinetic_ratios",
+        "treadmill_contacts_laid",
     ):
         assert resumed[key] == uninterrupted[key], key
     ours = read_series(tmp_path / "timeseries.csv")
@@ -215,6 +219,26 @@ def test_a_treadmill_run_stopped_between_its_tile_moves_resumes_to_the_last_bit(
     assert ours.shape == theirs.shape
     for name in ("tau", "x", "sinkage", "power", "velocity"):
         np.testing.assert_array_equal(ours[name].to_numpy(), theirs[name].to_numpy(), err_msg=name)
+
+
+def watch_joins(tmp_path, folder, config: dict, *, moves: int) -> tuple[dict, dict]:
+    """A window of ``config``'s reference run on the bed settled in ``folder``, moved on ``moves`` tiles.
+
+    With no vehicle (``vehicle_checks.treadmill_join``). Returns its result and the bed's metadata.
+    """
+    run = campaign.expand(config_module.validate(config)).runs["set1_speed1_seed1"]
+    inputs = {"bed": str(folder / "tile.yade.gz"), "meta": str(folder / "tile.json")}
+    keys = ("material", "timestep_safety", "rolling_radius", "gravity", "bed")
+    result = run_check(
+        tmp_path,
+        "treadmill_join",
+        **{k: run[k] for k in keys},
+        inputs=inputs,
+        samples=20,
+        sample_every=50,
+        moves=moves,
+    )
+    return result, json.loads((folder / "tile.json").read_text())
 
 
 def test_a_fresh_tile_joins_on_a_slab_without_setting_the_window_moving(tmp_path):
@@ -225,31 +249,23 @@ def test_a_fresh_tile_joins_on_a_slab_without_setting_the_window_moving(tmp_path
     config = treadmill_config(*WINDOW)
     config["bed"].update(lateral="periodic", width=0.06)
     settle(tmp_path, config)
-    folder = tmp_path
-    run = campaign.expand(config_module.validate(config)).runs["set1_speed1_seed1"]
-    tile = json.loads((folder / "tile.json").read_text())
-    inputs = {"bed": str(folder / "tile.yade.gz"), "meta": str(folder / "tile.json")}
-    keys = ("material", "timestep_safety", "rolling_radius", "gravity", "bed")
     # Three moves: a tile moved ahead is released only at the next move, where a misplaced grain shows.
-    result = run_check(
-        tmp_path,
-        "treadmill_join",
-        **{k: run[k] for k in keys},
-        inputs=inputs,
-        samples=20,
-        sample_every=50,
-        moves=3,
-    )
+    result, tile = watch_joins(tmp_path, tmp_path, config, moves=3)
     assert result["moved"] == 3 and result["tiles"] == 5
     # Five different tiles, cut from the bed settled over the window: not one tile five times;
     # each moved ahead is laid as its own pattern, in the cut's order.
     assert result["distinct_tiles"] == 5 and result["misplaced_moves"] == 0
-    # The window's tiles, laid with fresh contacts, rest about as the settled bed did (each
-    # tile's kinetic energy over its own M g h under twice the bed's at-rest tolerance), and
-    # the tile released against a fresh one gains less than that tolerance over them: no spike.
+    # Every settled contact of a laid tile found again and given its history, at the build
+    # and at each move: the window is the settled bed, contact forces included.
+    laid, missing = result["contacts_laid"]
+    assert missing == 0 and laid > result["contacts_laid_at_build"][0] > 0, result
+    # So the window's tiles rest as the settled bed did, and the tile released against a
+    # fresh one stays under the bed's at-rest tolerance (each tile's kinetic energy over its
+    # own M g h): no spike at a join. Laid without their history (before session 16), the
+    # tiles relaxed to 6.0e-5 and the joins reached 1.5e-4 on this bed; with it, 0.9e-5 and 9.1e-5.
     tolerance = tile["kinetic_tolerance"]
-    assert tile["kinetic_over_potential"] < tolerance and result["before"] < 2 * tolerance, result
-    assert result["after"] - result["before"] < tolerance and result["after"] < 2 * tolerance, result
+    assert tile["kinetic_over_potential"] < tolerance and result["before"] < tolerance, result
+    assert result["after"] < tolerance, result
 
 
 def test_a_soil_longer_than_the_window_lays_each_of_its_tiles_in_turn_from_a_fixed_pool(tmp_path, window_bed):
@@ -261,28 +277,10 @@ def test_a_soil_longer_than_the_window_lays_each_of_its_tiles_in_turn_from_a_fix
     """
     tile_length, tiles = WINDOW
     config = window_config()
-    folder, spec = window_bed
     run = campaign.expand(config_module.validate(config)).runs["set1_speed1_seed1"]
     assert run["bed"]["length"] == pytest.approx(tiles * tile_length)  # the run lays the window
-    tile = json.loads((folder / "tile.json").read_text())
-    inputs = {"bed": str(folder / "tile.yade.gz"), "meta": str(folder / "tile.json")}
-    keys = ("material", "timestep_safety", "rolling_radius", "gravity", "bed")
     moves = tiles + 1  # round the whole soil and onto its first tile again
-
-    def watch(first_tile: int, moves: int) -> dict:
-        (tmp_path / f"from{first_tile}").mkdir()
-        return run_check(
-            tmp_path / f"from{first_tile}",
-            "treadmill_join",
-            **{k: run[k] for k in keys},
-            inputs=inputs,
-            samples=20,
-            sample_every=50,
-            moves=moves,
-            first_tile=first_tile,
-        )
-
-    result = watch(0, moves)
+    result, tile = watch_joins(tmp_path, window_bed[0], config, moves=moves)
     assert result["moved"] == moves and result["tiles"] == tiles and result["distinct_tiles"] == 2 * tiles
     # Tiles 5 .. 9 of the soil, then its first again: each laid exactly as the soil settled it.
     assert result["laid_patterns"] == [*range(tiles, 2 * tiles), 0] and result["misplaced_moves"] == 0
@@ -293,20 +291,16 @@ def test_a_soil_longer_than_the_window_lays_each_of_its_tiles_in_turn_from_a_fix
     assert result["masked_top_z"] < 0
     assert result["soil_spheres_by_mask"] == result["window_spheres"]
     assert result["interactions_of_masked"] == 0
-    # A join is judged against the same tile's own rest: the window started at the soil's
-    # fifth tile has tiles 5-7 free from the start. Tiles differ in how much they relax once
-    # their contacts are fresh (on the soil this was written on, tile 5 reached 2.2e-4 M g h
-    # at rest and 1.8e-4 at its join, every other tile 2e-5 to 8e-5).
-    rests = {int(k): v for k, v in watch(tiles - 1, 1)["rest_by_tile"].items()}
-    rests.update({int(k): v for k, v in result["rest_by_tile"].items()})
-    assert sorted(rests) == [1, 2, 3, 5, 6, 7]
+    # Each tile laid with its settled contacts' history (none missing): the free tiles rest,
+    # and each released tile stays, under the bed's at-rest tolerance. Laid without it
+    # (session 15), one tile of this soil relaxed to 2.2e-4 M g h; with it every tile is
+    # under 4e-5 at rest and at its join.
+    laid, missing = result["contacts_laid"]
+    assert missing == 0 and laid > result["contacts_laid_at_build"][0] > 0, result
     tolerance = tile["kinetic_tolerance"]
-    joins = dict(zip(result["released_tiles"], result["afters"], strict=True))
-    assert sorted(joins) == list(range(tiles - 1, 2 * tiles))
-    for k in (5, 6, 7):
-        assert joins[k] - rests[k] < tolerance, (k, joins[k], rests[k])
-    assert max(joins.values()) - max(rests.values()) < tolerance, (joins, rests)
-    assert max(rests.values()) < 3 * tolerance, rests
+    assert result["released_tiles"] == list(range(tiles - 1, 2 * tiles))
+    assert max(result["rest_by_tile"].values()) < tolerance, result["rest_by_tile"]
+    assert max(result["afters"]) < tolerance, result["afters"]
 
 
 def test_a_plane_strain_slab_is_periodic_across_and_its_wheel_carries_its_share(tmp_path):

@@ -56,22 +56,21 @@ from yade_scripts.sampling import read_vehicle, sample_row, step, surface_profil
 from yade_scripts.vehicles import attach_vehicle, build_vehicle, vehicle_class
 
 
-def load_bed_scene(
-    params: dict, tiles: tuple[list, float] | None = None
-) -> tuple[dict[str, int], float, dict]:
+def load_bed_scene(params: dict, tiles: treadmill.Soil | None = None) -> tuple[dict[str, int], float, dict]:
     """Load the settled bed, add the wheel material, set the run's engines and time step.
 
     A treadmill bed is built from its settled tiles instead (``treadmill.build_window``;
-    ``tiles``: what :func:`treadmill.read_tiles` gave, read here if None), its state left in
-    ``params["treadmill"]``. Returns the material ids, the critical time step and the bed's
-    metadata.
+    ``tiles``: what :func:`treadmill.read_tiles` gave, read here if None), its state left
+    in ``params["treadmill"]``; its contacts get their settled history at its first step
+    (``treadmill.lay_window_contacts``, once every body is in the scene). Returns the
+    material ids, the critical time step and the bed's metadata.
     """
     bed = params["bed"]
     bed_meta = read_bed_meta(params)
     if bed["mode"] == "treadmill":
-        patterns, cell_height = tiles or treadmill.read_tiles(params["inputs"]["bed"], bed)
+        soil = tiles or treadmill.read_tiles(params["inputs"]["bed"], bed)
         ids = add_materials(params["material"], bed["lateral"])
-        params["treadmill"] = treadmill.build_window(patterns, bed=bed, ids=ids, cell_height=cell_height)
+        params["treadmill"] = treadmill.build_window(soil, bed=bed, ids=ids)
     else:
         O.load(params["inputs"]["bed"])
         ids = material_ids()
@@ -96,7 +95,7 @@ def read_bed_meta(params: dict) -> dict:
         return json.load(handle)
 
 
-def start_run(params: dict, vehicle_class, tiles: tuple[list, float] | None):
+def start_run(params: dict, vehicle_class, tiles: treadmill.Soil | None):
     """A fresh run: the bed loaded, its surface profiled, the vehicle placed above it and held.
 
     ``tiles``: a treadmill bed's (:func:`treadmill.read_tiles`; required for one). Returns the vehicle and the
@@ -111,7 +110,7 @@ def start_run(params: dict, vehicle_class, tiles: tuple[list, float] | None):
     if bed["mode"] == "treadmill":
         # The whole soil's profile, periodic over its length: the vehicle drives onto tiles
         # that are not laid yet.
-        soil = treadmill.soil_spheres(tiles[0], bed["tile_length"])
+        soil = treadmill.soil_spheres(tiles.patterns, bed["tile_length"])
         xs, surface, tops = surface_profile(
             (track["y_min"], track["y_max"]),
             grain_size,
@@ -136,6 +135,9 @@ def start_run(params: dict, vehicle_class, tiles: tuple[list, float] | None):
         spec, ids["wheel"], np.array([x0, 0.0, z0]), params["material"]["grain_wheel"]["rolling_friction"]
     )
     vehicle.hold()
+    if bed["mode"] == "treadmill":
+        # After the vehicle is in: the step sizes YADE's force container to every body.
+        treadmill.lay_window_contacts(params["treadmill"], tiles)
     state = {
         "phase": "lowering",
         "vehicle": vehicle.ids(),
@@ -285,7 +287,7 @@ def main() -> None:
             join = treadmill.watch_join(moving, gravity=gravity, depth=bed["depth"])
             if join is not None:
                 log(f"treadmill: released tile's kinetic energy after the join at most {join:.2g} of M g h")
-        if moving and treadmill.follow(moving, tiles[0], x, state["start_x"]):
+        if moving and treadmill.follow(moving, tiles, x, state["start_x"]):
             # Where and when, and what the window holds: the benchmark's DEM steps per
             # second, sphere count, memory and body slots (ids ever given) against distance.
             moving.setdefault("moves", []).append(
@@ -356,6 +358,8 @@ def main() -> None:
             "treadmill_moves": moving.get("moves", []) if moving else [],
             # Each move's released tile: its largest kinetic energy over M g h after the join.
             "treadmill_join_kinetic_ratios": moving.get("join_kinetic_ratios", []) if moving else [],
+            # The laid tiles' contacts given their settled history, and those not found.
+            "treadmill_contacts_laid": moving.get("contacts_laid", [0, 0]) if moving else [0, 0],
             "field_samples": recorder.sums.samples if recorder is not None else 0,
             # CPU seconds this attempt spent binning fields, and this attempt's CPU seconds:
             # what the fields cost (a resumed run's earlier attempts are not in either).

@@ -15,20 +15,33 @@ import numpy as np
 from yade import O, Sphere
 
 
-def tile_grains() -> list[list[tuple[np.ndarray, float]]]:
-    """The clumps of the (periodic) scene: each a list of (member centre, radius), wrapped into the cell."""
-    length = O.cell.size[0]
-    clumps: dict[int, list[tuple[np.ndarray, float]]] = {}
+def clump_members() -> dict[int, list[int]]:
+    """Each clump's (or lone sphere's) id and its spheres' ids, in id order (their clumping order)."""
+    clumps: dict[int, list[int]] = {}
     for b in O.bodies:
         if b is None or not isinstance(b.shape, Sphere):
             continue
-        clumps.setdefault(b.clumpId if b.isClumpMember else b.id, []).append(
-            (np.array(b.state.pos), float(b.shape.radius))
-        )
+        clumps.setdefault(b.clumpId if b.isClumpMember else b.id, []).append(b.id)
+    return clumps
+
+
+def cell_wrap(clump_id: int) -> float:
+    """How far along x a clump's centre lies past the cell's start, in whole cell lengths (m)."""
+    length = O.cell.size[0]
+    return math.floor(float(O.bodies[clump_id].state.pos[0]) / length) * length
+
+
+def tile_grains() -> list[list[tuple[np.ndarray, float]]]:
+    """The clumps of the (periodic) scene: each a list of (member centre, radius), wrapped into the cell.
+
+    In :func:`clump_members`' order.
+    """
     wrapped = []
-    for clump_id, members in clumps.items():
-        shift = math.floor(float(O.bodies[clump_id].state.pos[0]) / length) * length
-        wrapped.append([(centre - np.array([shift, 0.0, 0.0]), radius) for centre, radius in members])
+    for clump_id, members in clump_members().items():
+        shift = np.array([cell_wrap(clump_id), 0.0, 0.0])
+        wrapped.append(
+            [(np.array(O.bodies[m].state.pos) - shift, float(O.bodies[m].shape.radius)) for m in members]
+        )
     return wrapped
 
 

@@ -7,9 +7,13 @@ freedom blocked): the front one keeps the exact settled state the next tile join
 on, the rear one holds the rut's end. Once the vehicle is one tile further from
 the rear edge than where it started, the rear tile's clumps are moved ahead of the
 front one and put back exactly as the settled bed had them (positions,
-orientations, at rest, their contacts dropped): a fresh copy of that tile, whose
+orientations, at rest, their old contacts dropped): a fresh copy of that tile, whose
 back face is the one the front tile's front face settled against across the
-period. The next tile becomes the held rear one and the old front tile is released.
+period. The next tile becomes the held rear one. At the next sample, once a step
+has made the new tile's contacts, each is given the settled bed's history for it
+(Hertz-Mindlin's elastic shear force and rolling moments), and the old front tile
+is released: the tiles then lie as the settled bed did, contact forces included,
+and do not relax from contacts that have lost their shear.
 So the vehicle drives on ``n`` different tiles, the settled bed again each window
 length, not on one tile over and over (a soil periodic at the tile's few grains,
 whose runs would sample the packing of a single tile). Moved, not erased and
@@ -24,6 +28,7 @@ far the vehicle drives. Runs inside YADE.
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 import yade
@@ -31,32 +36,142 @@ from yade import O, utils
 from yade.minieigenHP import Matrix3, Quaternion, Vector3
 
 from analysis import lateral
-from analysis.clumps import clump_kind, cut_tiles, soil_length, spares_needed
+from analysis.clumps import clump_kind, cut_tiles, soil_contacts, soil_length, spares_needed, tile_places
 from yade_scripts.common import facet_rectangle, side_walls
 from yade_scripts.rigid import rigid_fit
-from yade_scripts.tiles import tile_grains
+from yade_scripts.tiles import cell_wrap, clump_members, tile_grains
 
 HELD = "xyzXYZ"
+# The collision mask of every grain (YADE's default), restored on a parked clump laid again.
+GRAIN_MASK = 1
 
 
-def read_tiles(path: str, bed: dict) -> tuple[list, float]:
-    """The tiles of a settled treadmill bed file, cut as the window lays them (clears ``O``).
+class Soil(NamedTuple):
+    """A settled treadmill soil as the window lays it (:func:`read_tiles`)."""
 
-    Returns each tile's clumps (members as JSON-able ``[x, y, z, r]``, x from the tile's
-    start: :func:`analysis.clumps.cut_tiles`) and the height of the periodic cell the bed
-    settled in. The bed must have settled periodic over the soil's length
-    (:func:`analysis.clumps.soil_length`).
+    patterns: list  # each tile's clumps, members as [x, y, z, r], x from the tile's start
+    cell_height: float  # of the periodic cell the bed settled in
+    contacts: list  # per tile, the settled contacts it lays (analysis.clumps.soil_contacts)
+
+
+def read_tiles(path: str, bed: dict) -> Soil:
+    """A settled treadmill bed file's tiles, cut as the window lays them, and contacts (clears ``O``).
+
+    Each tile's clumps are :func:`analysis.clumps.cut_tiles`' cut; each tile's contacts are
+    the settled grain-grain contacts inside it and with the tile before it, their shear
+    and rolling history with them (:func:`settled_contacts`). The bed must have settled
+    periodic over the soil's length (:func:`analysis.clumps.soil_length`).
     """
     O.load(path)
     grains = [[[*map(float, centre), radius] for centre, radius in clump] for clump in tile_grains()]
     length, height = float(O.cell.size[0]), float(O.cell.size[2])
-    O.reset()
     if not math.isclose(length, soil_length(bed), rel_tol=1e-9):
+        O.reset()
         raise SystemExit(
             f"treadmill: the bed file settled periodic over {length:.6g} m, not over the soil's "
             f"{soil_length(bed):.6g} m (bed.settled_length, or bed.length without it: settle it again)"
         )
-    return cut_tiles(grains, bed["tile_length"], round(soil_length(bed) / bed["tile_length"])), height
+    count = round(soil_length(bed) / bed["tile_length"])
+    places = tile_places(grains, bed["tile_length"], count)
+    contacts, skipped = soil_contacts(places, count, settled_contacts())
+    O.reset()
+    if skipped:
+        raise SystemExit(
+            f"treadmill: {skipped} settled contacts span more than one tile (bed.tile_length too short)"
+        )
+    return Soil(cut_tiles(grains, bed["tile_length"], count), height, contacts)
+
+
+def settled_contacts() -> list[tuple]:
+    """The loaded bed's grain-grain contacts for :func:`analysis.clumps.soil_contacts`.
+
+    Each as (clump, member, clump, member, periods, history, stiffness), clumps and members
+    numbered as :func:`yade_scripts.tiles.tile_grains` lists them, ``periods`` how many
+    cell lengths the second grain's touching image lies ahead of the first's clump's cell,
+    the history the contact's elastic shear force, bending and twisting moments
+    (Hertz-Mindlin's state: a contact laid without it starts with none and the grains
+    slide until it is rebuilt, releasing kinetic energy), and the stiffnesses they were
+    built with (shear ``kso``, bending ``kr``, twisting ``ktw``): a run of other contact
+    stiffness (a set of similar stiffness on the reference's bed) scales each by its own.
+    """
+    length = float(O.cell.size[0])
+    where = {}
+    for number, (clump_id, members) in enumerate(clump_members().items()):
+        wrap = cell_wrap(clump_id)
+        for index, member_id in enumerate(members):
+            where[member_id] = (number, index, wrap)
+    contacts = []
+    for interaction in O.interactions:
+        if not interaction.isReal or interaction.id1 not in where or interaction.id2 not in where:
+            continue
+        clump_a, member_a, wrap_a = where[interaction.id1]
+        clump_b, member_b, wrap_b = where[interaction.id2]
+        periods = round((wrap_b + interaction.cellDist[0] * length - wrap_a) / length)
+        phys = interaction.phys
+        history = [
+            float(v) for vector in (phys.shearElastic, phys.momentBend, phys.momentTwist) for v in vector
+        ]
+        stiffness = (float(phys.kso), float(phys.kr), float(phys.ktw))
+        contacts.append((clump_a, member_a, clump_b, member_b, periods, history, stiffness))
+    return contacts
+
+
+def lay_contacts(tile_clumps: list[list[int]], index: int, records: list) -> tuple[int, int]:
+    """Give the contacts of the tile at ``tile_clumps[index]`` their settled history.
+
+    ``records``: the tile's own (:attr:`Soil.contacts`), inside it and with the tile before
+    it (``tile_clumps[index - 1]``, skipped for the first). The contacts must exist: the
+    collider and the contact loop make them at the first step after the tile is laid.
+    Returns the contacts given their history and those missing (none, where the tile lies
+    as it settled).
+    """
+    members: dict[int, list[int]] = {}
+
+    def member(clump_id: int, number: int) -> int:
+        if clump_id not in members:
+            members[clump_id] = sorted(O.bodies[clump_id].shape.members)
+        return members[clump_id][number]
+
+    laid = missing = 0
+    for d, partner, partner_member, owner, owner_member, history, stiffness in records:
+        if index - d < 0:
+            continue
+        first = member(tile_clumps[index - d][partner], partner_member)
+        second = member(tile_clumps[index][owner], owner_member)
+        if not O.interactions.has(first, second) or not O.interactions[first, second].isReal:
+            missing += 1
+            continue
+        phys = O.interactions[first, second].phys
+        sign = 1.0 if O.interactions[first, second].id1 == first else -1.0
+        # The same overlaps and displacements, this run's stiffness: 1 on the bed's own material
+        # (a stiffness of 0 holds no history to scale).
+        now = (phys.kso, phys.kr, phys.ktw)
+        scales = [sign * (k / k0 if k0 else 0.0) for k, k0 in zip(now, stiffness, strict=True)]
+        shear, bend, twist = (
+            Vector3(*(scale * v for v in history[3 * k : 3 * k + 3])) for k, scale in enumerate(scales)
+        )
+        phys.shearElastic, phys.momentBend, phys.momentTwist = shear, bend, twist
+        laid += 1
+    return laid, missing
+
+
+def lay_window_contacts(state: dict, soil: Soil) -> None:
+    """One step of the window as built, then every contact of its tiles given its settled history.
+
+    Called once the scene's engines are set and every body is in it (a step sizes
+    YADE's force container to the bodies there are, and a force added later to a body
+    appended after it aborts the run): the window then rests as the settled bed did, not
+    as a bed of fresh contacts relaxing. The counts go to ``state["contacts_laid"]``.
+    """
+    O.step()
+    window, count = state["tiles"], len(soil.patterns)
+    for index in range(len(window)):
+        _count_laid(state, lay_contacts(window, index, soil.contacts[(index + state["shifts"]) % count]))
+
+
+def _count_laid(state: dict, counts: tuple[int, int]) -> None:
+    laid, missing = state.setdefault("contacts_laid", [0, 0])
+    state["contacts_laid"] = [laid + counts[0], missing + counts[1]]
 
 
 def soil_spheres(patterns: list, tile_length: float) -> np.ndarray:
@@ -124,12 +239,18 @@ def move_tile(clump_ids: list[int], grains: list, offset: float) -> None:
             member = O.bodies[member_id]
             member.state.pos = Vector3(float(x), float(y), float(z))
             member.state.ori = clump.state.ori * members[member_id][1]
-            member.state.vel, member.state.angVel = Vector3(0, 0, 0), Vector3(0, 0, 0)
-            for interaction in O.interactions.withBody(member_id):
-                O.interactions.erase(interaction.id1, interaction.id2)
+            _drop_member(member_id)
     for engine in O.engines:
         if isinstance(engine, yade.InsertionSortCollider):
             engine.doSort = True
+
+
+def _drop_member(member_id: int) -> None:
+    """Stop a clump member and erase its contacts, whose history belonged to where it was."""
+    member = O.bodies[member_id]
+    member.state.vel, member.state.angVel = Vector3(0, 0, 0), Vector3(0, 0, 0)
+    for interaction in O.interactions.withBody(member_id):
+        O.interactions.erase(interaction.id1, interaction.id2)
 
 
 def _bring_to_rest(state) -> None:
@@ -151,18 +272,20 @@ def _hold(clump_ids: list[int], held: bool) -> None:
             _bring_to_rest(state)
 
 
-def build_window(patterns: list, *, bed: dict, ids: dict[str, int], cell_height: float) -> dict:
+def build_window(soil: Soil, *, bed: dict, ids: dict[str, int]) -> dict:
     """The window's walls and its tiles from x = 0 (``bed.length`` over ``bed.tile_length``).
 
-    ``patterns``: the settled soil's tiles (:func:`read_tiles`), of which the window lays
-    the first ones. On a plane-strain slab
+    ``soil``: the settled soil (:func:`read_tiles`), of which the window lays the first
+    tiles; their contacts get their history at the first step
+    (:func:`lay_window_contacts`). On a plane-strain slab
     (``bed.lateral: periodic``) the scene is a periodic cell as the settled bed's was,
-    ``cell_height`` high, the slab's period wide and twice the window long: its floor,
+    the settled cell's height, the slab's period wide and twice the window long: its floor,
     facets in pieces under half the cell, is under the window wherever the window has
     moved to, and no side walls. Returns the treadmill's state (the tiles' clump ids, not
     their patterns: those are the bed file's, read again on a resume).
     """
     material_id, tile_length = ids["grain"], bed["tile_length"]
+    patterns, cell_height = soil.patterns, soil.cell_height
     if lateral.is_periodic_across(bed):
         O.periodic = True
         O.bodies.enableRedirection = False  # as the settled bed's scene had it (see settle_bed)
@@ -246,20 +369,14 @@ def _park(clump_ids: list[int], parking: dict) -> None:
         for member_id in clump.shape.members:
             member = O.bodies[member_id]
             member.state.pos = member.state.pos + shift
-            member.state.vel, member.state.angVel = Vector3(0, 0, 0), Vector3(0, 0, 0)
             member.groupMask = 0
-            for interaction in O.interactions.withBody(member_id):
-                O.interactions.erase(interaction.id1, interaction.id2)
+            _drop_member(member_id)
 
 
 def _unpark(clump_ids: list[int]) -> None:
     for clump_id in clump_ids:
         for member_id in O.bodies[clump_id].shape.members:
             O.bodies[member_id].groupMask = GRAIN_MASK
-
-
-# The collision mask of every grain (YADE's default), restored on a parked clump laid again.
-GRAIN_MASK = 1
 
 
 def _assign(rear: list[int], pattern: list, parked: dict[str, list[int]], parking: dict) -> list[int]:
@@ -289,33 +406,51 @@ def _assign(rear: list[int], pattern: list, parked: dict[str, list[int]], parkin
     return taken
 
 
-def follow(state: dict, patterns: list, vehicle_x: float, behind: float) -> int:
+def follow(state: dict, soil: Soil, vehicle_x: float, behind: float) -> int:
     """Move the window on while the vehicle is more than ``behind`` plus a tile from its rear edge.
 
-    ``patterns``: the soil's ``N`` tiles in their cut order (:func:`read_tiles`), of which
+    ``soil``: the soil's ``N`` tiles in their cut order (:func:`read_tiles`), of which
     the window holds ``n``; the tile moved ahead at move ``k`` (from 0) is laid as tile
-    ``(n + k) mod N``, the one that settled against the front tile's front face. Returns
-    the number of tiles moved (0 almost always).
+    ``(n + k) mod N``, the one that settled against the front tile's front face. The tile
+    laid ahead is held, and so is the old front tile until the next call: by then a step
+    has made the new tile's contacts, which get their settled history (:func:`lay_contacts`),
+    and only then is the old front tile released against it. Called once a sample.
+    Returns the number of tiles moved (0 almost always).
     """
     length, moved = state["tile_length"], 0
     window = state["tiles"]
+    if state.get("joining"):
+        _release_front(state, soil)
     while vehicle_x - state["x_rear"] >= behind + length:
+        if state.get("joining"):  # two moves without a step between: no contacts to lay yet
+            _release_front(state, soil)
         rear = window.pop(0)
         _hold(window[0], True)
-        _hold(window[-1], False)
         state["x_rear"] += length
-        fresh = patterns[(len(window) + 1 + state["shifts"]) % len(patterns)]
+        fresh = soil.patterns[(len(window) + 1 + state["shifts"]) % len(soil.patterns)]
         if "parked" in state:  # absent only in a checkpoint of a run from before the pool
             rear = _assign(rear, fresh, state["parked"], state["parking"])
         move_tile(rear, fresh, state["x_rear"] + len(window) * length)
         window.append(rear)
         _hold(window[-1], True)
         state["shifts"] += 1
-        if state.get("watch"):  # a move before the last one's watch ended: keep what it saw
-            state.setdefault("join_kinetic_ratios", []).append(state["watch"]["max_ratio"])
-        state["watch"] = {"clumps": list(window[-2]), "samples": 0, "max_ratio": 0.0}
+        state["joining"] = True
         moved += 1
     return moved
+
+
+def _release_front(state: dict, soil: Soil) -> None:
+    """Lay the front tile's contacts with their history, then release the tile behind it and watch it."""
+    window = state["tiles"]
+    front = len(window) - 1
+    _count_laid(
+        state, lay_contacts(window, front, soil.contacts[(front + state["shifts"]) % len(soil.patterns)])
+    )
+    _hold(window[-2], False)
+    state["joining"] = False
+    if state.get("watch"):  # a release before the last one's watch ended: keep what it saw
+        state.setdefault("join_kinetic_ratios", []).append(state["watch"]["max_ratio"])
+    state["watch"] = {"clumps": list(window[-2]), "samples": 0, "max_ratio": 0.0}
 
 
 # Samples after a move over which the released tile's kinetic energy is watched.

@@ -578,24 +578,25 @@ def tile_joins(params: dict) -> dict:
 def treadmill_join(params: dict) -> dict:
     """A treadmill window with no vehicle, moved on ``moves`` tiles: does a join set the released tile moving?
 
-    The window is built and run as a run builds it (``load_bed_scene``); each free
+    The window is built and run as a run builds it (``load_bed_scene``, then
+    ``treadmill.lay_window_contacts``); each free
     tile's kinetic energy over its ``M g depth`` is sampled before the first move (the
     window's own rest, the largest of any tile) and the released tile's after each move
     (``after``: the largest).
     More than one move: a tile joined on ahead is released at the next move, so only
-    then does a flaw of the moved tile (a grain put where its clump's pose does not hold it) show.
+    then does a flaw of the moved tile (a grain put where its clump's pose does not hold it)
+    show. The window's tiles are laid with their settled contacts' history
+    (``treadmill.lay_contacts``); ``contacts_laid`` counts those given it and those not found.
     """
     from yade_scripts import treadmill
 
-    tiles = treadmill.read_tiles(params["inputs"]["bed"], params["bed"])
-    # The window may start at another tile of the soil (its tiles' order is cyclic, every
-    # join kept): so a tile met only at a move can also be watched at rest in the window.
-    first = params.get("first_tile", 0)
-    tiles = (tiles[0][first:] + tiles[0][:first], tiles[1])
-    load_bed_scene(params, tiles)
+    soil = treadmill.read_tiles(params["inputs"]["bed"], params["bed"])
+    load_bed_scene(params, soil)
+    treadmill.lay_window_contacts(params["treadmill"], soil)
     state, bed = params["treadmill"], params["bed"]
     gravity, depth = params["gravity"], bed["depth"]
-    patterns = tiles[0]
+    patterns = soil.patterns
+    laid_at_build = list(state["contacts_laid"])
 
     def largest_each(tiles: list[list[int]], samples: int) -> list[float]:
         """Each of ``tiles``' largest kinetic ratio over ``samples`` samples."""
@@ -613,11 +614,11 @@ def treadmill_join(params: dict) -> dict:
 
     def soil_tile(window_index: int) -> int:
         """The soil's tile (in the bed file's order) at a place of the window now."""
-        return (window_index + state["shifts"] + first) % len(patterns)
+        return (window_index + state["shifts"]) % len(patterns)
 
     distinct = len({json.dumps(pattern) for pattern in patterns})
-    # Each free tile alone, as the released tile is watched alone: a window laid from fresh
-    # copies starts with every contact's shear history lost, and each tile relaxes from it.
+    # Each free tile alone, as the released tile is watched alone: a tile laid without its
+    # contacts' history would relax from it (one of the tiny soil's to 2.2e-4 M g h).
     rests = largest_each(state["tiles"][1:-1], params["samples"])
     before = max(rests)
     rest_by_tile = {soil_tile(k + 1): ratio for k, ratio in enumerate(rests)}
@@ -626,7 +627,11 @@ def treadmill_join(params: dict) -> dict:
     from_pool, released = [], []
     for move in range(params.get("moves", 1)):
         was_parked = {c for ids in state.get("parked", {}).values() for c in ids}
-        moved += treadmill.follow(state, patterns, behind + (move + 1.5) * state["tile_length"], behind)
+        vehicle_x = behind + (move + 1.5) * state["tile_length"]
+        moved += treadmill.follow(state, soil, vehicle_x, behind)
+        # As a run calls it once a sample: at the next call the old front tile is released.
+        advance(params["sample_every"])
+        treadmill.follow(state, soil, vehicle_x, behind)
         after.append(largest([state["tiles"][-2]], params["samples"]))
         released.append(soil_tile(len(state["tiles"]) - 2))
         # The tile moved ahead is its pattern, laid at the window's new front end.
@@ -675,6 +680,9 @@ def treadmill_join(params: dict) -> dict:
         "masked_top_z": max((float(b.state.pos[2]) for b in spheres if b.groupMask == 0), default=-1.0),
         "soil_spheres_by_mask": sum(1 for b in spheres if b.groupMask != 0),
         "window_spheres": sum(len(O.bodies[c].shape.members) for c in in_window),
+        # The contacts given their settled history, and those not found: at the build, in all.
+        "contacts_laid_at_build": laid_at_build,
+        "contacts_laid": state["contacts_laid"],
         "interactions_of_masked": sum(
             1 for i in O.interactions if O.bodies[i.id1].groupMask == 0 or O.bodies[i.id2].groupMask == 0
         ),
