@@ -63,11 +63,16 @@ RUN_ID = "set1_speed1_seed{seed}"
 BED = {"width": 0.15, "depth": 0.075, "clearance": {"section": 1.0}}
 
 
-def mode_config(base: dict, mode: str, *, transient: float, window: float, seeds: int, tile: float) -> dict:
+def mode_config(
+    base: dict, mode: str, *, transient: float, window: float, seeds: int, tile: float, soil: str = "window"
+) -> dict:
     """``base``'s first two sets at its highest speed on a bed of ``mode``, clear of its boundaries.
 
     A fixed bed is as long as its clearances plus 1.2 times the no-slip travel of the
-    drive; a treadmill window is the fewest tiles that keep the front clearance.
+    drive; a treadmill window is the fewest tiles that keep the front clearance. Its soil
+    (``bed.settled_length``) is the window's own (``soil="window"``: the soil comes round
+    every window length, as before session 15) or, with ``soil="drive"``, whole tiles for
+    that travel plus the window, so that no run meets a packing twice, as on the fixed bed.
     """
     config = copy.deepcopy(base)
     bed_mode, lateral_mode, slab_grains = MODES[mode]
@@ -87,6 +92,12 @@ def mode_config(base: dict, mode: str, *, transient: float, window: float, seeds
     else:
         config["bed"]["tile_length"] = tile
         config["bed"]["length"] = round(clearance.fewest_tiles(config["bed"], footprint) * tile, 6)
+        if soil == "drive":
+            travel = 1.2 * (transient + window) * math.pi * config["vehicle"]["diameter"]
+            config["bed"]["settled_length"] = round(
+                math.ceil((travel + config["bed"]["length"]) / tile - 1e-9) * tile, 6
+            )
+            config = validate(config)
     return config
 
 
@@ -178,6 +189,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--transient", type=float, default=0.5, help="turns before the window")
     parser.add_argument("--window", type=float, default=1.0, help="turns averaged")
     parser.add_argument("--tile", type=float, default=0.09, help="treadmill tile length, m")
+    parser.add_argument(
+        "--soil",
+        choices=("window", "drive"),
+        default="window",
+        help="a treadmill's soil: the window's length, or long enough that no run meets a packing twice",
+    )
     parser.add_argument("--cores", type=int, default=2)
     parser.add_argument(
         "--out", type=Path, default=OUT, help="where the jobs run (one folder per transient and window)"
@@ -189,7 +206,13 @@ def main(argv: list[str] | None = None) -> int:
     base = load_config(args.configfile)
     configs = {
         mode: mode_config(
-            base, mode, transient=args.transient, window=args.window, seeds=args.seeds, tile=args.tile
+            base,
+            mode,
+            transient=args.transient,
+            window=args.window,
+            seeds=args.seeds,
+            tile=args.tile,
+            soil=args.soil,
         )
         for mode in args.modes
     }

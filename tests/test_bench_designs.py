@@ -133,3 +133,23 @@ def test_the_verification_prints_the_cheapest_design_its_own_variances_imply():
     line = design_line(frame, costs, ("power",), target_u=3.0, beds_cpu=3600.0)
     assert "3 seeds, windows of 40 rpm 8.0 turns, 80 rpm 2.0 turns: 1.2 CPU hours" in line
     assert design_line(frame.assign(seeds_paired=1), costs, ("power",), 3.0, 0.0) is None
+
+
+def test_a_treadmill_of_bench_modes_on_drive_soil_never_meets_a_packing_twice():
+    """``bench.modes --soil drive``: the soil is whole tiles, at least the drive's travel plus the window."""
+    import math
+
+    from analysis.clumps import soil_length
+    from bench.modes import CASE, mode_config
+
+    base = load_config(CASE)
+    window_soil = mode_config(base, "treadmill-symmetry", transient=1, window=2, seeds=3, tile=0.062)
+    assert soil_length(window_soil["bed"]) == pytest.approx(window_soil["bed"]["length"])
+    config = mode_config(base, "treadmill-symmetry", transient=1, window=2, seeds=3, tile=0.062, soil="drive")
+    bed = config["bed"]
+    tiles = soil_length(bed) / bed["tile_length"]
+    assert tiles == pytest.approx(round(tiles)) and bed["length"] == window_soil["bed"]["length"]
+    # The fixed bed's 1.2 times the no-slip travel of 3 turns, then the window, to within a tile.
+    needed = 1.2 * 3 * math.pi * config["vehicle"]["diameter"] + bed["length"]
+    assert needed <= soil_length(bed) < needed + bed["tile_length"]
+    assert expand(config).runs  # a valid campaign

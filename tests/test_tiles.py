@@ -241,20 +241,26 @@ def watch_joins(tmp_path, folder, config: dict, *, moves: int) -> tuple[dict, di
     return result, json.loads((folder / "tile.json").read_text())
 
 
-def test_a_fresh_tile_joins_on_a_slab_without_setting_the_window_moving(tmp_path):
-    """On a soil as long as the window (no bed.settled_length), each tile laid again as itself.
+@pytest.mark.parametrize("soil_tiles", [WINDOW[1], 2 * WINDOW[1]])
+def test_a_fresh_tile_joins_on_a_slab_without_setting_the_window_moving(tmp_path, soil_tiles):
+    """On a soil as long as the window (no bed.settled_length), each tile laid again as itself;
+    on one twice as long, the rear tile's clumps laid as another tile's.
 
-    The shared bed's soil, twice its window, with walls: the next test.
+    The shared bed's soil, twice its window, with walls: the next test. On a slab a
+    moved grain's old potential interactions kept their periodic image, and with clumps
+    laid at other places (a longer soil) pairs then overlapped with no contact.
     """
     config = treadmill_config(*WINDOW)
-    config["bed"].update(lateral="periodic", width=0.06)
+    config["bed"].update(lateral="periodic", width=0.06, settled_length=soil_tiles * WINDOW[0])
     settle(tmp_path, config)
     # Three moves: a tile moved ahead is released only at the next move, where a misplaced grain shows.
     result, tile = watch_joins(tmp_path, tmp_path, config, moves=3)
     assert result["moved"] == 3 and result["tiles"] == 5
-    # Five different tiles, cut from the bed settled over the window: not one tile five times;
+    # Different tiles, cut from the bed settled over the soil: not one tile over and over;
     # each moved ahead is laid as its own pattern, in the cut's order.
-    assert result["distinct_tiles"] == 5 and result["misplaced_moves"] == 0
+    assert result["distinct_tiles"] == soil_tiles and result["misplaced_moves"] == 0
+    # Every pair of grains that overlaps has its contact (brute force, through periodic images).
+    assert result["unbound_overlaps"] == 0
     # Every settled contact of a laid tile found again and given its history, at the build
     # and at each move: the window is the settled bed, contact forces included.
     laid, missing = result["contacts_laid"]
@@ -262,7 +268,8 @@ def test_a_fresh_tile_joins_on_a_slab_without_setting_the_window_moving(tmp_path
     # So the window's tiles rest as the settled bed did, and the tile released against a
     # fresh one stays under the bed's at-rest tolerance (each tile's kinetic energy over its
     # own M g h): no spike at a join. Laid without their history (before session 16), the
-    # tiles relaxed to 6.0e-5 and the joins reached 1.5e-4 on this bed; with it, 0.9e-5 and 9.1e-5.
+    # tiles relaxed to 6.0e-5 and the joins reached 1.5e-4 on the soil as long as the window;
+    # with it, 0.9e-5 and 9.1e-5.
     tolerance = tile["kinetic_tolerance"]
     assert tile["kinetic_over_potential"] < tolerance and result["before"] < tolerance, result
     assert result["after"] < tolerance, result
@@ -291,6 +298,7 @@ def test_a_soil_longer_than_the_window_lays_each_of_its_tiles_in_turn_from_a_fix
     assert result["masked_top_z"] < 0
     assert result["soil_spheres_by_mask"] == result["window_spheres"]
     assert result["interactions_of_masked"] == 0
+    assert result["unbound_overlaps"] == 0
     # Each tile laid with its settled contacts' history (none missing): the free tiles rest,
     # and each released tile stays, under the bed's at-rest tolerance. Laid without it
     # (session 15), one tile of this soil relaxed to 2.2e-4 M g h; with it every tile is

@@ -240,13 +240,25 @@ def move_tile(clump_ids: list[int], grains: list, offset: float) -> None:
             member.state.pos = Vector3(float(x), float(y), float(z))
             member.state.ori = clump.state.ori * members[member_id][1]
             _drop_member(member_id)
+    # A potential interaction kept from a moved grain's old place keeps its periodic cell
+    # distance, and the collider, finding the pair's interaction there, does not give it
+    # the new one: on a periodic slab a pair touching at its new place through another
+    # image then overlapped with no contact (0.5 % of a moved tile's contacts on the
+    # default campaign's slab, until session 16). The sort from scratch below makes every
+    # potential interaction again.
+    O.interactions.eraseNonReal()
     for engine in O.engines:
         if isinstance(engine, yade.InsertionSortCollider):
             engine.doSort = True
 
 
 def _drop_member(member_id: int) -> None:
-    """Stop a clump member and erase its contacts, whose history belonged to where it was."""
+    """Stop a clump member and drop its contacts, whose history belonged to where it was.
+
+    YADE's ``erase`` from Python does not delete a contact: it turns it back into a
+    potential interaction of the collider's, keeping its periodic cell distance
+    (:func:`move_tile` deletes those).
+    """
     member = O.bodies[member_id]
     member.state.vel, member.state.angVel = Vector3(0, 0, 0), Vector3(0, 0, 0)
     for interaction in O.interactions.withBody(member_id):

@@ -575,6 +575,30 @@ def tile_joins(params: dict) -> dict:
     }
 
 
+def unbound_overlaps() -> int:
+    """Pairs of grains (of different clumps, colliding) that overlap with no real contact between them.
+
+    By brute force over every pair, through the nearest periodic image in a periodic
+    scene: what the collider and the contact loop should have made, checked without them.
+    """
+    grains = [b for b in O.bodies if b is not None and isinstance(b.shape, Sphere) and b.groupMask != 0]
+    centres = np.array([[float(c) for c in b.state.pos] for b in grains])
+    radii = np.array([float(b.shape.radius) for b in grains])
+    clumps = [b.clumpId if b.isClumpMember else b.id for b in grains]
+    period = np.array([float(c) for c in O.cell.size]) if O.periodic else None
+    real = {(min(i.id1, i.id2), max(i.id1, i.id2)) for i in O.interactions if i.isReal}
+    unbound = 0
+    for k in range(len(grains) - 1):
+        apart = centres[k + 1 :] - centres[k]
+        if period is not None:
+            apart -= period * np.round(apart / period)
+        overlapping = np.nonzero(np.linalg.norm(apart, axis=1) < radii[k + 1 :] + radii[k])[0] + k + 1
+        for other in overlapping:
+            pair = (min(grains[k].id, grains[other].id), max(grains[k].id, grains[other].id))
+            unbound += int(clumps[other] != clumps[k] and pair not in real)
+    return unbound
+
+
 def treadmill_join(params: dict) -> dict:
     """A treadmill window with no vehicle, moved on ``moves`` tiles: does a join set the released tile moving?
 
@@ -680,6 +704,7 @@ def treadmill_join(params: dict) -> dict:
         "masked_top_z": max((float(b.state.pos[2]) for b in spheres if b.groupMask == 0), default=-1.0),
         "soil_spheres_by_mask": sum(1 for b in spheres if b.groupMask != 0),
         "window_spheres": sum(len(O.bodies[c].shape.members) for c in in_window),
+        "unbound_overlaps": unbound_overlaps(),
         # The contacts given their settled history, and those not found: at the build, in all.
         "contacts_laid_at_build": laid_at_build,
         "contacts_laid": state["contacts_laid"],
