@@ -209,6 +209,21 @@ def soil_contacts(
     return owned, skipped
 
 
+def boundary_contacts(places: list[tuple[int, int]], count: int, contacts: list[tuple]) -> list[list[tuple]]:
+    """The settled bed's contacts of grains with its floor and walls, each given to its grain's tile.
+
+    ``places``: each clump's tile and index (:func:`tile_places`); ``contacts``: as
+    ``(clump, member, side, history, stiffness)``. Returned per tile (``tile mod count``)
+    as ``(clump index in the tile, member, side, history, stiffness)``: a floor or wall
+    lies under every tile alike, so the contact goes with its grain wherever it is laid.
+    """
+    owned: list[list[tuple]] = [[] for _ in range(count)]
+    for clump, member, side, history, stiffness in contacts:
+        tile, index = places[clump]
+        owned[tile % count].append((index, member, side, list(history), stiffness))
+    return owned
+
+
 def clump_kind(members: list) -> str:
     """A clump's kind: its members' radii in order (clumps of one kind are congruent).
 

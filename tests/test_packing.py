@@ -9,6 +9,7 @@ from hypothesis import strategies as st
 
 from analysis import config as config_module
 from analysis.clumps import (
+    boundary_contacts,
     clump_kind,
     cut_tiles,
     gibbs_surface,
@@ -154,6 +155,29 @@ def test_each_settled_contact_goes_to_the_later_of_its_tiles_oriented_from_the_e
     assert owned[0] == [(0, 0, 0, 1, 0, history, k), (1, 0, 0, 0, 0, history, k)]
     assert owned[1] == [(1, 1, 0, 0, 0, negated, k), (1, 1, 0, 0, 0, history, k)]
     assert owned[2] == [(0, 1, 0, 0, 0, history, k)]
+
+
+def test_each_settled_floor_and_wall_contact_goes_with_its_grain_to_the_grains_tile():
+    """A floor or wall lies under every tile alike (``analysis.clumps.boundary_contacts``): a
+    grain's contact with it is laid with the grain, its side and history as they were,
+    a clump wrapped below the cell's start included (its tile is the soil's last)."""
+    length, count = 0.05, 3
+    grains = [[[x, float(i), 0.0, 0.005]] * 2 for i, x in enumerate([0.01, 0.06, 0.13, -0.001, 0.04])]
+    places = tile_places(grains, length, count)
+    assert places == [(0, 0), (1, 0), (2, 0), (-1, 1), (0, 1)]
+    history, k = [0.5] * 9, (5.0, 0.5, 0.0)
+    contacts = [
+        (0, 1, "z+", history, k),
+        (3, 0, "z+", history, k),
+        (3, 1, "y-", history, k),
+        (4, 0, "y+", [], k),
+    ]
+    owned = boundary_contacts(places, count, contacts)
+    assert owned == [
+        [(0, 1, "z+", history, k), (1, 0, "y+", [], k)],
+        [],
+        [(1, 0, "z+", history, k), (1, 1, "y-", history, k)],
+    ]
 
 
 BI, TETRA = [[0, 0, 0, 0.0035]] * 2, [[0, 0, 0, 0.004]] * 4

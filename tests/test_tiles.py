@@ -184,6 +184,9 @@ def test_a_treadmill_run_drives_past_its_window_with_a_constant_number_of_sphere
     # Every tile it laid found its settled contacts again and gave them their history.
     laid, missing = summary["treadmill_contacts_laid"]
     assert laid > 0 and missing == 0
+    # And every laid grain's contacts with the floor and walls (shear holds the bottom grains).
+    laid, missing = summary["treadmill_boundary_contacts_laid"]
+    assert laid > 0 and missing == 0
     # Each move's released tile is watched (all but a move too near the drive's end).
     joins = summary["treadmill_join_kinetic_ratios"]
     assert len(joins) >= summary["treadmill_tiles_moved"] - 1 and joins and min(joins) >= 0
@@ -212,6 +215,7 @@ def test_a_treadmill_run_stopped_between_its_tile_moves_resumes_to_the_last_bit(
         "soil_rounds",
         "treadmill_join_kinetic_ratios",
         "treadmill_contacts_laid",
+        "treadmill_boundary_contacts_laid",
     ):
         assert resumed[key] == uninterrupted[key], key
     ours = read_series(tmp_path / "timeseries.csv")
@@ -219,6 +223,16 @@ def test_a_treadmill_run_stopped_between_its_tile_moves_resumes_to_the_last_bit(
     assert ours.shape == theirs.shape
     for name in ("tau", "x", "sinkage", "power", "velocity"):
         np.testing.assert_array_equal(ours[name].to_numpy(), theirs[name].to_numpy(), err_msg=name)
+
+
+def assert_floor_shear_as_settled(by_tile: list) -> None:
+    """Each window tile's floor and wall shear on its grains, as built, is the settled bed's:
+    a side mismatched or a sign turned would show in a tile's sum (the window's whole sum,
+    at rest on a periodic soil, is near zero either way)."""
+    scale = max(abs(v) for _, settled in by_tile for v in settled)
+    assert scale > 0  # the settled floor held its grains by friction
+    for now, settled in by_tile:
+        np.testing.assert_allclose(now, settled, rtol=1e-9, atol=1e-9 * scale)
 
 
 def watch_joins(tmp_path, folder, config: dict, *, moves: int) -> tuple[dict, dict]:
@@ -265,6 +279,9 @@ def test_a_fresh_tile_joins_on_a_slab_without_setting_the_window_moving(tmp_path
     # and at each move: the window is the settled bed, contact forces included.
     laid, missing = result["contacts_laid"]
     assert missing == 0 and laid > result["contacts_laid_at_build"][0] > 0, result
+    laid, missing = result["boundary_contacts_laid"]
+    assert missing == 0 and laid > 0, result
+    assert_floor_shear_as_settled(result["floor_shear_by_tile"])
     # So the window's tiles rest as the settled bed did, and the tile released against a
     # fresh one stays under the bed's at-rest tolerance (each tile's kinetic energy over its
     # own M g h): no spike at a join. Laid without their history (before session 16), the
@@ -305,6 +322,9 @@ def test_a_soil_longer_than_the_window_lays_each_of_its_tiles_in_turn_from_a_fix
     # under 4e-5 at rest and at its join.
     laid, missing = result["contacts_laid"]
     assert missing == 0 and laid > result["contacts_laid_at_build"][0] > 0, result
+    laid, missing = result["boundary_contacts_laid"]
+    assert missing == 0 and laid > 0, result
+    assert_floor_shear_as_settled(result["floor_shear_by_tile"])
     tolerance = tile["kinetic_tolerance"]
     assert result["released_tiles"] == list(range(tiles - 1, 2 * tiles))
     assert max(result["rest_by_tile"].values()) < tolerance, result["rest_by_tile"]

@@ -359,7 +359,9 @@ def main() -> None:
             # Each move's released tile: its largest kinetic energy over M g h after the join.
             "treadmill_join_kinetic_ratios": moving.get("join_kinetic_ratios", []) if moving else [],
             # The laid tiles' contacts given their settled history, and those not found.
-            "treadmill_contacts_laid": moving.get("contacts_laid", [0, 0]) if moving else [0, 0],
+            "treadmill_contacts_laid": (moving or {}).get("contacts_laid", [0, 0]),
+            # Likewise the laid grains' contacts with the floor and walls.
+            "treadmill_boundary_contacts_laid": (moving or {}).get("boundary_contacts_laid", [0, 0]),
             "field_samples": recorder.sums.samples if recorder is not None else 0,
             # CPU seconds this attempt spent binning fields, and this attempt's CPU seconds:
             # what the fields cost (a resumed run's earlier attempts are not in either).

@@ -36,7 +36,15 @@ from yade import O, utils
 from yade.minieigenHP import Matrix3, Quaternion, Vector3
 
 from analysis import lateral
-from analysis.clumps import clump_kind, cut_tiles, soil_contacts, soil_length, spares_needed, tile_places
+from analysis.clumps import (
+    boundary_contacts,
+    clump_kind,
+    cut_tiles,
+    soil_contacts,
+    soil_length,
+    spares_needed,
+    tile_places,
+)
 from yade_scripts.common import facet_rectangle, side_walls
 from yade_scripts.rigid import rigid_fit
 from yade_scripts.tiles import cell_wrap, clump_members, tile_grains
@@ -52,6 +60,7 @@ class Soil(NamedTuple):
     patterns: list  # each tile's clumps, members as [x, y, z, r], x from the tile's start
     cell_height: float  # of the periodic cell the bed settled in
     contacts: list  # per tile, the settled contacts it lays (analysis.clumps.soil_contacts)
+    boundary: list  # per tile, its grains' settled contacts with the floor and walls (boundary_contacts)
 
 
 def read_tiles(path: str, bed: dict) -> Soil:
@@ -74,12 +83,13 @@ def read_tiles(path: str, bed: dict) -> Soil:
     count = round(soil_length(bed) / bed["tile_length"])
     places = tile_places(grains, bed["tile_length"], count)
     contacts, skipped = soil_contacts(places, count, settled_contacts())
+    boundary = boundary_contacts(places, count, settled_boundary_contacts())
     O.reset()
     if skipped:
         raise SystemExit(
             f"treadmill: {skipped} settled contacts span more than one tile (bed.tile_length too short)"
         )
-    return Soil(cut_tiles(grains, bed["tile_length"], count), height, contacts)
+    return Soil(cut_tiles(grains, bed["tile_length"], count), height, contacts, boundary)
 
 
 def settled_contacts() -> list[tuple]:
@@ -95,11 +105,7 @@ def settled_contacts() -> list[tuple]:
     stiffness (a set of similar stiffness on the reference's bed) scales each by its own.
     """
     length = float(O.cell.size[0])
-    where = {}
-    for number, (clump_id, members) in enumerate(clump_members().items()):
-        wrap = cell_wrap(clump_id)
-        for index, member_id in enumerate(members):
-            where[member_id] = (number, index, wrap)
+    where = _grain_numbers()
     contacts = []
     for interaction in O.interactions:
         if not interaction.isReal or interaction.id1 not in where or interaction.id2 not in where:
@@ -107,13 +113,87 @@ def settled_contacts() -> list[tuple]:
         clump_a, member_a, wrap_a = where[interaction.id1]
         clump_b, member_b, wrap_b = where[interaction.id2]
         periods = round((wrap_b + interaction.cellDist[0] * length - wrap_a) / length)
-        phys = interaction.phys
-        history = [
-            float(v) for vector in (phys.shearElastic, phys.momentBend, phys.momentTwist) for v in vector
-        ]
-        stiffness = (float(phys.kso), float(phys.kr), float(phys.ktw))
-        contacts.append((clump_a, member_a, clump_b, member_b, periods, history, stiffness))
+        contacts.append((clump_a, member_a, clump_b, member_b, periods, *_history(interaction.phys)))
     return contacts
+
+
+def _grain_numbers() -> dict[int, tuple[int, int, float]]:
+    """Each grain's clump and member, numbered as :func:`yade_scripts.tiles.tile_grains` lists
+    them, and its clump's wrap into the cell, by the grain's body id."""
+    where = {}
+    for number, (clump_id, members) in enumerate(clump_members().items()):
+        wrap = cell_wrap(clump_id)
+        for index, member_id in enumerate(members):
+            where[member_id] = (number, index, wrap)
+    return where
+
+
+def settled_boundary_contacts() -> list[tuple]:
+    """The loaded bed's grain contacts with its floor and walls (:func:`analysis.clumps.boundary_contacts`).
+
+    Each as (clump, member, side, history, stiffness), numbered as :func:`settled_contacts`
+    numbers them, ``side`` the face the grain rests on (:func:`_side`). The floor's
+    tangential force holds the bottom grains as the grains' contacts hold each other:
+    laid without it, a bottom grain slides, and the grains it carried roll into the pore
+    it leaves (measured on the default campaign's slab: a tile of the settled bed continued
+    with its floor's shear zeroed rose from 1e-7 to 2.0e-4 ``M g h`` within 900 steps).
+    """
+    where = _grain_numbers()
+    contacts = []
+    for interaction in O.interactions:
+        if not interaction.isReal:
+            continue
+        grain_id = next((i for i in (interaction.id1, interaction.id2) if i in where), None)
+        other = interaction.id2 if grain_id == interaction.id1 else interaction.id1
+        if grain_id is None or not _is_boundary(other):
+            continue
+        clump, member, _ = where[grain_id]
+        # As the grain's partner holds them first: YADE's vectors change sign with the order.
+        history, _ = _history(interaction.phys, -1.0 if interaction.id1 == grain_id else 1.0)
+        contacts.append(
+            (clump, member, _side(interaction, grain_id), history, _boundary_stiffness(interaction))
+        )
+    return contacts
+
+
+def _is_boundary(body_id: int) -> bool:
+    """A floor or wall of the soil (the vehicle's facets and spheres are of its own material)."""
+    body = O.bodies[body_id]
+    return isinstance(body.shape, (yade.Facet, yade.Wall)) and body.material.label != "wheel"
+
+
+def _side(interaction, grain_id: int) -> str:
+    """The face a grain touches: the axis the contact's normal lies nearest and the side of the
+    contact point the grain is on (``z+`` the floor, ``y+`` or ``y-`` a side wall), the same
+    whether the face is a YADE wall or a facet of one."""
+    normal = interaction.geom.normal
+    axis = max(range(3), key=lambda k: abs(normal[k]))
+    above = O.bodies[grain_id].state.pos[axis] - interaction.geom.contactPoint[axis]
+    return "xyz"[axis] + ("+" if above > 0 else "-")
+
+
+def _boundary_stiffness(interaction) -> tuple[float, float, float]:
+    """A floor or wall contact's stiffnesses, its shear stiffness over the root of its radius.
+
+    YADE's Hertz-Mindlin shear stiffness is ``8 G sqrt(R)``, and ``R`` is the geometry
+    functor's: a wall's contact takes the grain's radius for the wall's (``R = r/2``), a
+    facet's twice it (``R = 2r/3``). A slab's or a periodic soil's boundaries are facets, a
+    wall bed's window's are walls: over the root of ``R`` the ratio is the materials' alone,
+    and the history laid keeps the settled bed's forces (its grains' equilibrium), not its
+    displacements, across the change of body.
+    """
+    geom, phys = interaction.geom, interaction.phys
+    first = geom.refR1 if geom.refR1 > 0 else geom.refR2
+    radius = first * geom.refR2 / (first + geom.refR2)
+    return float(phys.kso) / math.sqrt(radius), float(phys.kr), float(phys.ktw)
+
+
+def _history(phys, sign: float = 1.0) -> tuple[list[float], tuple[float, float, float]]:
+    """A contact's history (elastic shear force, bending and twisting moments) times ``sign``,
+    and the stiffnesses it was built with (shear, bending, twisting)."""
+    vectors = (phys.shearElastic, phys.momentBend, phys.momentTwist)
+    history = [sign * float(v) for vector in vectors for v in vector]
+    return history, (float(phys.kso), float(phys.kr), float(phys.ktw))
 
 
 def lay_contacts(tile_clumps: list[list[int]], index: int, records: list) -> tuple[int, int]:
@@ -138,20 +218,59 @@ def lay_contacts(tile_clumps: list[list[int]], index: int, records: list) -> tup
             continue
         first = member(tile_clumps[index - d][partner], partner_member)
         second = member(tile_clumps[index][owner], owner_member)
-        if not O.interactions.has(first, second) or not O.interactions[first, second].isReal:
+        contact = O.interactions[first, second] if O.interactions.has(first, second) else None
+        if contact is None or not contact.isReal:
             missing += 1
             continue
-        phys = O.interactions[first, second].phys
-        sign = 1.0 if O.interactions[first, second].id1 == first else -1.0
-        # The same overlaps and displacements, this run's stiffness: 1 on the bed's own material
-        # (a stiffness of 0 holds no history to scale).
+        phys = contact.phys
         now = (phys.kso, phys.kr, phys.ktw)
-        scales = [sign * (k / k0 if k0 else 0.0) for k, k0 in zip(now, stiffness, strict=True)]
-        shear, bend, twist = (
-            Vector3(*(scale * v for v in history[3 * k : 3 * k + 3])) for k, scale in enumerate(scales)
-        )
-        phys.shearElastic, phys.momentBend, phys.momentTwist = shear, bend, twist
+        _give_history(phys, now, [(history, stiffness)], 1.0 if contact.id1 == first else -1.0)
         laid += 1
+    return laid, missing
+
+
+def _give_history(phys, now: tuple, histories: list[tuple[list[float], tuple]], factor: float) -> None:
+    """Set a contact's shear force and rolling moments to the sum of ``histories`` times ``factor``.
+
+    Each history is scaled by the contact's stiffness ``now`` over the one it was built with
+    (the same overlaps and displacements: 1 on the bed's own material; a stiffness of 0
+    holds no history to scale); ``factor`` holds the sign (YADE's vectors change sign with
+    the order) and any share.
+    """
+    total = [0.0] * 9
+    for history, stiffness in histories:
+        scales = [factor * (k / k0 if k0 else 0.0) for k, k0 in zip(now, stiffness, strict=True)]
+        total = [t + scales[k // 3] * v for k, (t, v) in enumerate(zip(total, history, strict=True))]
+    phys.shearElastic, phys.momentBend, phys.momentTwist = (Vector3(*total[k : k + 3]) for k in (0, 3, 6))
+
+
+def lay_boundary_contacts(tile: list[int], records: list) -> tuple[int, int]:
+    """Give the contacts of a tile's grains with the floor and walls their settled history.
+
+    ``tile``: the tile's clump ids; ``records``: its own (:attr:`Soil.boundary`). A grain's
+    history on a side is shared equally by the contacts it has there now (a grain at the
+    edge of two of the floor's facets touches both, in the settled bed or in the window).
+    Returns the contacts given their history and the grain sides with none to give it to.
+    """
+    by_grain: dict[tuple[int, int, str], list] = {}
+    for index, member, side, history, stiffness in records:
+        by_grain.setdefault((index, member, side), []).append((history, stiffness))
+    laid = missing = 0
+    for (index, member, side), histories in by_grain.items():
+        grain_id = sorted(O.bodies[tile[index]].shape.members)[member]
+        faces = [
+            contact
+            for contact in O.interactions.withBody(grain_id)
+            if _is_boundary(contact.id2 if contact.id1 == grain_id else contact.id1)
+            and _side(contact, grain_id) == side
+        ]
+        if not faces:
+            missing += 1
+            continue
+        for contact in faces:
+            sign = -1.0 if contact.id1 == grain_id else 1.0
+            _give_history(contact.phys, _boundary_stiffness(contact), histories, sign / len(faces))
+            laid += 1
     return laid, missing
 
 
@@ -161,17 +280,31 @@ def lay_window_contacts(state: dict, soil: Soil) -> None:
     Called once the scene's engines are set and every body is in it (a step sizes
     YADE's force container to the bodies there are, and a force added later to a body
     appended after it aborts the run): the window then rests as the settled bed did, not
-    as a bed of fresh contacts relaxing. The counts go to ``state["contacts_laid"]``.
+    as a bed of fresh contacts relaxing. The counts go to ``state["contacts_laid"]`` and
+    ``state["boundary_contacts_laid"]`` (:func:`_lay_tile`).
     """
     O.step()
-    window, count = state["tiles"], len(soil.patterns)
-    for index in range(len(window)):
-        _count_laid(state, lay_contacts(window, index, soil.contacts[(index + state["shifts"]) % count]))
+    for place in range(len(state["tiles"])):
+        _lay_tile(state, soil, place)
 
 
-def _count_laid(state: dict, counts: tuple[int, int]) -> None:
-    laid, missing = state.setdefault("contacts_laid", [0, 0])
-    state["contacts_laid"] = [laid + counts[0], missing + counts[1]]
+def soil_tile(state: dict, place: int, soil: Soil) -> int:
+    """The soil's tile (its index in the bed file's cut order) at ``place`` of the window now."""
+    return (place + state["shifts"]) % len(soil.patterns)
+
+
+def _lay_tile(state: dict, soil: Soil, place: int) -> None:
+    """The settled history of the contacts of the window's tile at ``place``: with grains
+    (counted in ``state["contacts_laid"]``) and with the floor and walls
+    (``state["boundary_contacts_laid"]``), each as [given it, not found]."""
+    window, tile = state["tiles"], soil_tile(state, place, soil)
+    _count(state, "contacts_laid", lay_contacts(window, place, soil.contacts[tile]))
+    _count(state, "boundary_contacts_laid", lay_boundary_contacts(window[place], soil.boundary[tile]))
+
+
+def _count(state: dict, key: str, counts: tuple[int, int]) -> None:
+    laid, missing = state.setdefault(key, [0, 0])
+    state[key] = [laid + counts[0], missing + counts[1]]
 
 
 def soil_spheres(patterns: list, tile_length: float) -> np.ndarray:
@@ -439,13 +572,13 @@ def follow(state: dict, soil: Soil, vehicle_x: float, behind: float) -> int:
         rear = window.pop(0)
         _hold(window[0], True)
         state["x_rear"] += length
-        fresh = soil.patterns[(len(window) + 1 + state["shifts"]) % len(soil.patterns)]
+        state["shifts"] += 1
+        fresh = soil.patterns[soil_tile(state, len(window), soil)]
         if "parked" in state:  # absent only in a checkpoint of a run from before the pool
             rear = _assign(rear, fresh, state["parked"], state["parking"])
         move_tile(rear, fresh, state["x_rear"] + len(window) * length)
         window.append(rear)
         _hold(window[-1], True)
-        state["shifts"] += 1
         state["joining"] = True
         moved += 1
     return moved
@@ -454,10 +587,7 @@ def follow(state: dict, soil: Soil, vehicle_x: float, behind: float) -> int:
 def _release_front(state: dict, soil: Soil) -> None:
     """Lay the front tile's contacts with their history, then release the tile behind it and watch it."""
     window = state["tiles"]
-    front = len(window) - 1
-    _count_laid(
-        state, lay_contacts(window, front, soil.contacts[(front + state["shifts"]) % len(soil.patterns)])
-    )
+    _lay_tile(state, soil, len(window) - 1)
     _hold(window[-2], False)
     state["joining"] = False
     if state.get("watch"):  # a release before the last one's watch ended: keep what it saw

@@ -10,7 +10,7 @@ import math
 import sys
 
 import numpy as np
-from yade import O, Sphere, utils
+from yade import Facet, O, Sphere, Wall, utils
 from yade.minieigenHP import Vector3
 
 from yade_scripts.common import (
@@ -599,6 +599,28 @@ def unbound_overlaps() -> int:
     return unbound
 
 
+def floor_shear_by_tile(state: dict, soil) -> list[list[list[float]]]:
+    """Each window tile's floor and wall shear forces on its grains, summed: as the window
+    holds them now, and as the settled bed held them (``soil.boundary``)."""
+    from yade_scripts import treadmill
+
+    sums = []
+    for place, tile in enumerate(state["tiles"]):
+        now = [0.0, 0.0, 0.0]
+        for clump_id in tile:
+            for member_id in O.bodies[clump_id].shape.members:
+                for contact in O.interactions.withBody(member_id):
+                    other = contact.id2 if contact.id1 == member_id else contact.id1
+                    if isinstance(O.bodies[other].shape, (Facet, Wall)):
+                        sign = -1.0 if contact.id1 == member_id else 1.0
+                        shear = contact.phys.shearElastic
+                        now = [a + sign * float(b) for a, b in zip(now, shear, strict=True)]
+        records = soil.boundary[treadmill.soil_tile(state, place, soil)]
+        settled = [math.fsum(record[3][k] for record in records) for k in range(3)]
+        sums.append([now, settled])
+    return sums
+
+
 def treadmill_join(params: dict) -> dict:
     """A treadmill window with no vehicle, moved on ``moves`` tiles: does a join set the released tile moving?
 
@@ -621,6 +643,7 @@ def treadmill_join(params: dict) -> dict:
     gravity, depth = params["gravity"], bed["depth"]
     patterns = soil.patterns
     laid_at_build = list(state["contacts_laid"])
+    floor_shear = floor_shear_by_tile(state, soil)
 
     def largest_each(tiles: list[list[int]], samples: int) -> list[float]:
         """Each of ``tiles``' largest kinetic ratio over ``samples`` samples."""
@@ -637,7 +660,10 @@ def treadmill_join(params: dict) -> dict:
         return max(largest_each(tiles, samples))
 
     def soil_tile(window_index: int) -> int:
-        """The soil's tile (in the bed file's order) at a place of the window now."""
+        """The soil's tile (in the bed file's order) at a place of the window now.
+
+        Stated here apart from ``treadmill.soil_tile``: the order the treadmill must follow.
+        """
         return (window_index + state["shifts"]) % len(patterns)
 
     distinct = len({json.dumps(pattern) for pattern in patterns})
@@ -662,7 +688,7 @@ def treadmill_join(params: dict) -> dict:
         front = state["x_rear"] + (len(state["tiles"]) - 1) * state["tile_length"]
         expected = sorted(
             (round(m[0] + front, 9), round(m[1], 9), round(m[2], 9))
-            for clump in patterns[(len(state["tiles"]) + state["shifts"] - 1) % len(patterns)]
+            for clump in patterns[soil_tile(len(state["tiles"]) - 1)]
             for m in clump
         )
         laid = sorted(
@@ -708,6 +734,8 @@ def treadmill_join(params: dict) -> dict:
         # The contacts given their settled history, and those not found: at the build, in all.
         "contacts_laid_at_build": laid_at_build,
         "contacts_laid": state["contacts_laid"],
+        "boundary_contacts_laid": state["boundary_contacts_laid"],
+        "floor_shear_by_tile": floor_shear,
         "interactions_of_masked": sum(
             1 for i in O.interactions if O.bodies[i.id1].groupMask == 0 or O.bodies[i.id2].groupMask == 0
         ),
