@@ -225,10 +225,17 @@ def test_a_treadmill_run_stopped_between_its_tile_moves_resumes_to_the_last_bit(
         np.testing.assert_array_equal(ours[name].to_numpy(), theirs[name].to_numpy(), err_msg=name)
 
 
-def assert_floor_shear_as_settled(by_tile: list) -> None:
-    """Each window tile's floor and wall shear on its grains, as built, is the settled bed's:
-    a side mismatched or a sign turned would show in a tile's sum (the window's whole sum,
-    at rest on a periodic soil, is near zero either way)."""
+def assert_every_contact_laid_as_settled(result: dict) -> None:
+    """Every settled contact of the laid tiles found again (none missing) and given its history,
+    at the build and at each move, with grains and with the floor and walls; and each window
+    tile's floor and wall shear on its grains, as built, the settled bed's: a side mismatched
+    or a sign turned would show in a tile's sum (the window's whole sum, at rest on a
+    periodic soil, is near zero either way)."""
+    laid, missing = result["contacts_laid"]
+    assert missing == 0 and laid > result["contacts_laid_at_build"][0] > 0, result
+    laid, missing = result["boundary_contacts_laid"]
+    assert missing == 0 and laid > 0, result
+    by_tile = result["floor_shear_by_tile"]
     scale = max(abs(v) for _, settled in by_tile for v in settled)
     assert scale > 0  # the settled floor held its grains by friction
     for now, settled in by_tile:
@@ -277,11 +284,7 @@ def test_a_fresh_tile_joins_on_a_slab_without_setting_the_window_moving(tmp_path
     assert result["unbound_overlaps"] == 0
     # Every settled contact of a laid tile found again and given its history, at the build
     # and at each move: the window is the settled bed, contact forces included.
-    laid, missing = result["contacts_laid"]
-    assert missing == 0 and laid > result["contacts_laid_at_build"][0] > 0, result
-    laid, missing = result["boundary_contacts_laid"]
-    assert missing == 0 and laid > 0, result
-    assert_floor_shear_as_settled(result["floor_shear_by_tile"])
+    assert_every_contact_laid_as_settled(result)
     # So the window's tiles rest as the settled bed did, and the tile released against a
     # fresh one stays under the bed's at-rest tolerance (each tile's kinetic energy over its
     # own M g h): no spike at a join. Laid without their history (before session 16), the
@@ -320,11 +323,7 @@ def test_a_soil_longer_than_the_window_lays_each_of_its_tiles_in_turn_from_a_fix
     # and each released tile stays, under the bed's at-rest tolerance. Laid without it
     # (session 15), one tile of this soil relaxed to 2.2e-4 M g h; with it every tile is
     # under 4e-5 at rest and at its join.
-    laid, missing = result["contacts_laid"]
-    assert missing == 0 and laid > result["contacts_laid_at_build"][0] > 0, result
-    laid, missing = result["boundary_contacts_laid"]
-    assert missing == 0 and laid > 0, result
-    assert_floor_shear_as_settled(result["floor_shear_by_tile"])
+    assert_every_contact_laid_as_settled(result)
     tolerance = tile["kinetic_tolerance"]
     assert result["released_tiles"] == list(range(tiles - 1, 2 * tiles))
     assert max(result["rest_by_tile"].values()) < tolerance, result["rest_by_tile"]
