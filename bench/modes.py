@@ -180,6 +180,36 @@ def table(summaries: dict[str, list[dict]]) -> list[str]:
     return lines
 
 
+def packing_table(porosities: dict[str, list[float]]) -> list[str]:
+    """The beds' packing per mode, and each treadmill's fresh bed against the fixed bed it stands for.
+
+    ``porosities``: each mode's beds' bulk porosity under the surface (``packing_porosity``
+    of ``bed.json``, one a seed). A treadmill is compared with the fixed bed of its own
+    lateral mode: a bed half as wide between a side wall and the symmetry plane has twice
+    the share of grains within a grain of a wall, where they pack looser, so across lateral
+    modes the difference is the walls', not the tiles'.
+    """
+    lines = [f"{'bed packing':19s} {'beds':>4s} {'porosity':>8s} {'sd':>7s} {'range':>13s} {'vs fixed':>22s}"]
+    for mode, values in porosities.items():
+        array = np.asarray(values, dtype=float)
+        spread = float(array.std(ddof=1)) if array.size > 1 else math.nan
+        bed_mode, lateral_mode, _ = MODES[mode]
+        fixed = porosities.get(f"fixed-{lateral_mode}")
+        compared = ""
+        if bed_mode == "treadmill" and fixed:
+            compared = f"{100 * (array.mean() / np.mean(fixed) - 1):+.2f} % of fixed-{lateral_mode}"
+        lines.append(
+            f"{mode:19s} {array.size:4d} {array.mean():8.4f} {spread:7.4f} "
+            f"{array.min():6.4f}-{array.max():6.4f} {compared:>22s}"
+        )
+    lines.append(
+        "porosity: bulk, in a band two grains thick two grains under the bed's top (settle_bed.packing), "
+        "mean over seeds; vs fixed: the treadmill's fresh bed against the fixed bed of its lateral mode "
+        "(the issue's bound: within 1 %)"
+    )
+    return lines
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run every mode's jobs and print the table."""
     parser = argparse.ArgumentParser(prog="make bench-modes")
@@ -224,20 +254,20 @@ def main(argv: list[str] | None = None) -> int:
             f"a run at most {cost.run_sphere_steps(run):.3g} sphere-steps",
         )
     tasks = [(mode, seed) for seed in range(1, args.seeds + 1) for mode in args.modes]
-    if args.report:
-        done = [
-            (mode, json.loads(path.read_text()))
-            for mode, seed in tasks
-            if (path := args.out / mode / f"seed{seed}" / "summary.json").exists()
-        ]
-    else:
+    if not args.report:
         with ThreadPoolExecutor(max_workers=args.cores) as pool:
-            done = list(pool.map(lambda task: (task[0], mode_job(configs[task[0]], *task, args.out)), tasks))
+            list(pool.map(lambda task: mode_job(configs[task[0]], *task, args.out), tasks))
     summaries: dict[str, list[dict]] = {mode: [] for mode in args.modes}
-    for mode, summary in done:
-        summaries[mode].append(summary)
+    porosities: dict[str, list[float]] = {mode: [] for mode in args.modes}
+    for mode, seed in tasks:
+        folder = args.out / mode / f"seed{seed}"
+        if (folder / "summary.json").exists():
+            summaries[mode].append(json.loads((folder / "summary.json").read_text()))
+        if (folder / "bed.json").exists():
+            porosities[mode].append(json.loads((folder / "bed.json").read_text())["packing_porosity"])
     summaries = {mode: runs for mode, runs in summaries.items() if runs}
     print("\n".join(table(summaries)))
+    print("\n".join(packing_table({mode: values for mode, values in porosities.items() if values})))
     return 0
 
 

@@ -4,7 +4,7 @@ Drives the reference wheel of ``bench/modes-case.yaml`` at its highest speed on 
 bed (``bed.mode: treadmill``, the fewest tiles its clearances allow; by default
 against a symmetry plane, the cheapest lateral mode) for ``--windows`` window
 lengths of travel, in ``bench/out-treadmill/``, and prints per window length
-travelled: the window's sphere count, the DEM steps per second and the run's
+travelled: the window's sphere count, the DEM steps per wall and per CPU second and the run's
 resident memory and body slots at the tile moves in it. None of them may grow with distance.
 Then the sphere-steps per turn of this window against a fixed bed of the same
 lateral mode long enough for a 2-turn window after a 1-turn transient.
@@ -62,16 +62,17 @@ def per_window(moves: list[list[float]], start_x: float, window: float) -> list[
     """Lines of steps per second, spheres, memory and body slots at the tile moves in each window length.
 
     ``moves``: the run's ``treadmill_moves`` (iteration, wall seconds, x, spheres, resident MiB,
-    body slots: ``len(O.bodies)``, the ids ever given). A window's rate is over the moves that
-    end in it, each from the move before.
+    body slots: ``len(O.bodies)``, the ids ever given, CPU seconds). A window's rates are over
+    the moves that end in it, each from the move before: per wall second (what the machine
+    gave the run) and per CPU second (the run's own cost, whatever else the cores ran).
     """
     # Older runs' records lack the later columns: those are unknown (blank), not zero.
-    rows = np.full((len(moves), 6), np.nan)
+    rows = np.full((len(moves), 7), np.nan)
     for k, move in enumerate(moves):
         rows[k, : len(move)] = move
     header = (
-        f"{'window':>6s} {'x (m)':>13s} {'moves':>5s} {'steps/s':>8s} {'spheres':>11s} {'MiB':>13s} "
-        f"{'body slots':>13s}"
+        f"{'window':>6s} {'x (m)':>13s} {'moves':>5s} {'steps/s':>8s} {'steps/cpu-s':>11s} "
+        f"{'spheres':>11s} {'MiB':>13s} {'body slots':>13s}"
     )
     which = np.floor((rows[:, 2] - start_x) / window).astype(int)
     lines = [header]
@@ -79,12 +80,19 @@ def per_window(moves: list[list[float]], start_x: float, window: float) -> list[
         index = np.nonzero(which == k)[0]
         mine, first = rows[index], max(0, int(index[0]) - 1)
         steps, wall = rows[index[-1], :2] - rows[first, :2]
+        cpu = rows[index[-1], 6] - rows[first, 6]
         lines.append(
             f"{k + 1:6d} {mine[0, 2]:6.2f}-{mine[-1, 2]:6.2f} {len(mine):5d} "
-            f"{steps / wall if wall > 0 else math.nan:8.0f} {mine[:, 3].min():5.0f}-{mine[:, 3].max():5.0f} "
+            f"{_rate(steps, wall):8.0f} {_rate(steps, cpu):11.0f} "
+            f"{mine[:, 3].min():5.0f}-{mine[:, 3].max():5.0f} "
             f"{mine[:, 4].min():6.0f}-{mine[:, 4].max():6.0f} {mine[:, 5].min():6.0f}-{mine[:, 5].max():6.0f}"
         )
     return lines
+
+
+def _rate(steps: float, seconds: float) -> float:
+    """Steps per second, unknown (nan) over no time or an unrecorded one."""
+    return steps / seconds if seconds > 0 else math.nan
 
 
 def main(argv: list[str] | None = None) -> int:

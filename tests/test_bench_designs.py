@@ -153,3 +153,25 @@ def test_a_treadmill_of_bench_modes_on_drive_soil_never_meets_a_packing_twice():
     needed = 1.2 * 3 * math.pi * config["vehicle"]["diameter"] + bed["length"]
     assert needed <= soil_length(bed) < needed + bed["tile_length"]
     assert expand(config).runs  # a valid campaign
+
+
+def test_a_treadmill_bed_packing_is_compared_with_the_fixed_bed_of_its_own_lateral_mode():
+    """``bench.modes``' packing table: a symmetry treadmill against fixed-symmetry, never fixed-walls
+    (a half-width bed packs looser by its walls' share, not by its tiles)."""
+    from bench.modes import packing_table
+
+    lines = packing_table(
+        {
+            "fixed-walls": [0.570, 0.572],
+            "fixed-symmetry": [0.580, 0.582],
+            "treadmill-symmetry": [0.5870, 0.5890],
+            "treadmill-walls": [0.571],
+        }
+    )
+    rows = {line.split()[0]: line for line in lines[1:-1]}
+    assert rows["treadmill-symmetry"].endswith("+1.20 % of fixed-symmetry")
+    assert rows["treadmill-walls"].endswith("+0.00 % of fixed-walls")
+    assert "% of" not in rows["fixed-walls"] and "0.5710" in rows["fixed-walls"]
+    # No fixed bed of its lateral mode: nothing to compare with, rather than the wrong one.
+    alone = packing_table({"fixed-walls": [0.570], "treadmill-symmetry": [0.58]})
+    assert "% of" not in alone[2] and alone[2].split()[1] == "1"

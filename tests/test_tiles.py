@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import copy
+import itertools
 import json
 import re
 import subprocess
@@ -161,7 +162,8 @@ def test_a_treadmill_run_drives_past_its_window_with_a_constant_number_of_sphere
     )
     assert [int(n) for n, _ in moved] == list(range(1, summary["treadmill_tiles_moved"] + 1))
     assert {int(spheres) for _, spheres in moved} == {summary["spheres"]}
-    # Each move's record: iteration, wall seconds, x, spheres, resident memory (MiB), body slots.
+    # Each move's record: iteration, wall seconds, x, spheres, resident memory (MiB), body slots,
+    # CPU seconds.
     records = summary["treadmill_moves"]
     assert len(records) == summary["treadmill_tiles_moved"]
     assert [row[3] for row in records] == [summary["spheres"]] * len(records)
@@ -170,6 +172,8 @@ def test_a_treadmill_run_drives_past_its_window_with_a_constant_number_of_sphere
     assert [row[5] for row in records] == [records[0][5]] * len(records)
     assert all(50 < row[4] < 4096 for row in records)
     assert [row[0] for row in records] == sorted(row[0] for row in records)
+    assert all(len(row) == 7 for row in records)  # and CPU seconds so far, growing
+    assert all(later[6] > earlier[6] > 0 for earlier, later in itertools.pairwise(records))
     series = read_series(tmp_path / "timeseries.csv")
     # Further than a fixed bed of the window's length lets a vehicle drive between its clearances.
     fixed_bed = {key: value for key, value in config["bed"].items() if key != "settled_length"}
@@ -185,8 +189,8 @@ def test_a_treadmill_run_drives_past_its_window_with_a_constant_number_of_sphere
     laid, missing = summary["treadmill_contacts_laid"]
     assert laid > 0 and missing == 0
     # And every laid grain's contacts with the floor and walls (shear holds the bottom grains).
-    laid, missing = summary["treadmill_boundary_contacts_laid"]
-    assert laid > 0 and missing == 0
+    laid, missing, unmatched = summary["treadmill_boundary_contacts_laid"]
+    assert laid > 0 and missing == 0 and unmatched == 0
     # Each move's released tile is watched (all but a move too near the drive's end).
     joins = summary["treadmill_join_kinetic_ratios"]
     assert len(joins) >= summary["treadmill_tiles_moved"] - 1 and joins and min(joins) >= 0
@@ -227,14 +231,15 @@ def test_a_treadmill_run_stopped_between_its_tile_moves_resumes_to_the_last_bit(
 
 def assert_every_contact_laid_as_settled(result: dict) -> None:
     """Every settled contact of the laid tiles found again (none missing) and given its history,
-    at the build and at each move, with grains and with the floor and walls; and each window
+    at the build and at each move, with grains and with the floor and walls (and no floor or
+    wall contact the settled bed did not have); and each window
     tile's floor and wall shear on its grains, as built, the settled bed's: a side mismatched
     or a sign turned would show in a tile's sum (the window's whole sum, at rest on a
     periodic soil, is near zero either way)."""
     laid, missing = result["contacts_laid"]
     assert missing == 0 and laid > result["contacts_laid_at_build"][0] > 0, result
-    laid, missing = result["boundary_contacts_laid"]
-    assert missing == 0 and laid > 0, result
+    laid, missing, unmatched = result["boundary_contacts_laid"]
+    assert missing == unmatched == 0 and laid > 0, result
     by_tile = result["floor_shear_by_tile"]
     scale = max(abs(v) for _, settled in by_tile for v in settled)
     assert scale > 0  # the settled floor held its grains by friction

@@ -289,15 +289,18 @@ def main() -> None:
                 log(f"treadmill: released tile's kinetic energy after the join at most {join:.2g} of M g h")
         if moving and treadmill.follow(moving, tiles, x, state["start_x"]):
             # Where and when, and what the window holds: the benchmark's DEM steps per
-            # second, sphere count, memory and body slots (ids ever given) against distance.
+            # second, sphere count, memory and body slots (ids ever given) against distance,
+            # and CPU seconds (steps per CPU second do not move with the machine's load).
+            so_far = spent(started, earlier)
             moving.setdefault("moves", []).append(
                 [
                     int(O.iter),
-                    spent(started, earlier)["wall"],
+                    so_far["wall"],
                     float(x),
                     sphere_count(),
                     resident_memory_mb(),
                     len(O.bodies),
+                    so_far["cpu"],
                 ]
             )
             log(
@@ -360,8 +363,9 @@ def main() -> None:
             "treadmill_join_kinetic_ratios": moving.get("join_kinetic_ratios", []) if moving else [],
             # The laid tiles' contacts given their settled history, and those not found.
             "treadmill_contacts_laid": (moving or {}).get("contacts_laid", [0, 0]),
-            # Likewise the laid grains' contacts with the floor and walls.
-            "treadmill_boundary_contacts_laid": (moving or {}).get("boundary_contacts_laid", [0, 0]),
+            # Likewise the laid grains' contacts with the floor and walls, and those the
+            # settled bed had no record of.
+            "treadmill_boundary_contacts_laid": (moving or {}).get("boundary_contacts_laid", [0, 0, 0]),
             "field_samples": recorder.sums.samples if recorder is not None else 0,
             # CPU seconds this attempt spent binning fields, and this attempt's CPU seconds:
             # what the fields cost (a resumed run's earlier attempts are not in either).

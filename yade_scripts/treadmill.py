@@ -113,7 +113,8 @@ def settled_contacts() -> list[tuple]:
         clump_a, member_a, wrap_a = where[interaction.id1]
         clump_b, member_b, wrap_b = where[interaction.id2]
         periods = round((wrap_b + interaction.cellDist[0] * length - wrap_a) / length)
-        contacts.append((clump_a, member_a, clump_b, member_b, periods, *_history(interaction.phys)))
+        phys = interaction.phys
+        contacts.append((clump_a, member_a, clump_b, member_b, periods, _vectors(phys), _stiffness(phys)))
     return contacts
 
 
@@ -149,7 +150,7 @@ def settled_boundary_contacts() -> list[tuple]:
             continue
         clump, member, _ = where[grain_id]
         # As the grain's partner holds them first: YADE's vectors change sign with the order.
-        history, _ = _history(interaction.phys, -1.0 if interaction.id1 == grain_id else 1.0)
+        history = _vectors(interaction.phys, -1.0 if interaction.id1 == grain_id else 1.0)
         contacts.append(
             (clump, member, _side(interaction, grain_id), history, _boundary_stiffness(interaction))
         )
@@ -188,12 +189,15 @@ def _boundary_stiffness(interaction) -> tuple[float, float, float]:
     return float(phys.kso) / math.sqrt(radius), float(phys.kr), float(phys.ktw)
 
 
-def _history(phys, sign: float = 1.0) -> tuple[list[float], tuple[float, float, float]]:
-    """A contact's history (elastic shear force, bending and twisting moments) times ``sign``,
-    and the stiffnesses it was built with (shear, bending, twisting)."""
+def _vectors(phys, sign: float = 1.0) -> list[float]:
+    """A contact's history (elastic shear force, bending and twisting moments) times ``sign``."""
     vectors = (phys.shearElastic, phys.momentBend, phys.momentTwist)
-    history = [sign * float(v) for vector in vectors for v in vector]
-    return history, (float(phys.kso), float(phys.kr), float(phys.ktw))
+    return [sign * float(v) for vector in vectors for v in vector]
+
+
+def _stiffness(phys) -> tuple[float, float, float]:
+    """The stiffnesses a grain-grain contact's history is built with (shear, bending, twisting)."""
+    return float(phys.kso), float(phys.kr), float(phys.ktw)
 
 
 def lay_contacts(tile_clumps: list[list[int]], index: int, records: list) -> tuple[int, int]:
@@ -223,8 +227,7 @@ def lay_contacts(tile_clumps: list[list[int]], index: int, records: list) -> tup
             missing += 1
             continue
         phys = contact.phys
-        now = (phys.kso, phys.kr, phys.ktw)
-        _give_history(phys, now, [(history, stiffness)], 1.0 if contact.id1 == first else -1.0)
+        _give_history(phys, _stiffness(phys), [(history, stiffness)], 1.0 if contact.id1 == first else -1.0)
         laid += 1
     return laid, missing
 
@@ -244,34 +247,36 @@ def _give_history(phys, now: tuple, histories: list[tuple[list[float], tuple]], 
     phys.shearElastic, phys.momentBend, phys.momentTwist = (Vector3(*total[k : k + 3]) for k in (0, 3, 6))
 
 
-def lay_boundary_contacts(tile: list[int], records: list) -> tuple[int, int]:
+def lay_boundary_contacts(tile: list[int], records: list) -> tuple[int, int, int]:
     """Give the contacts of a tile's grains with the floor and walls their settled history.
 
     ``tile``: the tile's clump ids; ``records``: its own (:attr:`Soil.boundary`). A grain's
     history on a side is shared equally by the contacts it has there now (a grain at the
     edge of two of the floor's facets touches both, in the settled bed or in the window).
-    Returns the contacts given their history and the grain sides with none to give it to.
+    Returns the contacts given their history, the settled grain sides with no contact to
+    give it to, and the contacts on a side the settled grain did not touch (left fresh): the
+    last two none where the tile lies as it settled.
     """
     by_grain: dict[tuple[int, int, str], list] = {}
     for index, member, side, history, stiffness in records:
         by_grain.setdefault((index, member, side), []).append((history, stiffness))
-    laid = missing = 0
-    for (index, member, side), histories in by_grain.items():
-        grain_id = sorted(O.bodies[tile[index]].shape.members)[member]
-        faces = [
-            contact
-            for contact in O.interactions.withBody(grain_id)
-            if _is_boundary(contact.id2 if contact.id1 == grain_id else contact.id1)
-            and _side(contact, grain_id) == side
-        ]
-        if not faces:
-            missing += 1
-            continue
-        for contact in faces:
+    faces: dict[tuple[int, int, str], list] = {}
+    for index, clump_id in enumerate(tile):
+        for member, grain_id in enumerate(sorted(O.bodies[clump_id].shape.members)):
+            for contact in O.interactions.withBody(grain_id):
+                if _is_boundary(contact.id2 if contact.id1 == grain_id else contact.id1):
+                    key = (index, member, _side(contact, grain_id))
+                    faces.setdefault(key, []).append((grain_id, contact))
+    laid = 0
+    for key, histories in by_grain.items():
+        contacts = faces.get(key, [])
+        for grain_id, contact in contacts:
             sign = -1.0 if contact.id1 == grain_id else 1.0
-            _give_history(contact.phys, _boundary_stiffness(contact), histories, sign / len(faces))
+            _give_history(contact.phys, _boundary_stiffness(contact), histories, sign / len(contacts))
             laid += 1
-    return laid, missing
+    missing = sum(1 for key in by_grain if key not in faces)
+    unmatched = sum(len(contacts) for key, contacts in faces.items() if key not in by_grain)
+    return laid, missing, unmatched
 
 
 def lay_window_contacts(state: dict, soil: Soil) -> None:
@@ -296,15 +301,16 @@ def soil_tile(state: dict, place: int, soil: Soil) -> int:
 def _lay_tile(state: dict, soil: Soil, place: int) -> None:
     """The settled history of the contacts of the window's tile at ``place``: with grains
     (counted in ``state["contacts_laid"]``) and with the floor and walls
-    (``state["boundary_contacts_laid"]``), each as [given it, not found]."""
+    (``state["boundary_contacts_laid"]``), each as [given it, not found] and the boundary's
+    also with the contacts the settled bed had no record of."""
     window, tile = state["tiles"], soil_tile(state, place, soil)
     _count(state, "contacts_laid", lay_contacts(window, place, soil.contacts[tile]))
     _count(state, "boundary_contacts_laid", lay_boundary_contacts(window[place], soil.boundary[tile]))
 
 
-def _count(state: dict, key: str, counts: tuple[int, int]) -> None:
-    laid, missing = state.setdefault(key, [0, 0])
-    state[key] = [laid + counts[0], missing + counts[1]]
+def _count(state: dict, key: str, counts: tuple[int, ...]) -> None:
+    totals = state.setdefault(key, [0] * len(counts))
+    state[key] = [total + count for total, count in zip(totals, counts, strict=True)]
 
 
 def soil_spheres(patterns: list, tile_length: float) -> np.ndarray:

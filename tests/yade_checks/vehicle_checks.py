@@ -10,7 +10,7 @@ import math
 import sys
 
 import numpy as np
-from yade import Facet, O, Sphere, Wall, utils
+from yade import O, Sphere, utils
 from yade.minieigenHP import Vector3
 
 from yade_scripts.common import (
@@ -610,8 +610,7 @@ def floor_shear_by_tile(state: dict, soil) -> list[list[list[float]]]:
         for clump_id in tile:
             for member_id in O.bodies[clump_id].shape.members:
                 for contact in O.interactions.withBody(member_id):
-                    other = contact.id2 if contact.id1 == member_id else contact.id1
-                    if isinstance(O.bodies[other].shape, (Facet, Wall)):
+                    if treadmill._is_boundary(contact.id2 if contact.id1 == member_id else contact.id1):
                         sign = -1.0 if contact.id1 == member_id else 1.0
                         shear = contact.phys.shearElastic
                         now = [a + sign * float(b) for a, b in zip(now, shear, strict=True)]
