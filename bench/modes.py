@@ -106,6 +106,22 @@ def mode_job(config: dict, mode: str, seed: int, out: Path = OUT) -> dict:
     return job(config, RUN_ID.format(seed=seed), out / mode / f"seed{seed}", f"{mode}-seed{seed}")
 
 
+def steps_to_one_percent(summary: dict) -> float:
+    """The sphere-steps a run of this mode needs for a within-run standard error of 1 % of its mean power.
+
+    A run's standard error falls as one over the root of its effective samples, so the
+    steps needed scale with its relative variance: its sphere-steps times
+    ``(power_se / power_mean / 0.01) ** 2``. The whole run is scaled, transient too; every
+    mode drives the same turns, so ratios between modes are their windows'. This is the
+    cost at equal standard error, which sphere-steps per effective sample is not when the
+    modes' samples differ in variance: a half wheel against a symmetry plane has half the
+    contacts, so twice its power (the whole wheel's estimate) fluctuates about twice the
+    whole wheel's variance per sample, and halving the spheres buys no precision.
+    """
+    relative = summary["power_se"] / summary["power_mean"]
+    return float(summary["sphere_steps_total"]) * (relative / 0.01) ** 2
+
+
 def seed_statistics(values: list[float], within: list[float]) -> tuple[float, float, float]:
     """Mean over seeds, its standard error and its degrees of freedom.
 
@@ -139,7 +155,7 @@ def table(summaries: dict[str, list[dict]]) -> list[str]:
     """The benchmark's lines: cost and steady means per mode, and each mode against ``fixed-walls``."""
     lines = [
         f"{'mode':19s} {'spheres':>7s} {'sph-steps':>9s} {'P (W)':>7s} {'+-':>6s} {'V (m/s)':>7s} {'+-':>6s} "
-        f"{'steady':>6s} {'n_eff P':>7s} {'steps/eff':>9s} "
+        f"{'steady':>6s} {'n_eff P':>7s} {'steps/eff':>9s} {'to 1% SE':>9s} {'x fewer':>7s} "
         f"{'P vs fixed-walls':>16s} {'V vs fixed-walls':>16s}"
     ]
     reference = summaries.get("fixed-walls", [])
@@ -147,8 +163,10 @@ def table(summaries: dict[str, list[dict]]) -> list[str]:
     def stats(runs: list[dict], key: str) -> tuple:
         return seed_statistics([s[f"{key}_mean"] for s in runs], [s[f"{key}_se"] for s in runs])
 
+    reference_cost = float(np.mean([steps_to_one_percent(s) for s in reference])) if reference else math.nan
     for mode, runs in summaries.items():
         power, velocity = stats(runs, "power"), stats(runs, "velocity")
+        to_one_percent = float(np.mean([steps_to_one_percent(s) for s in runs]))
         n_eff = float(np.mean([s["power_n_eff"] for s in runs]))
         work = float(np.mean([s["sphere_steps_total"] for s in runs]))
         steady = sum(bool(s["steady"]) for s in runs)
@@ -162,7 +180,8 @@ def table(summaries: dict[str, list[dict]]) -> list[str]:
         lines.append(
             f"{mode:19s} {np.mean([s['spheres'] for s in runs]):7.0f} {work:9.3g} {power[0]:7.4g} "
             f"{power[1]:6.2g} {velocity[0]:7.4g} {velocity[1]:6.2g} {steady:3d}/{len(runs):<2d} {n_eff:7.1f} "
-            f"{work / n_eff:9.3g} {compared[0]:>16s} {compared[1]:>16s}"
+            f"{work / n_eff:9.3g} {to_one_percent:9.3g} {reference_cost / to_one_percent:7.2f} "
+            f"{compared[0]:>16s} {compared[1]:>16s}"
         )
     slabs = [stats(runs, "power")[0] for mode, runs in summaries.items() if MODES[mode][2]]
     if len(slabs) >= 2:
@@ -174,7 +193,10 @@ def table(summaries: dict[str, list[dict]]) -> list[str]:
         "P, V: steady means over seeds (the whole wheel's), +- their standard error over seeds (within-run "
         "noise included; with one seed the run's own, which leaves out the packing spread); "
         "steady: runs whose window passed the steadiness test; steps/eff: sphere-steps per "
-        "effective sample of mean power; vs fixed-walls: relative difference of the seed means with its 95 % "
+        "effective sample of mean power; to 1% SE: sphere-steps for a within-run standard error "
+        "of 1 % of mean power (steps_to_one_percent), mean over seeds, and how many times fewer "
+        "than fixed-walls: the cost at equal standard error, where a half wheel's power, twice "
+        "as noisy per sample, counts; vs fixed-walls: relative difference of the seed means with its 95 % "
         "Welch interval (agreement: the interval holds 0; its width is what the comparison can resolve)"
     )
     return lines

@@ -175,3 +175,35 @@ def test_a_treadmill_bed_packing_is_compared_with_the_fixed_bed_of_its_own_later
     # No fixed bed of its lateral mode: nothing to compare with, rather than the wrong one.
     alone = packing_table({"fixed-walls": [0.570], "treadmill-symmetry": [0.58]})
     assert "% of" not in alone[2] and alone[2].split()[1] == "1"
+
+
+def test_the_bed_modes_cost_is_compared_at_equal_standard_error():
+    """A mode with half the sphere-steps but twice the variance per run costs the same at equal
+    standard error: ``to 1% SE`` and ``x fewer`` say so, where steps per effective sample
+    (equal effective samples here) would call it twice as cheap."""
+    from bench.modes import steps_to_one_percent, table
+
+    def run(power: float, se: float, steps: float) -> dict:
+        return {
+            "power_mean": power,
+            "power_se": se,
+            "power_n_eff": 50.0,
+            "velocity_mean": 0.2,
+            "velocity_se": 0.004,
+            "sphere_steps_total": steps,
+            "spheres": 1000,
+            "steady": True,
+        }
+
+    assert steps_to_one_percent(run(2.0, 0.04, 1e9)) == pytest.approx(4e9)
+    whole = [run(2.0, 0.04, 1e9), run(2.1, 0.042, 1e9)]
+    halved = [run(2.0, 0.04 * 2**0.5, 5e8), run(2.1, 0.042 * 2**0.5, 5e8)]  # twice the variance
+    lines = table({"fixed-walls": whole, "treadmill-symmetry": halved})
+    # Each row: mode, spheres, sphere-steps, P, +-, V, +-, steady, n_eff, steps/eff, to 1% SE, x fewer, ...
+    rows = {line.split()[0]: line.split() for line in lines[1:3]}
+    assert float(rows["treadmill-symmetry"][10]) == pytest.approx(float(rows["fixed-walls"][10]), rel=1e-3)
+    assert float(rows["treadmill-symmetry"][11]) == pytest.approx(1.0)
+    assert float(rows["fixed-walls"][11]) == pytest.approx(1.0)
+    # Steps per effective sample alone would call it twice as cheap.
+    per_sample = float(rows["fixed-walls"][9])
+    assert float(rows["treadmill-symmetry"][9]) == pytest.approx(0.5 * per_sample, rel=1e-3)
