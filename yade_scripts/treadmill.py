@@ -309,7 +309,8 @@ def _lay_tile(state: dict, soil: Soil, place: int) -> None:
 
 
 def _count(state: dict, key: str, counts: tuple[int, ...]) -> None:
-    totals = state.setdefault(key, [0] * len(counts))
+    # A checkpoint of older code counted fewer kinds: those it did not count start at 0.
+    totals = list(state.get(key, [])) + [0] * (len(counts) - len(state.get(key, [])))
     state[key] = [total + count for total, count in zip(totals, counts, strict=True)]
 
 
