@@ -290,7 +290,7 @@ def main() -> None:
         if moving and treadmill.follow(moving, tiles, x, state["start_x"]):
             # Where and when, and what the window holds: the benchmark's DEM steps per
             # second, sphere count, memory and body slots (ids ever given) against distance,
-            # and CPU seconds (steps per CPU second do not move with the machine's load).
+            # and CPU seconds (steps per CPU second move less with the machine's load).
             so_far = spent(started, earlier)
             moving.setdefault("moves", []).append(
                 [
