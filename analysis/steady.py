@@ -226,6 +226,15 @@ def converged(
     return known, start
 
 
+def scaled_to_tolerance(amount: float, relative: float, tolerance: float) -> float:
+    """``amount`` of averaging (a window's length, or its work) scaled to reach ``tolerance``.
+
+    A mean's relative standard error, ``relative`` over ``amount``, falls as the root of
+    the amount averaged, so ``tolerance`` needs ``amount * (relative / tolerance) ** 2``.
+    """
+    return amount * (relative / tolerance) ** 2
+
+
 def window_needed(
     values: dict[str, np.ndarray], tau: np.ndarray, *, tolerance: float, min_effective_samples: float
 ) -> float:
@@ -248,7 +257,9 @@ def window_needed(
         relative, n_eff = relative_se(series), effective_samples(series)
         if not math.isfinite(relative) or n_eff <= 0:
             return math.inf
-        needed = max(needed, length * (relative / tolerance) ** 2, length * min_effective_samples / n_eff)
+        needed = max(
+            needed, scaled_to_tolerance(length, relative, tolerance), length * min_effective_samples / n_eff
+        )
     return needed
 
 

@@ -36,6 +36,7 @@ from analysis import clearance, cost
 from analysis.campaign import derive_sets, expand
 from analysis.clumps import mean_grain_size
 from analysis.config import load_config, validate
+from analysis.steady import scaled_to_tolerance
 from analysis.uncertainty import student_t_quantile
 from bench.jobs import job
 
@@ -110,16 +111,17 @@ def steps_to_one_percent(summary: dict) -> float:
     """The sphere-steps a run of this mode needs for a within-run standard error of 1 % of its mean power.
 
     A run's standard error falls as one over the root of its effective samples, so the
-    steps needed scale with its relative variance: its sphere-steps times
-    ``(power_se / power_mean / 0.01) ** 2``. The whole run is scaled, transient too; every
-    mode drives the same turns, so ratios between modes are their windows'. This is the
-    cost at equal standard error, which sphere-steps per effective sample is not when the
-    modes' samples differ in variance: a half wheel against a symmetry plane has half the
-    contacts, so twice its power (the whole wheel's estimate) fluctuates about twice the
+    steps needed scale with its relative variance (``analysis.steady.scaled_to_tolerance``):
+    its sphere-steps times ``(power_se / power_mean / 0.01) ** 2``. The whole run is
+    scaled, transient too; every mode drives the same turns, so ratios between modes are
+    their windows'. This is the cost at equal standard error, which sphere-steps per
+    effective sample is not when the modes' samples differ in variance: a half wheel
+    against a symmetry plane has half the contacts, so twice its power (the whole
+    wheel's estimate) fluctuates about twice the
     whole wheel's variance per sample, and halving the spheres buys no precision.
     """
     relative = summary["power_se"] / summary["power_mean"]
-    return float(summary["sphere_steps_total"]) * (relative / 0.01) ** 2
+    return scaled_to_tolerance(float(summary["sphere_steps_total"]), relative, 0.01)
 
 
 def seed_statistics(values: list[float], within: list[float]) -> tuple[float, float, float]:

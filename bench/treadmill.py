@@ -64,9 +64,9 @@ def per_window(moves: list[list[float]], start_x: float, window: float) -> list[
     ``moves``: the run's ``treadmill_moves`` (iteration, wall seconds, x, spheres, resident MiB,
     body slots: ``len(O.bodies)``, the ids ever given, CPU seconds). A window's rates are over
     the moves that end in it, each from the move before: per wall second (what the machine
-    gave the run) and per CPU second (less moved by other jobs, not free of them: a core
-    shared with the test suite and three more jobs gave 179-216 steps per CPU second where
-    an uncontended one gave 308-342, session 18).
+    gave the run) and per CPU second (less moved by other jobs, not free of them: sharing
+    2 cores with about three other busy processes, a run gave 179-216 steps per CPU second
+    where an uncontended one gave 308-342, session 18).
     """
     # Older runs' records lack the later columns: those are unknown (blank), not zero.
     rows = np.full((len(moves), 7), np.nan)
