@@ -38,6 +38,7 @@ from analysis.clumps import mean_grain_size
 from analysis.config import load_config, validate
 from analysis.steady import scaled_to_tolerance
 from analysis.uncertainty import student_t_quantile
+from analysis.validity import joins_shown
 from bench.jobs import job
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -204,6 +205,44 @@ def table(summaries: dict[str, list[dict]]) -> list[str]:
     return lines
 
 
+def joins_table(summaries: dict[str, list[dict]], tolerance: float) -> list[str]:
+    """Each treadmill mode's joins over its seeds: the released tile's largest kinetic energy over
+    ``M g h`` and the tile behind it's over the same samples, and the joins that showed.
+
+    With a vehicle on the bed the released tile also moves with the vehicle's disturbance;
+    the tile behind it, nearer the vehicle, is that baseline (``analysis.validity.joins_shown``).
+    """
+    lines = [
+        f"{'treadmill joins':19s} {'joins':>5s} {'released max':>12s} {'median':>8s} "
+        f"{'behind max':>10s} {'median':>8s} {'shown':>5s}"
+    ]
+    for mode, runs in summaries.items():
+        if MODES[mode][0] != "treadmill":
+            continue
+        released = [r for s in runs for r in s.get("treadmill_join_kinetic_ratios", [])]
+        behind = [
+            b
+            for s in runs
+            for b in s.get("treadmill_join_behind_kinetic_ratios")
+            or [None] * len(s.get("treadmill_join_kinetic_ratios", []))  # runs from before the baseline
+        ]
+        if not released:
+            continue
+        watched = [b for b in behind if b is not None]
+        behind_text = f"{'-':>10s} {'-':>8s}"
+        if watched:
+            behind_text = f"{max(watched):10.2g} {np.median(watched):8.2g}"
+        lines.append(
+            f"{mode:19s} {len(released):5d} {max(released):12.2g} {np.median(released):8.2g} "
+            f"{behind_text} {joins_shown(released, behind, tolerance):5d}"
+        )
+    lines.append(
+        f"joins shown: the released tile above the bed's at-rest tolerance ({tolerance:g} of M g h) "
+        "and above the tile behind it, which carries the vehicle's own disturbance"
+    )
+    return lines
+
+
 def packing_table(porosities: dict[str, list[float]]) -> list[str]:
     """The beds' packing per mode, and each treadmill's fresh bed against the fixed bed it stands for.
 
@@ -292,6 +331,8 @@ def main(argv: list[str] | None = None) -> int:
     summaries = {mode: runs for mode, runs in summaries.items() if runs}
     print("\n".join(table(summaries)))
     print("\n".join(packing_table({mode: values for mode, values in porosities.items() if values})))
+    tolerance = next(iter(configs.values()))["bed"]["kinetic_tolerance"]
+    print("\n".join(joins_table(summaries, tolerance)))
     return 0
 
 

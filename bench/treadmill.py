@@ -26,7 +26,7 @@ from analysis.campaign import derive_sets, expand
 from analysis.clumps import mean_grain_size
 from analysis.config import load_config, validate
 from bench.jobs import job
-from bench.modes import BED, CASE
+from bench.modes import BED, CASE, joins_table
 
 ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "bench" / "out-treadmill"
@@ -142,6 +142,7 @@ def main(argv: list[str] | None = None) -> int:
         f"sphere-steps per turn, fixed / treadmill = {fixed_spheres / summary['spheres']:.1f} "
         "(equal effective samples per turn: bench-modes checks it)"
     )
+    lines += joins_table({f"treadmill-{args.lateral}": [summary]}, bed["kinetic_tolerance"])
     print("\n".join(lines))
     return 0
 

@@ -207,3 +207,22 @@ def test_the_bed_modes_cost_is_compared_at_equal_standard_error():
     # Steps per effective sample alone would call it twice as cheap.
     per_sample = float(rows["fixed-walls"][9])
     assert float(rows["treadmill-symmetry"][9]) == pytest.approx(0.5 * per_sample, rel=1e-3)
+
+
+def test_the_joins_table_counts_a_join_only_above_the_tolerance_and_the_tile_behind():
+    """``bench.modes``' joins: a released tile moving less than the tile behind it (the wheel's
+    disturbance) is not a join showing, nor is one under the at-rest tolerance; runs from
+    before the baseline still count their joins, against the tolerance alone."""
+    from bench.modes import joins_table
+
+    now = {
+        "treadmill_join_kinetic_ratios": [5e-5, 3e-4, 3e-4],
+        "treadmill_join_behind_kinetic_ratios": [9e-5, 4e-4, 1e-4],
+    }
+    older = {"treadmill_join_kinetic_ratios": [2e-4]}
+    fixed = {"treadmill_join_kinetic_ratios": [1.0]}  # a fixed bed never has joins: left out
+    lines = joins_table({"fixed-walls": [fixed], "treadmill-slab6": [now, older]}, 1e-4)
+    assert len(lines) == 3
+    mode, joins, released_max, _, behind_max, _, shown = lines[1].split()
+    assert (mode, int(joins), int(shown)) == ("treadmill-slab6", 4, 2)
+    assert float(released_max) == pytest.approx(3e-4) and float(behind_max) == pytest.approx(4e-4)

@@ -16,6 +16,7 @@ from analysis import config as config_module
 from analysis.campaign import run_outputs
 from analysis.clumps import mean_grain_size
 from analysis.series_io import read_series
+from analysis.validity import joins_shown
 from tests.conftest import TINY_CONFIG, yade_available
 from tests.test_physics import run_check
 from workflows.yade_launch import run_yade
@@ -191,9 +192,15 @@ def test_a_treadmill_run_drives_past_its_window_with_a_constant_number_of_sphere
     # And every laid grain's contacts with the floor and walls (shear holds the bottom grains).
     laid, missing, unmatched = summary["treadmill_boundary_contacts_laid"]
     assert laid > 0 and missing == 0 and unmatched == 0
-    # Each move's released tile is watched (all but a move too near the drive's end).
+    # Each move's released tile is watched (all but a move too near the drive's end), and
+    # the tile behind it over the same samples: the wheel's own disturbance, nearer the wheel.
     joins = summary["treadmill_join_kinetic_ratios"]
+    behind = summary["treadmill_join_behind_kinetic_ratios"]
     assert len(joins) >= summary["treadmill_tiles_moved"] - 1 and joins and min(joins) >= 0
+    assert len(behind) == len(joins) and min(behind) > 0  # the tile behind moves with the wheel
+    # No join shows: none sets its released tile moving above both the bed's at-rest
+    # tolerance and the tile behind it.
+    assert joins_shown(joins, behind, tile["kinetic_tolerance"]) == 0, (joins, behind)
 
 
 def test_a_treadmill_run_stopped_between_its_tile_moves_resumes_to_the_last_bit(
@@ -218,6 +225,7 @@ def test_a_treadmill_run_stopped_between_its_tile_moves_resumes_to_the_last_bit(
         "sinkage_mean",
         "soil_rounds",
         "treadmill_join_kinetic_ratios",
+        "treadmill_join_behind_kinetic_ratios",
         "treadmill_contacts_laid",
         "treadmill_boundary_contacts_laid",
     ):

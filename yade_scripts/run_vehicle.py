@@ -286,7 +286,11 @@ def main() -> None:
         if moving:
             join = treadmill.watch_join(moving, gravity=gravity, depth=bed["depth"])
             if join is not None:
-                log(f"treadmill: released tile's kinetic energy after the join at most {join:.2g} of M g h")
+                behind = moving["join_behind_kinetic_ratios"][-1]
+                log(
+                    f"treadmill: released tile's kinetic energy after the join at most {join:.2g} of M g h"
+                    + (f" (the tile behind it: {behind:.2g})" if behind is not None else "")
+                )
         if moving and treadmill.follow(moving, tiles, x, state["start_x"]):
             # Where and when, and what the window holds: the benchmark's DEM steps per
             # second, sphere count, memory and body slots (ids ever given) against distance,
@@ -359,8 +363,10 @@ def main() -> None:
             "bed_lateral": bed["lateral"],
             "treadmill_tiles_moved": moving["shifts"] if moving else 0,
             "treadmill_moves": moving.get("moves", []) if moving else [],
-            # Each move's released tile: its largest kinetic energy over M g h after the join.
-            "treadmill_join_kinetic_ratios": moving.get("join_kinetic_ratios", []) if moving else [],
+            # Each move's released tile: its largest kinetic energy over M g h after the join,
+            # and the tile behind it's over the same samples (the vehicle's own disturbance).
+            "treadmill_join_kinetic_ratios": (moving or {}).get("join_kinetic_ratios", []),
+            "treadmill_join_behind_kinetic_ratios": (moving or {}).get("join_behind_kinetic_ratios", []),
             # The laid tiles' contacts given their settled history, and those not found.
             "treadmill_contacts_laid": (moving or {}).get("contacts_laid", [0, 0]),
             # Likewise the laid grains' contacts with the floor and walls, and those the

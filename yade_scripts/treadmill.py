@@ -598,8 +598,14 @@ def _release_front(state: dict, soil: Soil) -> None:
     _hold(window[-2], False)
     state["joining"] = False
     if state.get("watch"):  # a release before the last one's watch ended: keep what it saw
-        state.setdefault("join_kinetic_ratios", []).append(state["watch"]["max_ratio"])
-    state["watch"] = {"clumps": list(window[-2]), "samples": 0, "max_ratio": 0.0}
+        _keep_watch(state, state["watch"])
+    state["watch"] = {
+        "clumps": list(window[-2]),
+        "behind": list(window[-3]) if len(window) > 2 else [],
+        "samples": 0,
+        "max_ratio": 0.0,
+        "behind_max_ratio": 0.0,
+    }
 
 
 # Samples after a move over which the released tile's kinetic energy is watched.
@@ -610,21 +616,41 @@ def watch_join(state: dict, *, gravity: float, depth: float) -> float | None:
     """After a move, the largest kinetic energy of the tile just released, over its ``M g depth``.
 
     The released tile now touches the fresh one across their join; a gap or an
-    overlap there would set it moving (so would the vehicle's bow wave, if it
-    reaches that far). Called once a sample; once :data:`JOIN_WATCH_SAMPLES`
-    samples are seen, appends that largest ratio to ``state["join_kinetic_ratios"]``
-    and returns it (None before and after).
+    overlap there would set it moving. So would the vehicle: its bow wave, if it
+    reaches that far, and the elastic waves its grousers send through the whole bed.
+    The tile behind it (a tile nearer the vehicle, free since the last move) is
+    watched over the same samples, as that baseline: a join shows as the released
+    tile moving more than the tile behind it. Called once a sample; once
+    :data:`JOIN_WATCH_SAMPLES` samples are seen, appends the two largest ratios to
+    ``state["join_kinetic_ratios"]`` and ``state["join_behind_kinetic_ratios"]`` and
+    returns the released tile's (None before and after).
     """
     watch = state.get("watch")
     if not watch:
         return None
     watch["max_ratio"] = max(watch["max_ratio"], clump_kinetic_ratio(watch["clumps"], gravity, depth))
+    if watch.get("behind"):  # absent in a checkpoint from before the baseline
+        behind = clump_kinetic_ratio(watch["behind"], gravity, depth)
+        watch["behind_max_ratio"] = max(watch["behind_max_ratio"], behind)
     watch["samples"] += 1
     if watch["samples"] < JOIN_WATCH_SAMPLES:
         return None
     state["watch"] = None
-    state.setdefault("join_kinetic_ratios", []).append(watch["max_ratio"])
+    _keep_watch(state, watch)
     return watch["max_ratio"]
+
+
+def _keep_watch(state: dict, watch: dict) -> None:
+    """Append what a join's watch saw: the released tile's largest ratio and the tile behind's.
+
+    The tile behind's is None where the watch had none, or where the run's checkpoint is
+    older than the baseline (its earlier joins are padded with None, so the lists align).
+    """
+    released = state.setdefault("join_kinetic_ratios", [])
+    released.append(watch["max_ratio"])
+    behind = state.setdefault("join_behind_kinetic_ratios", [])
+    behind.extend([None] * (len(released) - 1 - len(behind)))
+    behind.append(watch["behind_max_ratio"] if watch.get("behind") else None)
 
 
 def clump_kinetic_ratio(clump_ids: list[int], gravity: float, height: float) -> float:
