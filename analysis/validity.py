@@ -44,19 +44,3 @@ def helix_tangent_factor(*, r: float, s: float) -> float:
     the helix's tangent (rim length swept over the width crossed) goes as their ratio.
     """
     return r**3 / s
-
-
-def joins_shown(released: list[float], behind: list[float | None], tolerance: float) -> int:
-    """How many treadmill joins set their released tile moving: more than the bed's at-rest
-    ``tolerance`` and more than the tile behind it over the same samples.
-
-    Each join's pair of largest kinetic energies over ``M g h`` (``treadmill_join_kinetic_ratios``
-    and ``treadmill_join_behind_kinetic_ratios``): the tile behind, nearer the vehicle,
-    carries the vehicle's own disturbance, so a released tile above it and above the
-    tolerance is a join's gap or overlap showing. Where the tile behind was not watched
-    (None), the tolerance alone decides.
-    """
-    return sum(
-        ours > tolerance and (theirs is None or ours > theirs)
-        for ours, theirs in zip(released, behind, strict=True)
-    )

@@ -38,7 +38,6 @@ from analysis.clumps import mean_grain_size
 from analysis.config import load_config, validate
 from analysis.steady import scaled_to_tolerance
 from analysis.uncertainty import student_t_quantile
-from analysis.validity import joins_shown
 from bench.jobs import job
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -109,20 +108,36 @@ def mode_job(config: dict, mode: str, seed: int, out: Path = OUT) -> dict:
 
 
 def steps_to_one_percent(summary: dict) -> float:
-    """The sphere-steps a run of this mode needs for a within-run standard error of 1 % of its mean power.
+    """The sphere-steps of enough runs like this one for a standard error of 1 % of mean power,
+    were each run's error only its own within-run one.
 
-    A run's standard error falls as one over the root of its effective samples, so the
-    steps needed scale with its relative variance (``analysis.steady.scaled_to_tolerance``):
-    its sphere-steps times ``(power_se / power_mean / 0.01) ** 2``. The whole run is
-    scaled, transient too; every mode drives the same turns, so ratios between modes are
-    their windows'. This is the cost at equal standard error, which sphere-steps per
-    effective sample is not when the modes' samples differ in variance: a half wheel
-    against a symmetry plane has half the contacts, so twice its power (the whole
-    wheel's estimate) fluctuates about twice the
+    Runs repeated on other seeds average as one over the root of their number, so the work
+    needed is this run's sphere-steps, transient included, times its relative variance
+    (``analysis.steady.scaled_to_tolerance``): ``(power_se / power_mean / 0.01) ** 2``.
+    Seeds also differ in their packing, so this is a lower bound on that work
+    (:func:`seed_steps_to_one_percent` is the seeds' own). It is not the cost of one
+    longer run: a fixed bed grows with its travel, a treadmill does not. This is the cost at
+    equal standard error, which sphere-steps per effective sample is not when the modes'
+    samples differ in variance: a half wheel against a symmetry plane has half the
+    contacts, so twice its power (the whole wheel's estimate) fluctuates about twice the
     whole wheel's variance per sample, and halving the spheres buys no precision.
     """
     relative = summary["power_se"] / summary["power_mean"]
     return scaled_to_tolerance(float(summary["sphere_steps_total"]), relative, 0.01)
+
+
+def seed_steps_to_one_percent(runs: list[dict]) -> float:
+    """The sphere-steps of enough seeds of a mode for a standard error of 1 % of its mean power,
+    from the spread of its seeds' means (packing and within-run noise both): the runs' mean
+    sphere-steps times ``(sd / mean / 0.01) ** 2``. Unknown (nan) with fewer than 2 seeds;
+    with 3, the spread's variance is uncertain by a factor of several.
+    """
+    if len(runs) < 2:
+        return math.nan
+    means = np.array([s["power_mean"] for s in runs], dtype=float)
+    relative = float(means.std(ddof=1) / means.mean())
+    work = float(np.mean([s["sphere_steps_total"] for s in runs]))
+    return scaled_to_tolerance(work, relative, 0.01)
 
 
 def seed_statistics(values: list[float], within: list[float]) -> tuple[float, float, float]:
@@ -136,6 +151,11 @@ def seed_statistics(values: list[float], within: list[float]) -> tuple[float, fl
     if array.size < 2:
         return float(array.mean()), float(within[0]), math.inf
     return float(array.mean()), float(array.std(ddof=1) / math.sqrt(array.size)), float(array.size - 1)
+
+
+def mode_statistics(runs: list[dict], key: str) -> tuple[float, float, float]:
+    """:func:`seed_statistics` of one mode's runs' steady mean ``key`` (``power``, ``velocity``)."""
+    return seed_statistics([s[f"{key}_mean"] for s in runs], [s[f"{key}_se"] for s in runs])
 
 
 def welch_interval(ours: tuple, reference: tuple) -> tuple[float, float]:
@@ -159,17 +179,15 @@ def table(summaries: dict[str, list[dict]]) -> list[str]:
     lines = [
         f"{'mode':19s} {'spheres':>7s} {'sph-steps':>9s} {'P (W)':>7s} {'+-':>6s} {'V (m/s)':>7s} {'+-':>6s} "
         f"{'steady':>6s} {'n_eff P':>7s} {'steps/eff':>9s} {'to 1% SE':>9s} {'x fewer':>7s} "
-        f"{'P vs fixed-walls':>16s} {'V vs fixed-walls':>16s}"
+        f"{'1% seeds':>9s} {'x seeds':>7s} {'P vs fixed-walls':>16s} {'V vs fixed-walls':>16s}"
     ]
     reference = summaries.get("fixed-walls", [])
-
-    def stats(runs: list[dict], key: str) -> tuple:
-        return seed_statistics([s[f"{key}_mean"] for s in runs], [s[f"{key}_se"] for s in runs])
-
     reference_cost = float(np.mean([steps_to_one_percent(s) for s in reference])) if reference else math.nan
+    reference_seeds = seed_steps_to_one_percent(reference) if reference else math.nan
     for mode, runs in summaries.items():
-        power, velocity = stats(runs, "power"), stats(runs, "velocity")
+        power, velocity = mode_statistics(runs, "power"), mode_statistics(runs, "velocity")
         to_one_percent = float(np.mean([steps_to_one_percent(s) for s in runs]))
+        by_seeds = seed_steps_to_one_percent(runs)
         n_eff = float(np.mean([s["power_n_eff"] for s in runs]))
         work = float(np.mean([s["sphere_steps_total"] for s in runs]))
         steady = sum(bool(s["steady"]) for s in runs)
@@ -178,67 +196,89 @@ def table(summaries: dict[str, list[dict]]) -> list[str]:
             if mode == "fixed-walls" or not reference:
                 compared.append("")
                 continue
-            difference, half = welch_interval(ours, stats(reference, key))
+            difference, half = welch_interval(ours, mode_statistics(reference, key))
             compared.append(f"{100 * difference:+.1f} +- {100 * half:.1f} %")
         lines.append(
             f"{mode:19s} {np.mean([s['spheres'] for s in runs]):7.0f} {work:9.3g} {power[0]:7.4g} "
             f"{power[1]:6.2g} {velocity[0]:7.4g} {velocity[1]:6.2g} {steady:3d}/{len(runs):<2d} {n_eff:7.1f} "
             f"{work / n_eff:9.3g} {to_one_percent:9.3g} {reference_cost / to_one_percent:7.2f} "
-            f"{compared[0]:>16s} {compared[1]:>16s}"
+            f"{by_seeds:9.3g} {reference_seeds / by_seeds:7.2f} {compared[0]:>16s} {compared[1]:>16s}"
         )
-    slabs = [stats(runs, "power")[0] for mode, runs in summaries.items() if MODES[mode][2]]
-    if len(slabs) >= 2:
-        spread = (max(slabs) - min(slabs)) / float(np.mean(slabs))
-        lines.append(
-            f"plane-strain slabs: power per width spreads by {100 * spread:.1f} % over their periods"
-        )
+    lines += slab_lines(summaries)
     lines.append(
         "P, V: steady means over seeds (the whole wheel's), +- their standard error over seeds (within-run "
         "noise included; with one seed the run's own, which leaves out the packing spread); "
         "steady: runs whose window passed the steadiness test; steps/eff: sphere-steps per "
-        "effective sample of mean power; to 1% SE: sphere-steps for a within-run standard error "
-        "of 1 % of mean power (steps_to_one_percent), mean over seeds, and how many times fewer "
-        "than fixed-walls: the cost at equal standard error, where a half wheel's power, twice "
-        "as noisy per sample, counts; vs fixed-walls: relative difference of the seed means with its 95 % "
-        "Welch interval (agreement: the interval holds 0; its width is what the comparison can resolve)"
+        "effective sample of mean power; to 1% SE: sphere-steps of enough runs (seeds) for a standard error "
+        "of 1 % of mean power from each run's within-run error (steps_to_one_percent; a lower bound), "
+        "mean over seeds, and how many times fewer than fixed-walls: the cost at equal standard error, "
+        "where a half wheel's power, twice as noisy per sample, counts; 1% seeds, x seeds: the same "
+        "from the seeds' spread (packing included; loose with 3 seeds); vs fixed-walls: relative "
+        "difference of the seed means with its 95 % Welch interval (agreement: the interval holds 0; "
+        "its width is what the comparison can resolve)"
     )
+    return lines
+
+
+def slab_lines(summaries: dict[str, list[dict]]) -> list[str]:
+    """The plane-strain slabs' convergence with their period: the spread of their power per width,
+    and each narrower slab against the widest, with the 95 % Welch interval of the difference.
+
+    Every slab's power and velocity are the whole wheel's from its share of the width, so
+    per width they compare directly; a slab whose interval holds 0 agrees with the widest.
+    """
+    slabs = sorted((MODES[mode][2], mode) for mode in summaries if MODES[mode][2])
+    if len(slabs) < 2:
+        return []
+    means = [mode_statistics(summaries[mode], "power")[0] for _, mode in slabs]
+    spread = (max(means) - min(means)) / float(np.mean(means))
+    lines = [f"plane-strain slabs: power per width spreads by {100 * spread:.1f} % over their periods"]
+    widest = slabs[-1][1]
+    for _, mode in slabs[:-1]:
+        compared = []
+        for key in ("power", "velocity"):
+            ours, theirs = mode_statistics(summaries[mode], key), mode_statistics(summaries[widest], key)
+            difference, half = welch_interval(ours, theirs)
+            compared.append(f"{key} {100 * difference:+.1f} +- {100 * half:.1f} %")
+        lines.append(
+            f"  {mode} vs {widest} ({len(summaries[mode])} and {len(summaries[widest])} seeds): "
+            + ", ".join(compared)
+        )
     return lines
 
 
 def joins_table(summaries: dict[str, list[dict]], tolerance: float) -> list[str]:
     """Each treadmill mode's joins over its seeds: the released tile's largest kinetic energy over
-    ``M g h`` and the tile behind it's over the same samples, and the joins that showed.
+    ``M g h``, the tile behind it's over the same samples, and the joins over the at-rest tolerance.
 
-    With a vehicle on the bed the released tile also moves with the vehicle's disturbance;
-    the tile behind it, nearer the vehicle, is that baseline (``analysis.validity.joins_shown``).
+    With a vehicle on the bed the released tile also moves with the vehicle's disturbance,
+    so these bound a join's own motion from above; the tile behind it, nearer the vehicle,
+    shows how much the vehicle stirs there (``treadmill.watch_join``). Whether a join alone
+    sets a tile moving is the no-vehicle check's (``tests/test_tiles.py``).
     """
     lines = [
         f"{'treadmill joins':19s} {'joins':>5s} {'released max':>12s} {'median':>8s} "
-        f"{'behind max':>10s} {'median':>8s} {'shown':>5s}"
+        f"{'behind max':>10s} {'median':>8s} {'over tol':>8s}"
     ]
     for mode, runs in summaries.items():
         if MODES[mode][0] != "treadmill":
             continue
         released = [r for s in runs for r in s.get("treadmill_join_kinetic_ratios", [])]
-        behind = [
-            b
-            for s in runs
-            for b in s.get("treadmill_join_behind_kinetic_ratios")
-            or [None] * len(s.get("treadmill_join_kinetic_ratios", []))  # runs from before the baseline
-        ]
+        behind = [b for s in runs for b in s.get("treadmill_join_behind_kinetic_ratios", []) if b is not None]
         if not released:
             continue
-        watched = [b for b in behind if b is not None]
-        behind_text = f"{'-':>10s} {'-':>8s}"
-        if watched:
-            behind_text = f"{max(watched):10.2g} {np.median(watched):8.2g}"
+        behind_text = f"{'-':>10s} {'-':>8s}"  # runs from before the tile behind was watched
+        if behind:
+            behind_text = f"{max(behind):10.2g} {np.median(behind):8.2g}"
+        over = sum(r > tolerance for r in released)
         lines.append(
             f"{mode:19s} {len(released):5d} {max(released):12.2g} {np.median(released):8.2g} "
-            f"{behind_text} {joins_shown(released, behind, tolerance):5d}"
+            f"{behind_text} {over:8d}"
         )
     lines.append(
-        f"joins shown: the released tile above the bed's at-rest tolerance ({tolerance:g} of M g h) "
-        "and above the tile behind it, which carries the vehicle's own disturbance"
+        f"joins: each released tile's largest kinetic energy over M g h after its join, and the tile "
+        f"behind it's (nearer the vehicle), with the vehicle driving: an upper bound on the join's own; "
+        f"over tol: released tiles above the bed's at-rest tolerance ({tolerance:g})"
     )
     return lines
 

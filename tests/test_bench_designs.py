@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import pytest
 
 from analysis import clearance
@@ -209,20 +211,58 @@ def test_the_bed_modes_cost_is_compared_at_equal_standard_error():
     assert float(rows["treadmill-symmetry"][9]) == pytest.approx(0.5 * per_sample, rel=1e-3)
 
 
-def test_the_joins_table_counts_a_join_only_above_the_tolerance_and_the_tile_behind():
-    """``bench.modes``' joins: a released tile moving less than the tile behind it (the wheel's
-    disturbance) is not a join showing, nor is one under the at-rest tolerance; runs from
-    before the baseline still count their joins, against the tolerance alone."""
+def test_the_joins_table_gives_each_treadmills_joins_and_the_tile_behind():
+    """``bench.modes``' joins: per treadmill mode over its seeds, the released tiles' and the tiles
+    behind them' largest kinetic energies and how many joins were over the tolerance; runs
+    from before the tile behind was watched count their joins all the same."""
     from bench.modes import joins_table
 
     now = {
-        "treadmill_join_kinetic_ratios": [5e-5, 3e-4, 3e-4],
-        "treadmill_join_behind_kinetic_ratios": [9e-5, 4e-4, 1e-4],
+        "treadmill_join_kinetic_ratios": [5e-5, 3e-4, 2e-4],
+        "treadmill_join_behind_kinetic_ratios": [1e-4, 4e-4, None],
     }
-    older = {"treadmill_join_kinetic_ratios": [2e-4]}
+    older = {"treadmill_join_kinetic_ratios": [1e-4]}
     fixed = {"treadmill_join_kinetic_ratios": [1.0]}  # a fixed bed never has joins: left out
     lines = joins_table({"fixed-walls": [fixed], "treadmill-slab6": [now, older]}, 1e-4)
     assert len(lines) == 3
-    mode, joins, released_max, _, behind_max, _, shown = lines[1].split()
-    assert (mode, int(joins), int(shown)) == ("treadmill-slab6", 4, 2)
-    assert float(released_max) == pytest.approx(3e-4) and float(behind_max) == pytest.approx(4e-4)
+    mode, joins, released_max, median, behind_max, behind_median, over = lines[1].split()
+    assert (mode, int(joins), int(over)) == ("treadmill-slab6", 4, 2)  # 1e-4 itself is not over
+    assert float(released_max) == pytest.approx(3e-4) and float(median) == pytest.approx(1.5e-4)
+    assert float(behind_max) == pytest.approx(4e-4) and float(behind_median) == pytest.approx(2.5e-4)
+    alone = joins_table({"treadmill-walls": [older]}, 1e-4)[1].split()
+    assert alone[4:6] == ["-", "-"] and alone[6] == "0"
+
+
+def test_each_slab_is_compared_with_the_widest_by_its_welch_interval():
+    """``bench.modes``' slab lines: the spread of power per width over the periods, and each
+    narrower slab against the widest, sorted by period whatever order the modes came in."""
+    from bench.modes import slab_lines
+
+    def run(power: float) -> dict:
+        return {"power_mean": power, "power_se": 0.05, "velocity_mean": 0.15, "velocity_se": 0.003}
+
+    summaries = {
+        "treadmill-slab12": [run(3.0), run(3.2)],
+        "treadmill-slab6": [run(3.3), run(3.5)],
+        "fixed-walls": [run(2.7)],  # not a slab: left out
+    }
+    spread, narrow = slab_lines(summaries)
+    assert spread.endswith("spreads by 9.2 % over their periods")  # (3.4 - 3.1) / 3.25
+    assert narrow.startswith("  treadmill-slab6 vs treadmill-slab12 (2 and 2 seeds)")
+    # 3.4 / 3.1 - 1 = +9.7 %, a 95 % interval of t(2) 4.30 x 0.1414 / 3.1 (Welch, equal variances: 2 df).
+    assert "power +9.7 +- 19.6 %" in narrow and "velocity +0.0 +- " in narrow
+    assert slab_lines({"treadmill-slab6": [run(3.0)], "fixed-walls": [run(2.7)]}) == []
+
+
+def test_the_cost_by_the_seeds_spread_counts_the_packing_the_within_run_error_leaves_out():
+    """``1% seeds``: seeds whose means spread more than their runs' own errors say cost more
+    than ``to 1% SE`` says; with one seed there is no spread to tell."""
+    from bench.modes import seed_steps_to_one_percent, steps_to_one_percent
+
+    def run(power: float) -> dict:
+        return {"power_mean": power, "power_se": 0.02, "sphere_steps_total": 1e9}
+
+    runs = [run(1.9), run(2.0), run(2.1)]  # sd 0.1 of a mean 2.0: 5 %, where each run says 1 %
+    assert seed_steps_to_one_percent(runs) == pytest.approx(25 * 1e9)
+    assert steps_to_one_percent(runs[1]) == pytest.approx(1e9)
+    assert math.isnan(seed_steps_to_one_percent(runs[:1]))

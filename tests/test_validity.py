@@ -55,15 +55,3 @@ def test_the_helix_angle_of_a_scaled_bihelix_tread_goes_as_r_cubed_over_s(r, s):
         return geometry["diameter"] / 2 * sweep / (geometry["width"] / 2)
 
     assert tangent(scaled) / tangent(reference) == pytest.approx(validity.helix_tangent_factor(r=r, s=s))
-
-
-def test_a_join_shows_only_above_the_tolerance_and_the_tile_behind_it():
-    """The released tile's kinetic energy counts as a join's only where it exceeds both the
-    bed's at-rest tolerance and the tile behind it (the vehicle's disturbance), if watched."""
-    released = [5e-5, 3e-4, 3e-4, 3e-4]
-    behind = [None, 4e-4, 1e-4, None]
-    assert validity.joins_shown(released, behind, 1e-4) == 2
-    assert validity.joins_shown(released, behind, 1e-3) == 0
-    assert validity.joins_shown([], [], 1e-4) == 0
-    with pytest.raises(ValueError):
-        validity.joins_shown(released, behind[:2], 1e-4)  # pairs that do not align

@@ -286,10 +286,10 @@ def main() -> None:
         if moving:
             join = treadmill.watch_join(moving, gravity=gravity, depth=bed["depth"])
             if join is not None:
-                behind = moving["join_behind_kinetic_ratios"][-1]
+                nearer = moving["join_behind_kinetic_ratios"][-1]
                 log(
                     f"treadmill: released tile's kinetic energy after the join at most {join:.2g} of M g h"
-                    + (f" (the tile behind it: {behind:.2g})" if behind is not None else "")
+                    + (f" (the tile behind it: {nearer:.2g})" if nearer is not None else "")
                 )
         if moving and treadmill.follow(moving, tiles, x, state["start_x"]):
             # Where and when, and what the window holds: the benchmark's DEM steps per
@@ -334,6 +334,8 @@ def main() -> None:
     else:
         series_io.write_arrays(params["outputs"]["fields"], {"samples": np.array(0)})
     summary = run_summary.summarize(series, params)
+    joins = (moving or {}).get("join_kinetic_ratios", [])
+    behind = (moving or {}).get("join_behind_kinetic_ratios", [])
     summary.update(
         {
             "vehicle_kind": vehicle.kind,
@@ -364,9 +366,10 @@ def main() -> None:
             "treadmill_tiles_moved": moving["shifts"] if moving else 0,
             "treadmill_moves": moving.get("moves", []) if moving else [],
             # Each move's released tile: its largest kinetic energy over M g h after the join,
-            # and the tile behind it's over the same samples (the vehicle's own disturbance).
-            "treadmill_join_kinetic_ratios": (moving or {}).get("join_kinetic_ratios", []),
-            "treadmill_join_behind_kinetic_ratios": (moving or {}).get("join_behind_kinetic_ratios", []),
+            # and the tile behind it's over the same samples (what the vehicle stirs there).
+            "treadmill_join_kinetic_ratios": joins,
+            # None for joins made before a checkpoint of older code, which did not watch it.
+            "treadmill_join_behind_kinetic_ratios": behind + [None] * (len(joins) - len(behind)),
             # The laid tiles' contacts given their settled history, and those not found.
             "treadmill_contacts_laid": (moving or {}).get("contacts_laid", [0, 0]),
             # Likewise the laid grains' contacts with the floor and walls, and those the

@@ -601,7 +601,7 @@ def _release_front(state: dict, soil: Soil) -> None:
         _keep_watch(state, state["watch"])
     state["watch"] = {
         "clumps": list(window[-2]),
-        "behind": list(window[-3]) if len(window) > 2 else [],
+        "behind": list(window[-3]) if len(window) > 3 else [],  # the rear tile is held
         "samples": 0,
         "max_ratio": 0.0,
         "behind_max_ratio": 0.0,
@@ -618,9 +618,11 @@ def watch_join(state: dict, *, gravity: float, depth: float) -> float | None:
     The released tile now touches the fresh one across their join; a gap or an
     overlap there would set it moving. So would the vehicle: its bow wave, if it
     reaches that far, and the elastic waves its grousers send through the whole bed.
-    The tile behind it (a tile nearer the vehicle, free since the last move) is
-    watched over the same samples, as that baseline: a join shows as the released
-    tile moving more than the tile behind it. Called once a sample; once
+    The tile behind it (free since the last move) is watched over the same samples: what
+    the vehicle stirs one tile nearer to it. That is context, not a control: it is nearer
+    the vehicle and touches the join's tile, so a released tile below it does not show
+    its join sound (the control would be a fixed bed's grains as far ahead of the vehicle).
+    Called once a sample; once
     :data:`JOIN_WATCH_SAMPLES` samples are seen, appends the two largest ratios to
     ``state["join_kinetic_ratios"]`` and ``state["join_behind_kinetic_ratios"]`` and
     returns the released tile's (None before and after).
