@@ -294,3 +294,55 @@ def cheapest_design(
             if best is None or cost < best.cpu_seconds:
                 best = Design(seeds=n, windows=windows, cpu_seconds=cost)
     return best
+
+
+@dataclass(frozen=True)
+class AdjustedDifferences:
+    """Groups' means compared at one value of a covariate (:func:`covariate_adjusted_differences`)."""
+
+    # Each group but the reference: (its adjusted mean over the reference's, less one; 95 % half-width).
+    differences: dict[str, tuple[float, float]]
+    slope: float  # the common slope of the values on the covariate
+    slope_se: float
+    df: int  # residual degrees of freedom
+
+
+def covariate_adjusted_differences(
+    values: list[float], groups: list[str], covariate: list[float], reference: str
+) -> AdjustedDifferences | None:
+    """Each group's mean against ``reference``'s at the runs' mean covariate (analysis of covariance).
+
+    Fits ``value = a_group + slope (covariate - its mean)`` by least squares, one common
+    slope: where runs of every group scatter with a covariate they share (a bed's packing),
+    comparing the groups at the same covariate takes that scatter out of their difference.
+    The intervals are Student's t on the residual degrees of freedom, ``n - groups - 1``;
+    None where that is under 1 or the covariate does not vary within a group.
+    """
+    names = sorted(set(groups))
+    n, k = len(values), len(names)
+    df = n - k - 1
+    if df < 1 or reference not in names:
+        return None
+    x = np.asarray(covariate, dtype=float)
+    design = np.zeros((n, k + 1))
+    for row, group in enumerate(groups):
+        design[row, names.index(group)] = 1.0
+    design[:, k] = x - x.mean()
+    gram = design.T @ design
+    if np.linalg.matrix_rank(gram) < k + 1:
+        return None
+    y = np.asarray(values, dtype=float)
+    beta = np.linalg.solve(gram, design.T @ y)
+    residual = y - design @ beta
+    covariance = float(residual @ residual) / df * np.linalg.inv(gram)
+    t = student_t_quantile(0.975, df)
+    base = names.index(reference)
+    differences = {}
+    for index, name in enumerate(names):
+        if index == base:
+            continue
+        contrast = np.zeros(k + 1)
+        contrast[index], contrast[base] = 1.0, -1.0
+        se = math.sqrt(float(contrast @ covariance @ contrast))
+        differences[name] = ((beta[index] - beta[base]) / beta[base], t * se / abs(beta[base]))
+    return AdjustedDifferences(differences, float(beta[k]), math.sqrt(float(covariance[k, k])), df)

@@ -37,7 +37,7 @@ from analysis.campaign import derive_sets, expand
 from analysis.clumps import mean_grain_size
 from analysis.config import load_config, validate
 from analysis.steady import scaled_to_tolerance
-from analysis.uncertainty import student_t_quantile
+from analysis.uncertainty import covariate_adjusted_differences, student_t_quantile
 from bench.jobs import job
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -226,6 +226,10 @@ def slab_lines(summaries: dict[str, list[dict]]) -> list[str]:
 
     Every slab's power and velocity are the whole wheel's from its share of the width, so
     per width they compare directly; a slab whose interval holds 0 agrees with the widest.
+    Each slab's beds settle in their own periodic cells and their packing scatters, and
+    power follows it (session 11: the denser beds took less). So, where the runs carry
+    their bed's ``bed_packing_porosity``, the slabs are also compared at one packing
+    (``analysis.uncertainty.covariate_adjusted_differences``), which takes that scatter out.
     """
     slabs = sorted((MODES[mode][2], mode) for mode in summaries if MODES[mode][2])
     if len(slabs) < 2:
@@ -244,6 +248,23 @@ def slab_lines(summaries: dict[str, list[dict]]) -> list[str]:
             f"  {mode} vs {widest} ({len(summaries[mode])} and {len(summaries[widest])} seeds): "
             + ", ".join(compared)
         )
+    runs = [(mode, s) for _, mode in slabs for s in summaries[mode]]
+    packings = [s.get("bed_packing_porosity") for _, s in runs]
+    if None in packings:
+        return lines
+    adjusted = covariate_adjusted_differences(
+        [s["power_mean"] for _, s in runs], [mode for mode, _ in runs], packings, widest
+    )
+    if adjusted is None:
+        return lines
+    lines.append(
+        f"  at one packing (power on the beds' porosity, {adjusted.df} residual df): slope "
+        f"{adjusted.slope:.3g} +- {adjusted.slope_se:.2g} W per unit porosity; "
+        + "; ".join(
+            f"{mode} vs {widest} {100 * difference:+.1f} +- {100 * half:.1f} %"
+            for mode, (difference, half) in adjusted.differences.items()
+        )
+    )
     return lines
 
 
@@ -364,10 +385,14 @@ def main(argv: list[str] | None = None) -> int:
     porosities: dict[str, list[float]] = {mode: [] for mode in args.modes}
     for mode, seed in tasks:
         folder = args.out / mode / f"seed{seed}"
+        bed = json.loads((folder / "bed.json").read_text()) if (folder / "bed.json").exists() else None
+        if bed:
+            porosities[mode].append(bed["packing_porosity"])
         if (folder / "summary.json").exists():
-            summaries[mode].append(json.loads((folder / "summary.json").read_text()))
-        if (folder / "bed.json").exists():
-            porosities[mode].append(json.loads((folder / "bed.json").read_text())["packing_porosity"])
+            summary = json.loads((folder / "summary.json").read_text())
+            summaries[mode].append(
+                {**summary, "bed_packing_porosity": bed["packing_porosity"] if bed else None}
+            )
     summaries = {mode: runs for mode, runs in summaries.items() if runs}
     print("\n".join(table(summaries)))
     print("\n".join(packing_table({mode: values for mode, values in porosities.items() if values})))

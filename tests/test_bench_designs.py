@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import re
 
 import pytest
 
@@ -266,3 +267,35 @@ def test_the_cost_by_the_seeds_spread_counts_the_packing_the_within_run_error_le
     assert seed_steps_to_one_percent(runs) == pytest.approx(25 * 1e9)
     assert steps_to_one_percent(runs[1]) == pytest.approx(1e9)
     assert math.isnan(seed_steps_to_one_percent(runs[:1]))
+
+
+def test_slabs_whose_power_follows_their_packing_agree_at_one_packing():
+    """Slabs of one power per width at any one packing, whose beds happened to settle denser or
+    looser: their raw means differ, their comparison at one packing does not; runs without
+    their bed's packing get the raw comparison alone."""
+    from bench.modes import slab_lines
+
+    def run(porosity: float) -> dict:
+        power = 3.0 + 30.0 * (porosity - 0.585)  # looser beds take more power (session 11)
+        return {
+            "power_mean": power,
+            "power_se": 0.05,
+            "velocity_mean": 0.15,
+            "velocity_se": 0.003,
+            "bed_packing_porosity": porosity,
+        }
+
+    summaries = {
+        "treadmill-slab6": [run(0.590), run(0.600)],
+        "treadmill-slab9": [run(0.575), run(0.585)],
+        "treadmill-slab12": [run(0.580), run(0.590)],
+    }
+    lines = slab_lines(summaries)
+    assert "treadmill-slab6 vs treadmill-slab12 (2 and 2 seeds): power +10.0 +- " in lines[1]
+    adjusted = lines[-1]
+    assert adjusted.startswith("  at one packing (power on the beds' porosity, 2 residual df): slope 30 +- ")
+    assert re.search(r"treadmill-slab6 vs treadmill-slab12 [+-]0.0 \+- 0.0 %", adjusted)
+    assert re.search(r"treadmill-slab9 vs treadmill-slab12 [+-]0.0 \+- 0.0 %", adjusted)
+    for runs in summaries.values():
+        runs[0]["bed_packing_porosity"] = None
+    assert len(slab_lines(summaries)) == 3  # the spread and the two raw comparisons

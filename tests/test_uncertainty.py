@@ -183,3 +183,43 @@ def test_the_cheapest_design_trades_seeds_against_windows_at_the_exact_optimum()
     )
     with pytest.raises(ValueError, match="no turn cost"):
         cheapest_design([noise_only], turn_cost={}, transient_turns=1.0, seed_cost=0.0, target=3.0)
+
+
+def test_groups_compared_at_one_covariate_lose_the_scatter_the_covariate_explains():
+    """Runs whose values follow their packing exactly, plus a group offset: the raw means differ
+    by the packings the groups happened to get, the adjusted ones by the offset alone, to
+    rounding, with an interval of zero width (no residual)."""
+    from analysis.uncertainty import covariate_adjusted_differences
+
+    packing = [0.575, 0.590, 0.580, 0.595, 0.585, 0.600]
+    groups = ["narrow", "narrow", "narrow", "wide", "wide", "wide"]
+    offset = {"narrow": 3.3, "wide": 3.0}  # narrow is 10 % above wide at any one packing
+    values = [offset[g] + 20.0 * (p - 0.5875) for g, p in zip(groups, packing, strict=True)]
+    result = covariate_adjusted_differences(values, groups, packing, "wide")
+    assert result is not None and result.df == 3
+    difference, half = result.differences["narrow"]
+    assert difference == pytest.approx(0.1, abs=1e-9) and half == pytest.approx(0.0, abs=1e-9)
+    assert result.slope == pytest.approx(20.0) and result.slope_se == pytest.approx(0.0, abs=1e-9)
+    raw = np.mean(values[:3]) / np.mean(values[3:]) - 1
+    # The narrow beds happened to be denser, and power falls with density here: their raw
+    # means show 2 % of the 10 %.
+    assert raw == pytest.approx(0.0214, abs=1e-4)
+
+
+def test_the_covariate_comparison_agrees_with_the_means_where_the_covariate_is_balanced():
+    """With the covariate spread alike in every group, its fit moves no group's mean: the adjusted
+    difference is the raw one; with too few runs, or a covariate one per group, there is none."""
+    from analysis.uncertainty import covariate_adjusted_differences
+
+    packing = [0.58, 0.59, 0.60, 0.58, 0.59, 0.60]
+    groups = ["a", "a", "a", "b", "b", "b"]
+    values = [3.0, 3.4, 3.1, 2.9, 3.0, 3.2]
+    result = covariate_adjusted_differences(values, groups, packing, "b")
+    raw = np.mean(values[:3]) / np.mean(values[3:]) - 1
+    assert result is not None and result.differences["a"][0] == pytest.approx(raw)
+    assert result.differences["a"][1] > 0
+    # Three runs of two groups leave no residual degree of freedom.
+    assert covariate_adjusted_differences([3.0, 3.4, 2.9], ["a", "a", "b"], [0.58, 0.59, 0.58], "b") is None
+    # A packing the same within each group cannot be told from the group itself.
+    same = [0.58, 0.58, 0.58, 0.60, 0.60, 0.60]
+    assert covariate_adjusted_differences(values, groups, same, "b") is None
