@@ -65,7 +65,15 @@ BED = {"width": 0.15, "depth": 0.075, "clearance": {"section": 1.0}}
 
 
 def mode_config(
-    base: dict, mode: str, *, transient: float, window: float, seeds: int, tile: float, soil: str = "window"
+    base: dict,
+    mode: str,
+    *,
+    transient: float,
+    window: float,
+    seeds: int,
+    tile: float,
+    soil: str = "window",
+    soil_turns: float | None = None,
 ) -> dict:
     """``base``'s first two sets at its highest speed on a bed of ``mode``, clear of its boundaries.
 
@@ -74,6 +82,10 @@ def mode_config(
     (``bed.settled_length``) is the window's own (``soil="window"``: the soil comes round
     every window length, as before session 15) or, with ``soil="drive"``, whole tiles for
     that travel plus the window, so that no run meets a packing twice, as on the fixed bed.
+    ``soil_turns`` sizes that soil for fewer turns than the drive's (default: the drive's),
+    so that a longer transient can be driven on beds already settled: a slipping wheel
+    travels less than the 1.2 no-slip turns allowed for (the report says if a run drove
+    round its soil).
     """
     config = copy.deepcopy(base)
     bed_mode, lateral_mode, slab_grains = MODES[mode]
@@ -94,7 +106,8 @@ def mode_config(
         config["bed"]["tile_length"] = tile
         config["bed"]["length"] = round(clearance.fewest_tiles(config["bed"], footprint) * tile, 6)
         if soil == "drive":
-            travel = 1.2 * (transient + window) * math.pi * config["vehicle"]["diameter"]
+            turns = transient + window if soil_turns is None else soil_turns
+            travel = 1.2 * turns * math.pi * config["vehicle"]["diameter"]
             config["bed"]["settled_length"] = round(
                 math.ceil((travel + config["bed"]["length"]) / tile - 1e-9) * tile, 6
             )
@@ -349,6 +362,12 @@ def main(argv: list[str] | None = None) -> int:
         default="window",
         help="a treadmill's soil: the window's length, or long enough that no run meets a packing twice",
     )
+    parser.add_argument(
+        "--soil-turns",
+        type=float,
+        default=None,
+        help="with --soil drive: the turns the soil is sized for (default: the drive's)",
+    )
     parser.add_argument("--cores", type=int, default=2)
     parser.add_argument(
         "--out", type=Path, default=OUT, help="where the jobs run (one folder per transient and window)"
@@ -367,6 +386,7 @@ def main(argv: list[str] | None = None) -> int:
             seeds=args.seeds,
             tile=args.tile,
             soil=args.soil,
+            soil_turns=args.soil_turns,
         )
         for mode in args.modes
     }
@@ -398,6 +418,11 @@ def main(argv: list[str] | None = None) -> int:
     print("\n".join(packing_table({mode: values for mode, values in porosities.items() if values})))
     tolerance = next(iter(configs.values()))["bed"]["kinetic_tolerance"]
     print("\n".join(joins_table(summaries, tolerance)))
+    for mode, runs in summaries.items():
+        # A whole soil's length driven: the wheel is back on a packing it drove on.
+        twice = [s for s in runs if s.get("soil_rounds", 0) >= 1]
+        if twice:
+            print(f"{mode}: {len(twice)} of {len(runs)} runs drove round their soil (soil_rounds >= 1)")
     return 0
 
 

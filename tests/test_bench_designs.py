@@ -299,3 +299,23 @@ def test_slabs_whose_power_follows_their_packing_agree_at_one_packing():
     for runs in summaries.values():
         runs[0]["bed_packing_porosity"] = None
     assert len(slab_lines(summaries)) == 3  # the spread and the two raw comparisons
+
+
+def test_a_longer_transient_can_drive_on_the_soil_settled_for_a_shorter_drive():
+    """``--soil-turns``: the soil sized for 3 turns (1.736 m here, as settled for a 1-turn
+    transient and a 2-turn window) under a drive of 4, so that beds already settled serve a
+    2-turn transient; without it the soil grows with the drive."""
+    from analysis.clumps import soil_length
+    from bench.modes import CASE, mode_config
+
+    base = load_config(CASE)
+    settled = mode_config(base, "treadmill-slab6", transient=1, window=2, seeds=3, tile=0.062, soil="drive")
+    longer = mode_config(
+        base, "treadmill-slab6", transient=2, window=2, seeds=3, tile=0.062, soil="drive", soil_turns=3
+    )
+    assert soil_length(longer["bed"]) == soil_length(settled["bed"]) == pytest.approx(1.736)
+    assert longer["bed"] == settled["bed"]  # the same bed job: its settled beds are reused
+    simulation = longer["simulation"]
+    assert simulation["drive"] == {"turns": 4} and simulation["steady_start"] == {"turns": 2}
+    grown = mode_config(base, "treadmill-slab6", transient=2, window=2, seeds=3, tile=0.062, soil="drive")
+    assert soil_length(grown["bed"]) > soil_length(settled["bed"])
