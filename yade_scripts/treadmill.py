@@ -622,16 +622,16 @@ def watch_join(state: dict, *, gravity: float, depth: float) -> float | None:
     the vehicle stirs one tile nearer to it. That is context, not a control: it is nearer
     the vehicle and touches the join's tile, so a released tile below it does not show
     its join sound (the control would be a fixed bed's grains as far ahead of the vehicle).
-    Called once a sample; once
-    :data:`JOIN_WATCH_SAMPLES` samples are seen, appends the two largest ratios to
-    ``state["join_kinetic_ratios"]`` and ``state["join_behind_kinetic_ratios"]`` and
-    returns the released tile's (None before and after).
+    Called once a sample; once :data:`JOIN_WATCH_SAMPLES` samples are seen, appends the
+    two largest ratios to ``state["join_kinetic_ratios"]`` and
+    ``state["join_behind_kinetic_ratios"]`` and returns the released tile's (None before
+    and after).
     """
     watch = state.get("watch")
     if not watch:
         return None
     watch["max_ratio"] = max(watch["max_ratio"], clump_kinetic_ratio(watch["clumps"], gravity, depth))
-    if watch.get("behind"):  # absent in a checkpoint from before the baseline
+    if watch.get("behind"):  # none in a window of 3 tiles, or a checkpoint from before it
         behind = clump_kinetic_ratio(watch["behind"], gravity, depth)
         watch["behind_max_ratio"] = max(watch["behind_max_ratio"], behind)
     watch["samples"] += 1
