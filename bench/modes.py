@@ -99,17 +99,21 @@ def mode_config(
     sim["early_stop"]["enabled"] = False
     config = validate(config)
     footprint = derive_sets(config)[0]["footprint"]
+
+    def travel(turns: float) -> float:  # 1.2 times the no-slip travel: a grousered wheel can outrun its rim
+        return 1.2 * turns * math.pi * config["vehicle"]["diameter"]
+
     if bed_mode == "fixed":
-        travel = 1.2 * (transient + window) * math.pi * config["vehicle"]["diameter"]
-        config["bed"]["length"] = round(2 * clearance.track(config["bed"], footprint).start_x + travel, 3)
+        config["bed"]["length"] = round(
+            2 * clearance.track(config["bed"], footprint).start_x + travel(transient + window), 3
+        )
     else:
         config["bed"]["tile_length"] = tile
         config["bed"]["length"] = round(clearance.fewest_tiles(config["bed"], footprint) * tile, 6)
         if soil == "drive":
             turns = transient + window if soil_turns is None else soil_turns
-            travel = 1.2 * turns * math.pi * config["vehicle"]["diameter"]
             config["bed"]["settled_length"] = round(
-                math.ceil((travel + config["bed"]["length"]) / tile - 1e-9) * tile, 6
+                math.ceil((travel(turns) + config["bed"]["length"]) / tile - 1e-9) * tile, 6
             )
             config = validate(config)
     return config

@@ -334,8 +334,7 @@ def main() -> None:
     else:
         series_io.write_arrays(params["outputs"]["fields"], {"samples": np.array(0)})
     summary = run_summary.summarize(series, params)
-    joins = (moving or {}).get("join_kinetic_ratios", [])
-    behind = (moving or {}).get("join_behind_kinetic_ratios", [])
+    joins, behind = treadmill.join_ratios(moving) if moving else ([], [])
     summary.update(
         {
             "vehicle_kind": vehicle.kind,
@@ -368,8 +367,7 @@ def main() -> None:
             # Each move's released tile: its largest kinetic energy over M g h after the join,
             # and the tile behind it's over the same samples (what the vehicle stirs there).
             "treadmill_join_kinetic_ratios": joins,
-            # None for joins made before a checkpoint of older code, which did not watch it.
-            "treadmill_join_behind_kinetic_ratios": behind + [None] * (len(joins) - len(behind)),
+            "treadmill_join_behind_kinetic_ratios": behind,
             # The laid tiles' contacts given their settled history, and those not found.
             "treadmill_contacts_laid": (moving or {}).get("contacts_laid", [0, 0]),
             # Likewise the laid grains' contacts with the floor and walls, and those the

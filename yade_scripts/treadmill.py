@@ -643,16 +643,21 @@ def watch_join(state: dict, *, gravity: float, depth: float) -> float | None:
 
 
 def _keep_watch(state: dict, watch: dict) -> None:
-    """Append what a join's watch saw: the released tile's largest ratio and the tile behind's.
-
-    The tile behind's is None where the watch had none, or where the run's checkpoint is
-    older than the baseline (its earlier joins are padded with None, so the lists align).
-    """
-    released = state.setdefault("join_kinetic_ratios", [])
+    """Append what a join's watch saw: the released tile's largest ratio and the tile behind's
+    (None where the watch had none)."""
+    released, behind = join_ratios(state)
     released.append(watch["max_ratio"])
-    behind = state.setdefault("join_behind_kinetic_ratios", [])
-    behind.extend([None] * (len(released) - 1 - len(behind)))
     behind.append(watch["behind_max_ratio"] if watch.get("behind") else None)
+
+
+def join_ratios(state: dict) -> tuple[list, list]:
+    """The window's joins so far: the released tiles' largest kinetic ratios and, aligned with
+    them, the tiles behind theirs. A run resumed from a checkpoint older than the tile behind's
+    watch has none for its earlier joins: those are None."""
+    released = state.setdefault("join_kinetic_ratios", [])
+    behind = state.setdefault("join_behind_kinetic_ratios", [])
+    behind.extend([None] * (len(released) - len(behind)))
+    return released, behind
 
 
 def clump_kinetic_ratio(clump_ids: list[int], gravity: float, height: float) -> float:
