@@ -187,6 +187,68 @@ def split_half_z(values: np.ndarray) -> float:
     return (m1 - m2) / spread if spread > 0 else math.nan
 
 
+def _phase_bins(
+    values: np.ndarray, phase: np.ndarray, bins: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Each sample's phase bin, and each bin's mean of ``values`` and number of samples."""
+    index = np.minimum((np.mod(phase, 2 * math.pi) / (2 * math.pi) * bins).astype(int), bins - 1)
+    counts = np.bincount(index, minlength=bins)
+    sums = np.bincount(index, weights=values, minlength=bins)
+    return index, np.divide(sums, counts, out=np.zeros(bins), where=counts > 0), counts
+
+
+def phase_locked_part(values: np.ndarray, phase: np.ndarray, bins: int = 24) -> np.ndarray:
+    """The part of ``values`` locked to ``phase`` (radians): each sample's phase bin's mean.
+
+    A grousered wheel driven at a constant angular speed is forced at the grouser-passing
+    frequency; with ``phase`` the grouser phase (count times the wheel's angle), this is
+    that forcing's mean waveform, sample by sample.
+    """
+    index, means, _ = _phase_bins(np.asarray(values, dtype=float), phase, bins)
+    return means[index]
+
+
+def phase_detrended_se(values: np.ndarray, phase: np.ndarray, bins: int = 24) -> float:
+    """Standard error of the mean of ``values`` with their ``phase``-locked part taken out.
+
+    Geyer's estimator (:func:`mean_and_se`) counts a steady periodic forcing as correlated
+    noise: its autocorrelation's first quarter period enters ``tau_int``, adding about
+    ``P / pi`` samples for a period of ``P`` samples. But a window of whole periods averages
+    such a forcing out exactly, and a window of ``N`` periods and a fraction leaves at most
+    its amplitude over ``N``. This error is Geyer's on the residual after
+    :func:`phase_locked_part`, combined with what the waveform leaves in the mean through
+    the window's uneven sampling of the phases (the samples' mean of the waveform less its
+    mean over the phase bins). Close to :func:`mean_and_se`'s when the forcing is a small
+    part of the variance; well below it when the forcing dominates. NaN below 4 samples.
+    """
+    x = np.asarray(values, dtype=float)
+    if x.size < 4:
+        return math.nan
+    index, means, counts = _phase_bins(x, phase, bins)
+    _, residual_se = mean_and_se(x - means[index])
+    uneven = abs(float(means[index].mean()) - float(means[counts > 0].mean()))
+    return math.hypot(residual_se, uneven)
+
+
+def batch_means_se(values: np.ndarray, batch: np.ndarray) -> float:
+    """Standard error of the mean of ``values`` from the means of their batches.
+
+    ``batch`` numbers each sample's batch (``0 .. B``); the last, likely incomplete, batch is
+    dropped. With batches of whole forcing periods a periodic forcing averages out of every
+    batch mean. NaN below 3 complete batches.
+    """
+    x = np.asarray(values, dtype=float)
+    labels = np.asarray(batch, dtype=int)
+    count = int(labels.max()) if labels.size else 0
+    if count < 3:
+        return math.nan
+    complete = labels < count
+    means = np.bincount(labels[complete], weights=x[complete], minlength=count) / np.bincount(
+        labels[complete], minlength=count
+    )
+    return float(means.std(ddof=1) / math.sqrt(count))
+
+
 def relative_se(values: np.ndarray) -> float:
     """Standard error of the mean over the mean's magnitude (inf for a zero mean)."""
     mean, se = mean_and_se(values)

@@ -36,7 +36,14 @@ from analysis import clearance, cost
 from analysis.campaign import derive_sets, expand
 from analysis.clumps import mean_grain_size
 from analysis.config import load_config, validate
-from analysis.steady import scaled_to_tolerance
+from analysis.series_io import read_series
+from analysis.steady import (
+    batch_means_se,
+    mean_and_se,
+    phase_detrended_se,
+    phase_locked_part,
+    scaled_to_tolerance,
+)
 from analysis.uncertainty import covariate_adjusted_differences, student_t_quantile
 from bench.jobs import job
 
@@ -321,6 +328,71 @@ def joins_table(summaries: dict[str, list[dict]], tolerance: float) -> list[str]
     return lines
 
 
+def forcing_check(folder: Path) -> dict:
+    """How much of one run's standard error of mean power is its wheel's grouser forcing.
+
+    The run's window of power (``timeseries.csv`` from ``summary.json``'s window start), its
+    error three ways: Geyer's (the runs' own, :func:`analysis.steady.mean_and_se`), Geyer's
+    with the grouser-phase-locked waveform taken out (:func:`analysis.steady.phase_detrended_se`)
+    and from batches of two grouser periods (:func:`analysis.steady.batch_means_se`). Geyer's
+    counts a steady forcing as noise; if the forcing were a large part of the variance, the
+    first would stand well above the other two, and by how much would differ between modes.
+    """
+    summary = json.loads((folder / "summary.json").read_text())
+    params = json.loads((folder / "run.params.json").read_text())
+    series = read_series(folder / "timeseries.csv")
+    window = series[series["time"] >= summary["window_start_time"]]
+    time, power = window["time"].to_numpy(), window["power"].to_numpy()
+    omega, grousers = params["vehicle"]["omega"], params["vehicle"]["outline"]["count"]
+    period = 2 * math.pi / (grousers * omega)
+    phase = grousers * omega * time
+    waveform = phase_locked_part(power, phase)
+    return {
+        "geyer": mean_and_se(power)[1],
+        "detrended": phase_detrended_se(power, phase),
+        "batches": batch_means_se(power, ((time - time[0]) // (2 * period)).astype(int)),
+        "forcing_share": float(np.var(waveform) / np.var(power)),
+        "mean": float(np.mean(power)),
+        "work": float(summary["sphere_steps_total"]),
+    }
+
+
+def forcing_table(checks: dict[str, list[dict]]) -> list[str]:
+    """Per mode, the :func:`forcing_check` of its runs, and the cost at equal error with each error.
+
+    ``x fewer`` is :func:`steps_to_one_percent`'s ratio to ``fixed-walls`` with the errors of that
+    column: if the grouser forcing distorted the comparison, the three would differ.
+    """
+
+    def work_to_one_percent(runs: list[dict], key: str) -> float:
+        return float(np.mean([scaled_to_tolerance(r["work"], r[key] / r["mean"], 0.01) for r in runs]))
+
+    keys = ("geyer", "detrended", "batches")
+    reference = checks.get("fixed-walls")
+    lines = [
+        f"{'grouser forcing':19s} {'share':>6s} {'detr/Geyer':>10s} {'batch/Geyer':>11s} "
+        + " ".join(f"{'x ' + key:>11s}" for key in keys)
+    ]
+    for mode, runs in checks.items():
+        share = np.mean([r["forcing_share"] for r in runs])
+        ratios = [np.mean([r[key] / r["geyer"] for r in runs]) for key in keys[1:]]
+        fewer = [
+            work_to_one_percent(reference, key) / work_to_one_percent(runs, key) if reference else math.nan
+            for key in keys
+        ]
+        lines.append(
+            f"{mode:19s} {share:6.3f} {ratios[0]:10.3f} {ratios[1]:11.3f} "
+            + " ".join(f"{value:11.2f}" for value in fewer)
+        )
+    lines.append(
+        "grouser forcing: share of the window's power variance locked to the grouser phase (24 bins); "
+        "detr/Geyer, batch/Geyer: the standard error with that waveform taken out, and from batches of "
+        "two grouser periods, over Geyer's (the runs'), mean over seeds; x geyer, x detrended, x batches: "
+        "to 1% SE's ratio to fixed-walls (x fewer) with each of the three errors"
+    )
+    return lines
+
+
 def packing_table(porosities: dict[str, list[float]]) -> list[str]:
     """The beds' packing per mode, and each treadmill's fresh bed against the fixed bed it stands for.
 
@@ -407,6 +479,7 @@ def main(argv: list[str] | None = None) -> int:
             list(pool.map(lambda task: mode_job(configs[task[0]], *task, args.out), tasks))
     summaries: dict[str, list[dict]] = {mode: [] for mode in args.modes}
     porosities: dict[str, list[float]] = {mode: [] for mode in args.modes}
+    checks: dict[str, list[dict]] = {mode: [] for mode in args.modes}
     for mode, seed in tasks:
         folder = args.out / mode / f"seed{seed}"
         bed = json.loads((folder / "bed.json").read_text()) if (folder / "bed.json").exists() else None
@@ -417,11 +490,13 @@ def main(argv: list[str] | None = None) -> int:
             summaries[mode].append(
                 {**summary, "bed_packing_porosity": bed["packing_porosity"] if bed else None}
             )
+            checks[mode].append(forcing_check(folder))
     summaries = {mode: runs for mode, runs in summaries.items() if runs}
     print("\n".join(table(summaries)))
     print("\n".join(packing_table({mode: values for mode, values in porosities.items() if values})))
     tolerance = next(iter(configs.values()))["bed"]["kinetic_tolerance"]
     print("\n".join(joins_table(summaries, tolerance)))
+    print("\n".join(forcing_table({mode: runs for mode, runs in checks.items() if runs})))
     for mode, runs in summaries.items():
         # A whole soil's length driven: the wheel is back on a packing it drove on.
         twice = [s for s in runs if s.get("soil_rounds", 0) >= 1]

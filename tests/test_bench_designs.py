@@ -319,3 +319,47 @@ def test_a_longer_transient_can_drive_on_the_soil_settled_for_a_shorter_drive():
     assert simulation["drive"] == {"turns": 4} and simulation["steady_start"] == {"turns": 2}
     grown = mode_config(base, "treadmill-slab6", transient=2, window=2, seeds=3, tile=0.062, soil="drive")
     assert soil_length(grown["bed"]) > soil_length(settled["bed"])
+
+
+def forced_run(folder, *, amplitude: float, noise: float, seed: int) -> None:
+    """A run folder whose window of power is 2 W plus a grouser-locked sinusoid plus white noise."""
+    import json
+
+    import numpy as np
+
+    from analysis import quantities
+    from analysis.series_io import write_series
+
+    omega, grousers, rows = 3.0, 12, 4000
+    time = np.arange(rows) * 2e-3
+    rng = np.random.default_rng(seed)
+    series = np.zeros((rows, len(quantities.SERIES)))
+    series[:, quantities.SERIES_NAMES.index("time")] = time
+    power = 2.0 + amplitude * np.sin(grousers * omega * time) + rng.normal(0.0, noise, rows)
+    series[:, quantities.SERIES_NAMES.index("power")] = power
+    folder.mkdir()
+    write_series(folder / "timeseries.csv", series)
+    summary = {"window_start_time": float(time[rows // 4]), "sphere_steps_total": 1e9}
+    (folder / "summary.json").write_text(json.dumps(summary))
+    params = {"vehicle": {"omega": omega, "outline": {"type": "straight_grousers", "count": grousers}}}
+    (folder / "run.params.json").write_text(json.dumps(params))
+
+
+def test_the_grouser_forcing_check_separates_a_locked_waveform_from_the_noise(tmp_path):
+    """Of a window whose power is half a grouser sinusoid's variance, the check finds that share and
+    an error with it taken out below Geyer's; on noise alone the three errors agree, and the
+    table's cost ratios, from equal runs, are 1 whichever error they use."""
+    from bench.modes import forcing_check, forcing_table
+
+    forced_run(tmp_path / "forced", amplitude=0.1 * 2**0.5, noise=0.1, seed=1)
+    forced_run(tmp_path / "noise", amplitude=0.0, noise=0.1, seed=2)
+    forced, noise = forcing_check(tmp_path / "forced"), forcing_check(tmp_path / "noise")
+    assert forced["forcing_share"] == pytest.approx(0.5, abs=0.05)
+    assert forced["detrended"] < 0.5 * forced["geyer"]
+    assert forced["detrended"] == pytest.approx(0.1 / math.sqrt(3000), rel=0.2)  # the noise's own
+    assert noise["forcing_share"] < 0.02
+    assert noise["detrended"] == pytest.approx(noise["geyer"], rel=0.1)
+    assert noise["batches"] == pytest.approx(noise["geyer"], rel=0.5)
+    lines = forcing_table({"fixed-walls": [noise], "treadmill-walls": [noise]})
+    row = lines[2].split()
+    assert row[0] == "treadmill-walls" and [float(v) for v in row[4:]] == [1.0, 1.0, 1.0]

@@ -231,3 +231,53 @@ def test_the_split_half_check_is_a_standard_normal_deviate_when_the_errors_are_r
     z = np.array([steady.split_half_z(ar1(8000, 0.95, 1.0, rng) * 0.1 + drift) for _ in range(50)])
     assert float(np.sqrt(np.mean(z**2))) > 5
     assert math.isnan(steady.split_half_z(np.ones(5)))
+
+
+@pytest.mark.parametrize(("amplitude", "geyer_low", "geyer_high"), [(0.0, 0.9, 1.1), (5.0, 2.5, 4.0)])
+def test_a_grouser_forcing_inflates_geyers_error_but_not_the_phase_detrended_or_batch_ones(
+    amplitude, geyer_low, geyer_high
+):
+    """AR(1) noise plus a sinusoid of ``amplitude`` at a random phase, 24 periods in the window:
+    the mean's true error is the noise's alone (whole periods average the forcing out).
+    Geyer's reads a strong forcing as noise; the phase-detrended and the batch-means errors
+    (batches of two periods) do not."""
+    rng = np.random.default_rng(31)
+    n, period, phi = 6000, 250, 0.9
+    exact = ar1_standard_error(n, phi, 1.0)
+    estimates = {"geyer": [], "detrended": [], "batches": []}
+    for _ in range(100):
+        samples = np.arange(n) + rng.uniform(0, period)
+        phase = 2 * math.pi * samples / period
+        x = amplitude * np.sin(phase) + ar1(n, phi, 1.0, rng)
+        estimates["geyer"].append(steady.mean_and_se(x)[1])
+        estimates["detrended"].append(steady.phase_detrended_se(x, phase))
+        batch = ((samples - samples[0]) // (2 * period)).astype(int)
+        estimates["batches"].append(steady.batch_means_se(x, batch))
+    rms = {name: math.sqrt(np.mean(np.square(values))) / exact for name, values in estimates.items()}
+    assert geyer_low < rms["geyer"] < geyer_high, rms
+    assert rms["detrended"] == pytest.approx(1.0, abs=0.08), rms
+    assert rms["batches"] == pytest.approx(1.0, abs=0.15), rms
+
+
+def test_geyers_autocorrelation_time_of_a_pure_sinusoid_is_its_first_quarter_period():
+    period = 250
+    phase = 2 * math.pi * (np.arange(6000) + 0.5) / period  # mid-bin: one bin a sample of a period
+    wave = np.sin(phase)
+    assert steady.integrated_autocorrelation_time(wave) == pytest.approx(1 + period / math.pi, rel=0.03)
+    # Taken out by its phase over whole periods, nothing is left.
+    assert steady.phase_detrended_se(wave, phase, bins=period) < 1e-12
+    # Half a period more: what is left is the uneven sampling's, under the amplitude over 24 periods.
+    longer = np.concatenate([phase, phase[-1] + phase[: period // 2] + 0.5 * 2 * math.pi / period])
+    assert 0 < steady.phase_detrended_se(np.sin(longer), longer, bins=period) < 1 / 24
+
+
+def test_the_forcing_checks_are_undefined_on_too_little_data():
+    assert math.isnan(steady.phase_detrended_se(np.ones(3), np.zeros(3)))
+    assert math.isnan(steady.batch_means_se(np.arange(10.0), np.repeat([0, 1, 2], [4, 4, 2])))
+    assert steady.batch_means_se(np.arange(8.0), np.repeat([0, 1, 2, 3], 2)) == pytest.approx(
+        np.std([0.5, 2.5, 4.5], ddof=1) / math.sqrt(3)
+    )
+    np.testing.assert_array_equal(
+        steady.phase_locked_part(np.array([1.0, 3.0, 5.0, 7.0]), np.array([0.1, 0.2, 3.3, 3.4]), bins=2),
+        [2.0, 2.0, 6.0, 6.0],
+    )
