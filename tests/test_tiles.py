@@ -134,9 +134,15 @@ def drive(tmp_path, config: dict, bed=None, run_id: str = "set1_speed1_seed1") -
     return run, json.loads((tmp_path / "summary.json").read_text())
 
 
+SIMILAR_SET = {"name": "similar", "r": 1, "s": 1, "q": 0.25, "stiffness": "similar"}
+
+
 def window_run_config() -> dict:
+    """:func:`window_config` driven 20 tau, with a set at a quarter gravity that is the
+    reference's problem (its stiffness scaled with the law)."""
     config = window_config()
-    config["simulation"]["drive"] = {"tau": 20.0}
+    config["vehicle"]["sets"] = [*config["vehicle"]["sets"], SIMILAR_SET]
+    config["simulation"].update(drive={"tau": 20.0}, threads=1)
     return config
 
 
@@ -199,25 +205,33 @@ def test_a_treadmill_run_drives_past_its_window_with_a_constant_number_of_sphere
     assert len(behind) == len(joins) and min(behind) > 0  # free, and moved by the wheel
 
 
-def test_a_treadmill_run_stopped_between_its_tile_moves_resumes_to_the_last_bit(
+def test_a_similar_set_stopped_between_its_tile_moves_resumes_to_the_references_run_bit_for_bit(
     tmp_path, window_bed, window_run, monkeypatch
 ):
-    """Stopped (an injected SIGTERM) after the window laid tiles from its pool, resumed from
-    its checkpoint: the treadmill's state (tiles, parked clumps, their masks) comes back whole."""
-    _, _, uninterrupted = window_run
-    moves = [row[0] for row in uninterrupted["treadmill_moves"]]  # iterations of the tile moves
+    """Two exact checks in one run. At q = 1/4 with its stiffness scaled, a set is the
+    reference's problem: on the treadmill it is laid from the reference's own settled bed, and
+    its run, tile moves and joins included, is the reference's in the law's units to the last
+    bit (power times q^3/2, velocity q^1/2). Stopped (an injected SIGTERM) after the window
+    laid tiles from its pool and resumed from its checkpoint, a run's treadmill state (tiles,
+    parked clumps, their masks) comes back whole, so the resumed similar run still is.
+    (Should this fail, drive the similar set without the stop to tell which check broke.)"""
+    expanded = campaign.expand(config_module.validate(window_run_config()))
+    assert expanded.runs["setsimilar_speed1_seed1"]["bed_id"] == expanded.runs["set1_speed1_seed1"]["bed_id"]
+    reference_folder, _, reference = window_run
+    moves = [row[0] for row in reference["treadmill_moves"]]  # iterations of the tile moves
     assert len(moves) >= 2
     monkeypatch.setenv(TEST_FAULTS_ENV, json.dumps({"run": {"stop_after_steps": moves[1] + 1}}))
     with pytest.raises(subprocess.CalledProcessError):
-        drive(tmp_path, window_run_config(), bed=window_bed[0])
+        drive(tmp_path, window_run_config(), bed=window_bed[0], run_id="setsimilar_speed1_seed1")
     assert (tmp_path / "checkpoint.yade.gz").exists() and not (tmp_path / "summary.json").exists()
     monkeypatch.delenv(TEST_FAULTS_ENV)
-    _, resumed = drive(tmp_path, window_run_config(), bed=window_bed[0])
+    _, resumed = drive(tmp_path, window_run_config(), bed=window_bed[0], run_id="setsimilar_speed1_seed1")
     assert resumed["resumes"] and resumed["resumes"][0]["iteration"] > moves[1]
-    assert resumed["treadmill_moves"][-1][0] == uninterrupted["treadmill_moves"][-1][0]
+    assert [row[0] for row in resumed["treadmill_moves"]] == moves
+    assert [row[2] for row in resumed["treadmill_moves"]] == [row[2] for row in reference["treadmill_moves"]]
+    assert resumed["power_mean"] == 0.125 * reference["power_mean"]
+    assert resumed["velocity_mean"] == 0.5 * reference["velocity_mean"]
     for key in (
-        "power_mean",
-        "velocity_mean",
         "sinkage_mean",
         "soil_rounds",
         "treadmill_join_kinetic_ratios",
@@ -225,12 +239,13 @@ def test_a_treadmill_run_stopped_between_its_tile_moves_resumes_to_the_last_bit(
         "treadmill_contacts_laid",
         "treadmill_boundary_contacts_laid",
     ):
-        assert resumed[key] == uninterrupted[key], key
+        assert resumed[key] == reference[key], key
     ours = read_series(tmp_path / "timeseries.csv")
-    theirs = read_series(window_run[0] / "timeseries.csv")
-    assert ours.shape == theirs.shape
-    for name in ("tau", "x", "sinkage", "power", "velocity"):
-        np.testing.assert_array_equal(ours[name].to_numpy(), theirs[name].to_numpy(), err_msg=name)
+    theirs = read_series(reference_folder / "timeseries.csv")
+    assert ours.shape == theirs.shape and len(ours) > 20
+    for name, factor in {"tau": 1.0, "x": 1.0, "sinkage": 1.0, "power": 0.125, "velocity": 0.5}.items():
+        mismatch = np.flatnonzero(ours[name].to_numpy() != factor * theirs[name].to_numpy())
+        assert mismatch.size == 0, f"{name} differs first at sample {mismatch[:1]}"
 
 
 def assert_every_contact_laid_as_settled(result: dict) -> None:
@@ -356,36 +371,3 @@ def test_a_plane_strain_slab_is_periodic_across_and_its_wheel_carries_its_share(
     assert run["vehicle"]["section_fraction"] == pytest.approx(2.4)
     assert 0.85 < summary["lowering_weight_ratio"] < 1.15, summary["lowering_time"]
     assert summary["power_mean"] > 0 and summary["velocity_mean"] > 0
-
-
-def test_a_similar_set_on_the_treadmill_drives_the_references_own_bed_bit_for_bit(tmp_path, window_bed):
-    """At q = 1/4 with its stiffness scaled, a set is the reference's problem: on the treadmill it
-    is laid from the reference's own settled bed, and its run, tile moves and joins included,
-    is the reference's in the law's units to the last bit (power times q^3/2, velocity q^1/2)."""
-    config = window_config()
-    config["vehicle"]["sets"] = [
-        {"name": "1", "r": 1, "s": 1},
-        {"name": "similar", "r": 1, "s": 1, "q": 0.25, "stiffness": "similar"},
-    ]
-    config["simulation"].update(drive={"tau": 10.0}, steady_start={"tau": 3.0}, threads=1)
-    expanded = campaign.expand(config_module.validate(config))
-    assert expanded.runs["setsimilar_speed1_seed1"]["bed_id"] == expanded.runs["set1_speed1_seed1"]["bed_id"]
-    summaries, series = {}, {}
-    for name in ("1", "similar"):
-        where = tmp_path / name
-        where.mkdir()
-        _, summaries[name] = drive(
-            where, copy.deepcopy(config), bed=window_bed[0], run_id=f"set{name}_speed1_seed1"
-        )
-        series[name] = read_series(where / "timeseries.csv")
-    assert summaries["1"]["treadmill_tiles_moved"] >= 1
-    assert summaries["similar"]["treadmill_tiles_moved"] == summaries["1"]["treadmill_tiles_moved"]
-    assert len(series["similar"]) == len(series["1"]) > 20
-    for name, factor in {"tau": 1.0, "x": 1.0, "sinkage": 1.0, "power": 0.125, "velocity": 0.5}.items():
-        mismatch = np.flatnonzero(series["similar"][name].to_numpy() != factor * series["1"][name].to_numpy())
-        assert mismatch.size == 0, f"{name} differs first at sample {mismatch[:1]}"
-    assert summaries["similar"]["power_mean"] == 0.125 * summaries["1"]["power_mean"]
-    assert (
-        summaries["similar"]["treadmill_join_kinetic_ratios"]
-        == summaries["1"]["treadmill_join_kinetic_ratios"]
-    )
