@@ -63,6 +63,28 @@ TINY_CONFIG = {
 UNEXPLAINED_LAST_BIT = frozenset({"axle_height"})
 
 
+# Seconds each slow test file took on 2 quiet cores (session 20's `--durations=0`). `make test`
+# hands whole files to its two workers (`--dist loadfile`) in collection order
+# (`--no-loadscope-reorder`), so the slowest files go first and the quick ones fill in
+# behind them: longest-first scheduling, which ends both workers within a quick file of
+# each other. A stale figure costs only that balance, never a verdict.
+FILE_SECONDS = {
+    "test_tiles.py": 740,
+    "test_resilience.py": 460,
+    "test_workflow.py": 325,
+    "test_physics.py": 230,
+    "test_fields.py": 210,
+    "test_similarity.py": 145,
+    "test_slurm.py": 145,
+    "test_screw_thrust.py": 125,
+}
+
+
+def pytest_collection_modifyitems(config, items) -> None:
+    """The slowest test files first (:data:`FILE_SECONDS`), each file's tests in their own order."""
+    items.sort(key=lambda item: -FILE_SECONDS.get(item.path.name, 0))
+
+
 @pytest.fixture
 def tiny_config() -> dict:
     """A fresh copy of the tiny campaign config."""
