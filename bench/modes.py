@@ -352,8 +352,8 @@ def forcing_check(folder: Path) -> dict:
         "detrended": phase_detrended_se(power, phase),
         "batches": batch_means_se(power, ((time - time[0]) // (2 * period)).astype(int)),
         "forcing_share": float(np.var(waveform) / np.var(power)),
-        "mean": float(np.mean(power)),
-        "work": float(summary["sphere_steps_total"]),
+        "power_mean": float(np.mean(power)),
+        "sphere_steps_total": float(summary["sphere_steps_total"]),
     }
 
 
@@ -365,7 +365,7 @@ def forcing_table(checks: dict[str, list[dict]]) -> list[str]:
     """
 
     def work_to_one_percent(runs: list[dict], key: str) -> float:
-        return float(np.mean([scaled_to_tolerance(r["work"], r[key] / r["mean"], 0.01) for r in runs]))
+        return float(np.mean([steps_to_one_percent({**r, "power_se": r[key]}) for r in runs]))
 
     keys = ("geyer", "detrended", "batches")
     reference = checks.get("fixed-walls")
