@@ -328,8 +328,9 @@ def joins_table(summaries: dict[str, list[dict]], tolerance: float) -> list[str]
     return lines
 
 
-def forcing_check(folder: Path) -> dict:
-    """How much of one run's standard error of mean power is its wheel's grouser forcing.
+def forcing_check(folder: Path) -> dict | None:
+    """How much of one run's standard error of mean power is its wheel's grouser forcing
+    (None for a vehicle without a grouser count: no grouser phase to lock to).
 
     The run's window of power (``timeseries.csv`` from ``summary.json``'s window start), its
     error three ways: Geyer's (the runs' own, :func:`analysis.steady.mean_and_se`), Geyer's
@@ -338,8 +339,10 @@ def forcing_check(folder: Path) -> dict:
     counts a steady forcing as noise; if the forcing were a large part of the variance, the
     first would stand well above the other two, and by how much would differ between modes.
     """
-    summary = json.loads((folder / "summary.json").read_text())
     params = json.loads((folder / "run.params.json").read_text())
+    if "count" not in params["vehicle"].get("outline", {}):
+        return None
+    summary = json.loads((folder / "summary.json").read_text())
     series = read_series(folder / "timeseries.csv")
     window = series[series["time"] >= summary["window_start_time"]]
     time, power = window["time"].to_numpy(), window["power"].to_numpy()
@@ -490,7 +493,9 @@ def main(argv: list[str] | None = None) -> int:
             summaries[mode].append(
                 {**summary, "bed_packing_porosity": bed["packing_porosity"] if bed else None}
             )
-            checks[mode].append(forcing_check(folder))
+            check = forcing_check(folder)
+            if check is not None:
+                checks[mode].append(check)
     summaries = {mode: runs for mode, runs in summaries.items() if runs}
     print("\n".join(table(summaries)))
     print("\n".join(packing_table({mode: values for mode, values in porosities.items() if values})))

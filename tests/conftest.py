@@ -63,11 +63,11 @@ TINY_CONFIG = {
 UNEXPLAINED_LAST_BIT = frozenset({"axle_height"})
 
 
-# Seconds each slow test file took on 2 quiet cores (session 20's `--durations=0`). `make test`
-# hands whole files to its two workers (`--dist loadfile`) in collection order
-# (`--no-loadscope-reorder`), so the slowest files go first and the quick ones fill in
-# behind them: longest-first scheduling, which ends both workers within a quick file of
-# each other. A stale figure costs only that balance, never a verdict.
+# Seconds each slow test file took on 2 cores (session 20's `--durations=0`, benchmarks
+# running at nice 19 beside it). `make test` hands whole files to its two workers
+# (`--dist loadfile`) in collection order (`--no-loadscope-reorder`), so the slowest files
+# go first and the quick ones fill in behind them (longest first). A stale figure costs
+# only that balance, never a verdict.
 FILE_SECONDS = {
     "test_tiles.py": 740,
     "test_resilience.py": 460,

@@ -360,6 +360,10 @@ def test_the_grouser_forcing_check_separates_a_locked_waveform_from_the_noise(tm
     assert noise["forcing_share"] < 0.02
     assert noise["detrended"] == pytest.approx(noise["geyer"], rel=0.1)
     assert noise["batches"] == pytest.approx(noise["geyer"], rel=0.5)
+    smooth = tmp_path / "smooth"
+    forced_run(smooth, amplitude=0.0, noise=0.1, seed=3)
+    (smooth / "run.params.json").write_text('{"vehicle": {"omega": 3.0, "outline": {"type": "smooth"}}}')
+    assert forcing_check(smooth) is None
     lines = forcing_table({"fixed-walls": [noise], "treadmill-walls": [noise]})
     row = lines[2].split()
     assert row[0] == "treadmill-walls" and [float(v) for v in row[4:]] == [1.0, 1.0, 1.0]
