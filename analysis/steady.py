@@ -212,14 +212,19 @@ def phase_detrended_se(values: np.ndarray, phase: np.ndarray, bins: int = 24) ->
     """Standard error of the mean of ``values`` with their ``phase``-locked part taken out.
 
     Geyer's estimator (:func:`mean_and_se`) counts a steady periodic forcing as correlated
-    noise: its autocorrelation's first quarter period enters ``tau_int``, adding about
-    ``P / pi`` samples for a period of ``P`` samples. But a window of whole periods averages
-    such a forcing out exactly, and a window of ``N`` periods and a fraction leaves at most
-    its amplitude over ``N``. This error is Geyer's on the residual after
-    :func:`phase_locked_part`, combined with what the waveform leaves in the mean through
-    the window's uneven sampling of the phases (the samples' mean of the waveform less its
-    mean over the phase bins). Close to :func:`mean_and_se`'s when the forcing is a small
-    part of the variance; well below it when the forcing dominates. NaN below 4 samples.
+    noise, while a window of whole periods averages it out exactly (``N`` periods and a
+    fraction leave at most its amplitude over ``N``). How much that moves Geyer's error
+    depends on the regime. For a pure sinusoid of ``P`` samples a period, ``tau_int`` reads
+    ``1 + P / pi``, so with noise correlated over much less than ``P / pi`` a strong forcing
+    inflates the error. With noise correlated over about ``P / 3`` (the wheel runs'), Geyer's
+    sum reaches the forcing's negative lobe and the error hardly moves (an independent
+    review's simulations: 1.08 times the true error at a quarter of the variance). A forcing
+    at the period's harmonics can even bias it low. This error is Geyer's on the residual
+    after :func:`phase_locked_part`, combined in quadrature with a bound on what the waveform
+    leaves in this window's mean through its uneven sampling of the phases (the samples' mean
+    of the waveform less its mean over the bins; negligible over many periods). It needs ten
+    periods or more in the window: over 2, 3 and 6 it reads 0.73, 0.82 and 0.94 of the true
+    error (the review's). NaN below 4 samples.
     """
     x = np.asarray(values, dtype=float)
     if x.size < 4:
@@ -233,12 +238,13 @@ def phase_detrended_se(values: np.ndarray, phase: np.ndarray, bins: int = 24) ->
 def batch_means_se(values: np.ndarray, batch: np.ndarray) -> float:
     """Standard error of the mean of ``values`` from the means of their batches.
 
-    ``batch`` numbers each sample's batch (``0 .. B``); the last, likely incomplete, batch is
-    dropped. With batches of whole forcing periods a periodic forcing averages out of every
+    ``batch`` numbers each sample's batch in time order (any increasing integers); the last,
+    likely incomplete, batch is dropped, even when nearly complete (then the error is a
+    slightly shorter mean's). With batches of whole forcing periods a periodic forcing averages out of every
     batch mean. NaN below 3 complete batches.
     """
     x = np.asarray(values, dtype=float)
-    labels = np.asarray(batch, dtype=int)
+    labels = np.unique(np.asarray(batch, dtype=int), return_inverse=True)[1]  # 0 .. B, no gaps
     count = int(labels.max()) if labels.size else 0
     if count < 3:
         return math.nan

@@ -328,6 +328,10 @@ def joins_table(summaries: dict[str, list[dict]], tolerance: float) -> list[str]
     return lines
 
 
+# Draws of scrambled grouser phases for the forcing check's noise floor.
+FLOOR_DRAWS = 20
+
+
 def forcing_check(folder: Path) -> dict | None:
     """How much of one run's standard error of mean power is its wheel's grouser forcing
     (None for a vehicle without a grouser count: no grouser phase to lock to).
@@ -338,6 +342,9 @@ def forcing_check(folder: Path) -> dict | None:
     and from batches of two grouser periods (:func:`analysis.steady.batch_means_se`). Geyer's
     counts a steady forcing as noise; if the forcing were a large part of the variance, the
     first would stand well above the other two, and by how much would differ between modes.
+    The waveform's share of the variance comes with its noise floor (``noise_share``): the
+    share 24 phase bins take from the same series with each grouser period's phase shifted
+    at random (mean of :data:`FLOOR_DRAWS`), since bin means fit some noise too.
     """
     params = json.loads((folder / "run.params.json").read_text())
     if "count" not in params["vehicle"].get("outline", {}):
@@ -349,12 +356,20 @@ def forcing_check(folder: Path) -> dict | None:
     omega, grousers = params["vehicle"]["omega"], params["vehicle"]["outline"]["count"]
     period = 2 * math.pi / (grousers * omega)
     phase = grousers * omega * time
-    waveform = phase_locked_part(power, phase)
+
+    def locked_share(phases: np.ndarray) -> float:
+        return float(np.var(phase_locked_part(power, phases)) / np.var(power))
+
+    # What noise alone puts in the phase bins: the same series, each grouser period's phase
+    # shifted at random, so that nothing is locked to it.
+    periods = ((phase - phase[0]) // (2 * math.pi)).astype(int)
+    shifts = np.random.default_rng(0).uniform(0, 2 * math.pi, (FLOOR_DRAWS, periods.max() + 1))
     return {
         "geyer": mean_and_se(power)[1],
         "detrended": phase_detrended_se(power, phase),
         "batches": batch_means_se(power, ((time - time[0]) // (2 * period)).astype(int)),
-        "forcing_share": float(np.var(waveform) / np.var(power)),
+        "forcing_share": locked_share(phase),
+        "noise_share": float(np.mean([locked_share(phase + shift[periods]) for shift in shifts])),
         "power_mean": float(np.mean(power)),
         "sphere_steps_total": float(summary["sphere_steps_total"]),
     }
@@ -373,22 +388,23 @@ def forcing_table(checks: dict[str, list[dict]]) -> list[str]:
     keys = ("geyer", "detrended", "batches")
     reference = checks.get("fixed-walls")
     lines = [
-        f"{'grouser forcing':19s} {'share':>6s} {'detr/Geyer':>10s} {'batch/Geyer':>11s} "
+        f"{'grouser forcing':19s} {'share':>6s} {'noise':>6s} {'detr/Geyer':>10s} {'batch/Geyer':>11s} "
         + " ".join(f"{'x ' + key:>11s}" for key in keys)
     ]
     for mode, runs in checks.items():
-        share = np.mean([r["forcing_share"] for r in runs])
+        share, floor = (np.mean([r[key] for r in runs]) for key in ("forcing_share", "noise_share"))
         ratios = [np.mean([r[key] / r["geyer"] for r in runs]) for key in keys[1:]]
         fewer = [
             work_to_one_percent(reference, key) / work_to_one_percent(runs, key) if reference else math.nan
             for key in keys
         ]
         lines.append(
-            f"{mode:19s} {share:6.3f} {ratios[0]:10.3f} {ratios[1]:11.3f} "
+            f"{mode:19s} {share:6.3f} {floor:6.3f} {ratios[0]:10.3f} {ratios[1]:11.3f} "
             + " ".join(f"{value:11.2f}" for value in fewer)
         )
     lines.append(
-        "grouser forcing: share of the window's power variance locked to the grouser phase (24 bins); "
+        "grouser forcing: share of the window's power variance locked to the grouser phase (24 bins), "
+        "and noise: what the bins take with each grouser period's phase scrambled (the share's floor); "
         "detr/Geyer, batch/Geyer: the standard error with that waveform taken out, and from batches of "
         "two grouser periods, over Geyer's (the runs'), mean over seeds; x geyer, x detrended, x batches: "
         "to 1% SE's ratio to fixed-walls (x fewer) with each of the three errors"

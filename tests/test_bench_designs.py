@@ -358,6 +358,8 @@ def test_the_grouser_forcing_check_separates_a_locked_waveform_from_the_noise(tm
     assert forced["detrended"] < 0.5 * forced["geyer"]
     assert forced["detrended"] == pytest.approx(0.1 / math.sqrt(3000), rel=0.2)  # the noise's own
     assert noise["forcing_share"] < 0.02
+    # Scrambling each period's phase leaves the sinusoid in no bin: the floor is the noise's.
+    assert forced["noise_share"] < 0.05 and noise["noise_share"] < 0.02
     assert noise["detrended"] == pytest.approx(noise["geyer"], rel=0.1)
     assert noise["batches"] == pytest.approx(noise["geyer"], rel=0.5)
     smooth = tmp_path / "smooth"
@@ -366,4 +368,4 @@ def test_the_grouser_forcing_check_separates_a_locked_waveform_from_the_noise(tm
     assert forcing_check(smooth) is None
     lines = forcing_table({"fixed-walls": [noise], "treadmill-walls": [noise]})
     row = lines[2].split()
-    assert row[0] == "treadmill-walls" and [float(v) for v in row[4:]] == [1.0, 1.0, 1.0]
+    assert row[0] == "treadmill-walls" and [float(v) for v in row[5:]] == [1.0, 1.0, 1.0]

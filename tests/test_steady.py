@@ -277,6 +277,10 @@ def test_the_forcing_checks_are_undefined_on_too_little_data():
     assert steady.batch_means_se(np.arange(8.0), np.repeat([0, 1, 2, 3], 2)) == pytest.approx(
         np.std([0.5, 2.5, 4.5], ddof=1) / math.sqrt(3)
     )
+    # Batches numbered from anywhere, with gaps (a window cut from a longer series): the same.
+    assert steady.batch_means_se(np.arange(8.0), np.repeat([5, 6, 9, 12], 2)) == pytest.approx(
+        np.std([0.5, 2.5, 4.5], ddof=1) / math.sqrt(3)
+    )
     np.testing.assert_array_equal(
         steady.phase_locked_part(np.array([1.0, 3.0, 5.0, 7.0]), np.array([0.1, 0.2, 3.3, 3.4]), bins=2),
         [2.0, 2.0, 6.0, 6.0],
