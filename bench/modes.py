@@ -340,11 +340,12 @@ def forcing_check(folder: Path) -> dict | None:
     error three ways: Geyer's (the runs' own, :func:`analysis.steady.mean_and_se`), Geyer's
     with the grouser-phase-locked waveform taken out (:func:`analysis.steady.phase_detrended_se`)
     and from batches of two grouser periods (:func:`analysis.steady.batch_means_se`). Geyer's
-    counts a steady forcing as noise; if the forcing were a large part of the variance, the
-    first would stand well above the other two, and by how much would differ between modes.
-    The waveform's share of the variance comes with its noise floor (``noise_share``): the
-    share 24 phase bins take from the same series with each grouser period's phase shifted
-    at random (mean of :data:`FLOOR_DRAWS`), since bin means fit some noise too.
+    counts a steady forcing as noise, but how far that moves its error depends on the noise's
+    correlation time (:func:`analysis.steady.phase_detrended_se`): where it is near a third
+    of a period, as in the wheel runs, the ratios barely move even for a strong forcing. What
+    tells is the waveform's share of the variance against its noise floor (``noise_share``):
+    the share 24 phase bins take from the same series with each grouser period's phase
+    shifted at random (mean of :data:`FLOOR_DRAWS`), since bin means fit some noise too.
     """
     params = json.loads((folder / "run.params.json").read_text())
     if "count" not in params["vehicle"].get("outline", {}):
@@ -354,20 +355,19 @@ def forcing_check(folder: Path) -> dict | None:
     window = series[series["time"] >= summary["window_start_time"]]
     time, power = window["time"].to_numpy(), window["power"].to_numpy()
     omega, grousers = params["vehicle"]["omega"], params["vehicle"]["outline"]["count"]
-    period = 2 * math.pi / (grousers * omega)
     phase = grousers * omega * time
+    periods = ((phase - phase[0]) // (2 * math.pi)).astype(int)  # each sample's grouser period
 
     def locked_share(phases: np.ndarray) -> float:
         return float(np.var(phase_locked_part(power, phases)) / np.var(power))
 
     # What noise alone puts in the phase bins: the same series, each grouser period's phase
     # shifted at random, so that nothing is locked to it.
-    periods = ((phase - phase[0]) // (2 * math.pi)).astype(int)
     shifts = np.random.default_rng(0).uniform(0, 2 * math.pi, (FLOOR_DRAWS, periods.max() + 1))
     return {
         "geyer": mean_and_se(power)[1],
         "detrended": phase_detrended_se(power, phase),
-        "batches": batch_means_se(power, ((time - time[0]) // (2 * period)).astype(int)),
+        "batches": batch_means_se(power, periods // 2),
         "forcing_share": locked_share(phase),
         "noise_share": float(np.mean([locked_share(phase + shift[periods]) for shift in shifts])),
         "power_mean": float(np.mean(power)),
