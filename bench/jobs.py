@@ -11,20 +11,29 @@ import json
 from pathlib import Path
 
 from analysis.campaign import expand, run_outputs
+from bench import records
 from workflows.yade_launch import run_yade
 
 
-def job(config: dict, run_id: str, where: Path, label: str) -> dict:
-    """Settle the bed of ``config``'s run ``run_id`` and drive it in ``where``; returns its summary."""
+def job(config: dict, run_id: str, where: Path, label: str, record: Path | None = None) -> dict:
+    """Settle the bed of ``config``'s run ``run_id`` and drive it in ``where``; returns its summary.
+
+    With a ``record`` folder (:mod:`bench.records`), a run recorded there is restored
+    instead of run, and a finished run is recorded.
+    """
     campaign = expand(config)
     run = campaign.runs[run_id]
     where.mkdir(parents=True, exist_ok=True)
+    if record is not None:
+        records.restore(record, where, run)
     bed = {"bed": str(where / "bed.yade.gz"), "meta": str(where / "bed.json")}
     if not Path(bed["meta"]).exists():
         _yade("settle_bed.py", {**campaign.beds[run["bed_id"]], "outputs": bed}, where / "bed", label)
     outputs = run_outputs(where)
     if not Path(outputs["summary"]).exists():
         _yade("run_vehicle.py", {**run, "inputs": bed, "outputs": outputs}, where / "run", label)
+    if record is not None:
+        records.keep(where, record)
     return json.loads(Path(outputs["summary"]).read_text())
 
 

@@ -45,6 +45,7 @@ from analysis.steady import (
     scaled_to_tolerance,
 )
 from analysis.uncertainty import covariate_adjusted_differences, student_t_quantile
+from bench import records
 from bench.jobs import job
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -127,8 +128,14 @@ def mode_config(
 
 
 def mode_job(config: dict, mode: str, seed: int, out: Path = OUT) -> dict:
-    """Settle the bed and drive the reference run of one mode and seed in ``out`` (each skipped if done)."""
-    return job(config, RUN_ID.format(seed=seed), out / mode / f"seed{seed}", f"{mode}-seed{seed}")
+    """Settle the bed and drive the reference run of one mode and seed in ``out`` (each skipped if done).
+
+    A finished run is recorded in ``bench/records/`` (:mod:`bench.records`; commit it), and
+    a recorded one is restored rather than run again.
+    """
+    folder = out / mode / f"seed{seed}"
+    record = records.record_folder(out, folder)
+    return job(config, RUN_ID.format(seed=seed), folder, f"{mode}-seed{seed}", record)
 
 
 def steps_to_one_percent(summary: dict) -> float:
@@ -501,6 +508,8 @@ def main(argv: list[str] | None = None) -> int:
     checks: dict[str, list[dict]] = {mode: [] for mode in args.modes}
     for mode, seed in tasks:
         folder = args.out / mode / f"seed{seed}"
+        run = expand(configs[mode]).runs[RUN_ID.format(seed=seed)]
+        records.restore(records.record_folder(args.out, folder), folder, run)
         bed = json.loads((folder / "bed.json").read_text()) if (folder / "bed.json").exists() else None
         if bed:
             porosities[mode].append(bed["packing_porosity"])

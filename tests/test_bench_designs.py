@@ -337,7 +337,7 @@ def forced_run(folder, *, amplitude: float, noise: float, seed: int) -> None:
     series[:, quantities.SERIES_NAMES.index("time")] = time
     power = 2.0 + amplitude * np.sin(grousers * omega * time) + rng.normal(0.0, noise, rows)
     series[:, quantities.SERIES_NAMES.index("power")] = power
-    folder.mkdir()
+    folder.mkdir(parents=True)
     write_series(folder / "timeseries.csv", series)
     summary = {"window_start_time": float(time[rows // 4]), "sphere_steps_total": 1e9}
     (folder / "summary.json").write_text(json.dumps(summary))
@@ -369,3 +369,49 @@ def test_the_grouser_forcing_check_separates_a_locked_waveform_from_the_noise(tm
     lines = forcing_table({"fixed-walls": [noise], "treadmill-walls": [noise]})
     row = lines[2].split()
     assert row[0] == "treadmill-walls" and [float(v) for v in row[5:]] == [1.0, 1.0, 1.0]
+
+
+def test_a_recorded_run_is_restored_whole_and_a_record_of_another_run_is_refused(tmp_path):
+    """A finished run kept in ``bench/records`` comes back byte for byte on a machine without
+    its folder, and then counts as done (``job`` neither settles nor drives it); a record made
+    with other run parameters is refused with the key named; an unfinished run is not kept."""
+    import json
+
+    from bench import records
+    from bench.jobs import job
+    from bench.modes import CASE, RUN_ID, mode_config
+
+    config = mode_config(load_config(CASE), "treadmill-slab6", transient=2, window=2, seeds=1, tile=0.062)
+    run = expand(config).runs[RUN_ID.format(seed=1)]
+    out = tmp_path / "out-case"
+    folder = out / "treadmill-slab6" / "seed1"
+    forced_run(folder, amplitude=0.05, noise=0.1, seed=4)
+    params = {**run, "inputs": {"bed": "elsewhere"}, "job_id": "x", "checkpoint": {}, "outputs": {}}
+    (folder / "run.params.json").write_text(json.dumps(params))
+    (folder / "bed.json").write_text(json.dumps({"packing_porosity": 0.58}))
+    record = records.record_folder(out, folder, records=tmp_path / "records")
+    assert record == tmp_path / "records" / "out-case" / "treadmill-slab6" / "seed1"
+    records.keep(folder, record)
+    assert sorted(p.name for p in record.iterdir()) == [
+        "bed.json",
+        "run.params.json",
+        "summary.json",
+        "timeseries.csv.gz",
+    ]
+    fresh = tmp_path / "fresh" / "treadmill-slab6" / "seed1"
+    assert records.restore(record, fresh, run)
+    for name in ("bed.json", "run.params.json", "summary.json", "timeseries.csv"):
+        assert (fresh / name).read_bytes() == (folder / name).read_bytes(), name
+    assert not records.restore(record, fresh, run)  # a folder with a summary is left as it is
+    # Restored, the run is done: no YADE job starts (it would fail here, with no bed file).
+    again = tmp_path / "again"
+    summary = job(config, RUN_ID.format(seed=1), again, "restored", record)
+    assert summary == json.loads((folder / "summary.json").read_text())
+    assert not (again / "bed.log").exists() and not (again / "run.log").exists()
+    other = {**run, "rpm": 2 * run["rpm"]}
+    with pytest.raises(ValueError, match=r"\(rpm\)"):
+        records.restore(record, tmp_path / "other", other)
+    unfinished = tmp_path / "unfinished"
+    unfinished.mkdir()
+    with pytest.raises(FileNotFoundError, match="summary.json"):
+        records.keep(unfinished, tmp_path / "records" / "unfinished")
