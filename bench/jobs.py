@@ -15,14 +15,17 @@ from bench import records
 from workflows.yade_launch import run_yade
 
 
-def job(config: dict, run_id: str, where: Path, label: str, record: Path | None = None) -> dict:
+def job(
+    config: dict, run_id: str, where: Path, label: str, record: Path | None = None, extra: dict | None = None
+) -> dict:
     """Settle the bed of ``config``'s run ``run_id`` and drive it in ``where``; returns its summary.
 
     With a ``record`` folder (:mod:`bench.records`), a run recorded there is restored
-    instead of run, and a finished run is recorded.
+    instead of run, and a finished run is recorded. ``extra``: parameters the benchmark adds
+    to the run's (:func:`job_run`).
     """
     campaign = expand(config)
-    run = campaign.runs[run_id]
+    run = job_run(config, run_id, extra)
     where.mkdir(parents=True, exist_ok=True)
     if record is not None:
         records.restore(record, where, run)
@@ -35,6 +38,12 @@ def job(config: dict, run_id: str, where: Path, label: str, record: Path | None 
     if record is not None:
         records.keep(where, record)
     return json.loads(Path(outputs["summary"]).read_text())
+
+
+def job_run(config: dict, run_id: str, extra: dict | None = None) -> dict:
+    """The parameters of ``config``'s run ``run_id`` with the benchmark's ``extra`` ones (where it
+    runs aside): what a job runs and a record of it is checked against."""
+    return {**expand(config).runs[run_id], **(extra or {})}
 
 
 def _yade(script: str, params: dict, stem: Path, label: str) -> None:

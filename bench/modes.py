@@ -46,7 +46,7 @@ from analysis.steady import (
 )
 from analysis.uncertainty import covariate_adjusted_differences, student_t_quantile
 from bench import records
-from bench.jobs import job
+from bench.jobs import job, job_run
 
 ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "bench" / "out-modes"
@@ -127,15 +127,29 @@ def mode_config(
     return config
 
 
-def mode_job(config: dict, mode: str, seed: int, out: Path = OUT) -> dict:
+def join_control(treadmill: dict) -> dict:
+    """Where the treadmill of config ``treadmill`` releases its tiles, for a fixed bed's control
+    of its joins (the run parameter ``join_control``, ``treadmill.watch_as_joins``).
+
+    The window of ``n`` tiles of length ``L`` moves a tile each ``L`` the vehicle drives from
+    its start ``x0`` (window coordinates): at the move at ``x0 + k L`` the released tile spans
+    ``k L + (n - 2) L`` to ``k L + (n - 1) L``, so its rear face is ``(n - 2) L - x0`` ahead.
+    """
+    run = expand(treadmill).runs[RUN_ID.format(seed=1)]
+    length = run["bed"]["tile_length"]
+    tiles = round(run["bed"]["length"] / length)
+    return {"ahead": (tiles - 2) * length - run["track"]["start_x"], "length": length}
+
+
+def mode_job(config: dict, mode: str, seed: int, out: Path = OUT, extra: dict | None = None) -> dict:
     """Settle the bed and drive the reference run of one mode and seed in ``out`` (each skipped if done).
 
     A finished run is recorded in ``bench/records/`` (:mod:`bench.records`; commit it), and
-    a recorded one is restored rather than run again.
+    a recorded one is restored rather than run again. ``extra``: parameters added to the run's.
     """
     folder = out / mode / f"seed{seed}"
     record = records.record_folder(out, folder)
-    return job(config, RUN_ID.format(seed=seed), folder, f"{mode}-seed{seed}", record)
+    return job(config, RUN_ID.format(seed=seed), folder, f"{mode}-seed{seed}", record, extra)
 
 
 def steps_to_one_percent(summary: dict) -> float:
@@ -305,18 +319,22 @@ def joins_table(summaries: dict[str, list[dict]], tolerance: float) -> list[str]
 
     With a vehicle on the bed the released tile also moves with the vehicle's disturbance,
     so these bound a join's own motion from above; the tile behind it, nearer the vehicle,
-    shows how much the vehicle stirs there (``treadmill.watch_join``). Whether a join alone
-    sets a tile moving is the no-vehicle check's (``tests/test_tiles.py``).
+    shows how much the vehicle stirs there (``treadmill.watch_join``). A fixed bed's row
+    (``<mode> control``) is the control: the same figures of its unbroken grains where its
+    lateral mode's treadmill releases a tile (``treadmill.watch_as_joins``), the vehicle's
+    disturbance alone. Whether a join alone sets a tile moving is the no-vehicle check's
+    (``tests/test_tiles.py``).
     """
     lines = [
-        f"{'treadmill joins':19s} {'joins':>5s} {'released max':>12s} {'median':>8s} "
+        f"{'treadmill joins':23s} {'joins':>5s} {'released max':>12s} {'median':>8s} "
         f"{'behind max':>10s} {'median':>8s} {'over tol':>8s}"
     ]
     for mode, runs in summaries.items():
+        prefix, name = "treadmill_join", mode
         if MODES[mode][0] != "treadmill":
-            continue
-        released = [r for s in runs for r in s.get("treadmill_join_kinetic_ratios", [])]
-        behind = [b for s in runs for b in s.get("treadmill_join_behind_kinetic_ratios", []) if b is not None]
+            prefix, name = "join_control", f"{mode} control"
+        released = [r for s in runs for r in s.get(f"{prefix}_kinetic_ratios", [])]
+        behind = [b for s in runs for b in s.get(f"{prefix}_behind_kinetic_ratios", []) if b is not None]
         if not released:
             continue
         behind_text = f"{'-':>10s} {'-':>8s}"  # runs from before the tile behind was watched
@@ -324,12 +342,13 @@ def joins_table(summaries: dict[str, list[dict]], tolerance: float) -> list[str]
             behind_text = f"{max(behind):10.2g} {np.median(behind):8.2g}"
         over = sum(r > tolerance for r in released)
         lines.append(
-            f"{mode:19s} {len(released):5d} {max(released):12.2g} {np.median(released):8.2g} "
+            f"{name:23s} {len(released):5d} {max(released):12.2g} {np.median(released):8.2g} "
             f"{behind_text} {over:8d}"
         )
     lines.append(
         f"joins: each released tile's largest kinetic energy over M g h after its join, and the tile "
         f"behind it's (nearer the vehicle), with the vehicle driving: an upper bound on the join's own; "
+        f"control: a fixed bed's grains as far ahead of its vehicle, over the same samples (no join); "
         f"over tol: released tiles above the bed's at-rest tolerance ({tolerance:g})"
     )
     return lines
@@ -492,6 +511,24 @@ def main(argv: list[str] | None = None) -> int:
         )
         for mode in args.modes
     }
+    # A fixed bed watches its grains where its lateral mode's treadmill releases tiles.
+    extras = {
+        mode: {
+            "join_control": join_control(
+                mode_config(
+                    base,
+                    f"treadmill-{MODES[mode][1]}",
+                    transient=args.transient,
+                    window=args.window,
+                    seeds=1,
+                    tile=args.tile,
+                )
+            )
+        }
+        if MODES[mode][0] == "fixed"
+        else {}
+        for mode in args.modes
+    }
     for mode, config in configs.items():
         run = expand(config).runs[RUN_ID.format(seed=1)]
         print(
@@ -502,13 +539,13 @@ def main(argv: list[str] | None = None) -> int:
     tasks = [(mode, seed) for seed in range(1, args.seeds + 1) for mode in args.modes]
     if not args.report:
         with ThreadPoolExecutor(max_workers=args.cores) as pool:
-            list(pool.map(lambda task: mode_job(configs[task[0]], *task, args.out), tasks))
+            list(pool.map(lambda task: mode_job(configs[task[0]], *task, args.out, extras[task[0]]), tasks))
     summaries: dict[str, list[dict]] = {mode: [] for mode in args.modes}
     porosities: dict[str, list[float]] = {mode: [] for mode in args.modes}
     checks: dict[str, list[dict]] = {mode: [] for mode in args.modes}
     for mode, seed in tasks:
         folder = args.out / mode / f"seed{seed}"
-        run = expand(configs[mode]).runs[RUN_ID.format(seed=seed)]
+        run = job_run(configs[mode], RUN_ID.format(seed=seed), extras[mode])
         records.restore(records.record_folder(args.out, folder), folder, run)
         bed = json.loads((folder / "bed.json").read_text()) if (folder / "bed.json").exists() else None
         if bed:

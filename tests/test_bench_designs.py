@@ -232,6 +232,29 @@ def test_the_joins_table_gives_each_treadmills_joins_and_the_tile_behind():
     assert float(behind_max) == pytest.approx(4e-4) and float(behind_median) == pytest.approx(2.5e-4)
     alone = joins_table({"treadmill-walls": [older]}, 1e-4)[1].split()
     assert alone[4:6] == ["-", "-"] and alone[6] == "0"
+    # A fixed bed's control (the same grains unbroken) is its row, beside the treadmills'.
+    control = {
+        "join_control_kinetic_ratios": [2e-4, 4e-4],
+        "join_control_behind_kinetic_ratios": [1e-3, 3e-3],
+    }
+    lines = joins_table({"fixed-walls": [control], "treadmill-walls": [now]}, 1e-4)
+    assert [line.split()[:2] for line in lines[1:3]] == [["fixed-walls", "control"], ["treadmill-walls", "3"]]
+    assert [float(v) for v in lines[1].split()[3:7]] == pytest.approx([4e-4, 3e-4, 3e-3, 2e-3])
+
+
+def test_a_fixed_beds_join_control_watches_where_its_treadmill_releases_its_first_tile():
+    """At its first move (the vehicle a tile from its start) a window releases its original front
+    tile, the last tile of its length: the control watches that far ahead of the vehicle."""
+    from bench.modes import CASE, RUN_ID, join_control, mode_config
+
+    treadmill = mode_config(load_config(CASE), "treadmill-walls", transient=2, window=2, seeds=1, tile=0.062)
+    run = expand(treadmill).runs[RUN_ID.format(seed=1)]
+    control = join_control(treadmill)
+    assert control["length"] == 0.062
+    first_move_x = run["track"]["start_x"] + control["length"]
+    front_tile_rear = run["bed"]["length"] - control["length"]
+    assert first_move_x + control["ahead"] == pytest.approx(front_tile_rear)
+    assert control["ahead"] > run["track"]["reach"]  # ahead of the wheel, where no rut is yet
 
 
 def test_each_slab_is_compared_with_the_widest_by_its_welch_interval():

@@ -112,10 +112,11 @@ def test_a_bed_generated_too_thin_is_topped_up_from_its_own_packing(tmp_path):
     assert good["mean_surface_z"] < good["surface_z"]  # the highest tops stand above the mean surface
 
 
-def drive(tmp_path, config: dict, bed=None, run_id: str = "set1_speed1_seed1") -> tuple[dict, dict]:
+def drive(tmp_path, config: dict, bed=None, run_id: str = "set1_speed1_seed1", **extra) -> tuple[dict, dict]:
     """Drive ``config``'s run ``run_id`` (the reference's at its first speed): (run spec, summary).
 
-    On the settled tile in ``bed``, or (None) on one settled here first.
+    On the settled tile in ``bed``, or (None) on one settled here first; ``extra``: parameters
+    added to the run's.
     """
     config["simulation"]["early_stop"]["enabled"] = False
     if bed is None:
@@ -124,6 +125,7 @@ def drive(tmp_path, config: dict, bed=None, run_id: str = "set1_speed1_seed1") -
     run = campaign.expand(config_module.validate(config)).runs[run_id]
     params = {
         **run,
+        **extra,
         "job_id": "run",
         "inputs": {"bed": str(bed / "tile.yade.gz"), "meta": str(bed / "tile.json")},
         "outputs": run_outputs(tmp_path),
@@ -359,7 +361,10 @@ def test_a_plane_strain_slab_is_periodic_across_and_its_wheel_carries_its_share(
     config["bed"].update(lateral="periodic", width=0.06)
     # Time for the section to land whatever the packing (the tiny campaign's 2 tau can end it short).
     config["simulation"].update(drive={"tau": 2.0}, lower_tau_max=5.0)
-    run, summary = drive(tmp_path, config)
+    # The fixed bed's control for a treadmill's joins: 3 mm tiles (the tiny drive is short)
+    # released 45 mm ahead of the axle, past the wheel's front (bench-modes sets a window's).
+    control = {"ahead": 0.045, "length": 0.003}
+    run, summary = drive(tmp_path, config, join_control=control)
     grain = mean_grain_size(run["material"]["clumps"])
     result = run_check(tmp_path, "tile_joins", inputs={"bed": str(tmp_path / "tile.yade.gz")}, reach=grain)
     # A periodic cell across the track, the slab's period wide, walls at the ends only.
@@ -371,3 +376,13 @@ def test_a_plane_strain_slab_is_periodic_across_and_its_wheel_carries_its_share(
     assert run["vehicle"]["section_fraction"] == pytest.approx(2.4)
     assert 0.85 < summary["lowering_weight_ratio"] < 1.15, summary["lowering_time"]
     assert summary["power_mean"] > 0 and summary["velocity_mean"] > 0
+    # A watch each tile length driven from the start, as a treadmill moves its tiles; each
+    # over the same samples as a join's, so the last may not have ended.
+    at = summary["join_control_x"]
+    assert len(at) >= 3
+    # The k-th at the first sample past start + k tile lengths (a sample drives far less than a tile).
+    past = [x - run["track"]["start_x"] - k * control["length"] for k, x in enumerate(at, start=1)]
+    assert all(0 <= d < 0.5 * control["length"] for d in past), past
+    ratios, behind = summary["join_control_kinetic_ratios"], summary["join_control_behind_kinetic_ratios"]
+    assert len(ratios) == len(behind) and len(at) - 1 <= len(ratios) <= len(at)
+    assert min(ratios) > 0 and min(behind) > 0  # the wheel stirs the grains ahead of it

@@ -224,6 +224,8 @@ def main() -> None:
         vehicle.drive(omega)
         drive_wall_start = time.time()
         state.update(phase="driving", landing=landing, driving={"t_start": O.time, "iter_start": O.iter})
+        if params.get("join_control") and bed["mode"] == "fixed":
+            state["join_control"] = treadmill.join_control(params["join_control"], state["start_x"])
     landing = state["landing"]
     xs, zs = np.asarray(state["surface"]["x"]), np.asarray(state["surface"]["z"], dtype=float)
     moving = state.get("treadmill")
@@ -291,6 +293,10 @@ def main() -> None:
                     f"treadmill: released tile's kinetic energy after the join at most {join:.2g} of M g h"
                     + (f" (the tile behind it: {nearer:.2g})" if nearer is not None else "")
                 )
+        control = state.get("join_control")
+        if control:
+            treadmill.watch_join(control, gravity=gravity, depth=bed["depth"])
+            treadmill.watch_as_joins(control, x, bed["length"])
         if moving and treadmill.follow(moving, tiles, x, state["start_x"]):
             # Where and when, and what the window holds: the benchmark's DEM steps per
             # second, sphere count, memory and body slots (ids ever given) against distance,
@@ -335,6 +341,8 @@ def main() -> None:
         series_io.write_arrays(params["outputs"]["fields"], {"samples": np.array(0)})
     summary = run_summary.summarize(series, params)
     joins, behind = treadmill.join_ratios(moving) if moving else ([], [])
+    control = state.get("join_control")
+    control_joins, control_behind = treadmill.join_ratios(control) if control else ([], [])
     summary.update(
         {
             "vehicle_kind": vehicle.kind,
@@ -368,6 +376,11 @@ def main() -> None:
             # and the tile behind it's over the same samples (what the vehicle stirs there).
             "treadmill_join_kinetic_ratios": joins,
             "treadmill_join_behind_kinetic_ratios": behind,
+            # A fixed bed's control for them (the run's join_control): the same largest ratios
+            # of its grains where a treadmill would release a tile, and the vehicle's x then.
+            "join_control_kinetic_ratios": control_joins,
+            "join_control_behind_kinetic_ratios": control_behind,
+            "join_control_x": control["at_x"] if control else [],
             # The laid tiles' contacts given their settled history, and those not found.
             "treadmill_contacts_laid": (moving or {}).get("contacts_laid", [0, 0]),
             # Likewise the laid grains' contacts with the floor and walls, and those the

@@ -621,7 +621,8 @@ def watch_join(state: dict, *, gravity: float, depth: float) -> float | None:
     The tile behind it (free since the last move) is watched over the same samples: what
     the vehicle stirs one tile nearer to it. That is context, not a control: it is nearer
     the vehicle and touches the join's tile, so a released tile below it does not show
-    its join sound (the control would be a fixed bed's grains as far ahead of the vehicle).
+    its join sound. The control is a fixed bed's grains as far ahead of the vehicle
+    (:func:`watch_as_joins`, a run's ``join_control``).
     Called once a sample; once :data:`JOIN_WATCH_SAMPLES` samples are seen, appends the
     two largest ratios to ``state["join_kinetic_ratios"]`` and
     ``state["join_behind_kinetic_ratios"]`` and returns the released tile's (None before
@@ -658,6 +659,50 @@ def join_ratios(state: dict) -> tuple[list, list]:
     behind = state.setdefault("join_behind_kinetic_ratios", [])
     behind.extend([None] * (len(released) - len(behind)))
     return released, behind
+
+
+def join_control(spec: dict, start_x: float) -> dict:
+    """A fixed bed's control for the treadmill's joins (:func:`watch_as_joins`), from the run's
+    ``join_control`` parameters: ``ahead``, where a treadmill releases its tile relative to its
+    vehicle (m, the tile's rear face), and ``length``, its tile's; ``start_x``, the vehicle's start."""
+    length = float(spec["length"])
+    return {"ahead": float(spec["ahead"]), "length": length, "next_x": start_x + length, "at_x": []}
+
+
+def watch_as_joins(control: dict, vehicle_x: float, bed_length: float) -> bool:
+    """On a fixed bed, watch the grains where a treadmill would release a tile, as it would.
+
+    A treadmill of tiles ``length`` long moves a tile each ``length`` the vehicle drives and
+    releases the one that was the front tile, ``ahead`` of the vehicle: with the vehicle on
+    the bed, that tile's kinetic energy after its join (:func:`watch_join`) is the join's and
+    the vehicle's disturbance together. Here the same grains of an unbroken bed, the same
+    distance ahead, are watched over the same samples, and the tile-length behind them: what
+    the vehicle alone sets moving there. Called once a sample with :func:`watch_join` on
+    ``control``; a place whose tile would reach past ``bed_length`` is not watched.
+    Returns whether a watch started.
+    """
+    length = control["length"]
+    if vehicle_x < control["next_x"]:
+        return False
+    control["next_x"] += length * (1 + math.floor((vehicle_x - control["next_x"]) / length))
+    rear = vehicle_x + control["ahead"]
+    if rear + length > bed_length:
+        return False
+    if control.get("watch"):  # one watch before the last one's ended: keep what it saw
+        _keep_watch(control, control["watch"])
+    at = {clump: float(O.bodies[clump].state.pos[0]) for clump in clump_members()}
+    clumps = [clump for clump, x in at.items() if rear <= x < rear + length]
+    if not clumps:
+        raise SystemExit(f"join control: no grains {rear:.4f}-{rear + length:.4f} m along the bed")
+    control["watch"] = {
+        "clumps": clumps,
+        "behind": [clump for clump, x in at.items() if rear - length <= x < rear],
+        "samples": 0,
+        "max_ratio": 0.0,
+        "behind_max_ratio": 0.0,
+    }
+    control["at_x"].append(vehicle_x)
+    return True
 
 
 def clump_kinetic_ratio(clump_ids: list[int], gravity: float, height: float) -> float:
