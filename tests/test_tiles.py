@@ -140,11 +140,13 @@ SIMILAR_SET = {"name": "similar", "r": 1, "s": 1, "q": 0.25, "stiffness": "simil
 
 
 def window_run_config() -> dict:
-    """:func:`window_config` driven 20 tau, with a set at a quarter gravity that is the
-    reference's problem (its stiffness scaled with the law)."""
+    """:func:`window_config` driven 10 tau at 60 rpm (past two tile moves in half the steps of
+    20 tau at 30), with a set at a quarter gravity that is the reference's problem (its
+    stiffness scaled with the law)."""
     config = window_config()
+    config["rpm"] = [60]
     config["vehicle"]["sets"] = [*config["vehicle"]["sets"], SIMILAR_SET]
-    config["simulation"].update(drive={"tau": 20.0}, threads=1)
+    config["simulation"].update(drive={"tau": 10.0}, threads=1)
     return config
 
 
