@@ -63,20 +63,20 @@ TINY_CONFIG = {
 UNEXPLAINED_LAST_BIT = frozenset({"axle_height"})
 
 
-# Seconds each slow test file took on 2 cores (session 20's `--durations=0`, benchmarks
-# running at nice 19 beside it). `make test` hands whole files to its two workers
-# (`--dist loadfile`) in collection order (`--no-loadscope-reorder`), so the slowest files
-# go first and the quick ones fill in behind them (longest first). A stale figure costs
-# only that balance, never a verdict.
+# Seconds each slow test file took on 2 cores (session 21's `--durations=0`, benchmarks
+# running at nice 19 beside it; the tiny treadmill's run since halved). `make test` hands
+# whole files to its two workers (`--dist loadfile`) in collection order
+# (`--no-loadscope-reorder`), so the slowest files go first and the quick ones fill in
+# behind them (longest first). A stale figure costs only that balance, never a verdict.
 FILE_SECONDS = {
-    "test_tiles.py": 740,
-    "test_resilience.py": 460,
-    "test_workflow.py": 325,
-    "test_physics.py": 230,
-    "test_fields.py": 210,
+    "test_resilience.py": 595,
+    "test_tiles.py": 550,
+    "test_fields.py": 260,
+    "test_workflow.py": 250,
+    "test_physics.py": 190,
+    "test_slurm.py": 180,
+    "test_screw_thrust.py": 150,
     "test_similarity.py": 145,
-    "test_slurm.py": 145,
-    "test_screw_thrust.py": 125,
 }
 
 
