@@ -322,8 +322,10 @@ def joins_table(summaries: dict[str, list[dict]], tolerance: float) -> list[str]
     shows how much the vehicle stirs there (``treadmill.watch_join``). A fixed bed's row
     (``<mode> control``) is the control: the same figures of its unbroken grains where its
     lateral mode's treadmill releases a tile (``treadmill.watch_as_joins``), the vehicle's
-    disturbance alone. Whether a join alone sets a tile moving is the no-vehicle check's
-    (``tests/test_tiles.py``).
+    disturbance there. Not a twin: the treadmill's tile was held until its release and has a
+    held tile ahead of it, the control's grains were free all along, so a released tile above
+    its control shows the join and the hold together. Whether a join alone sets a tile moving
+    is the no-vehicle check's (``tests/test_tiles.py``).
     """
     lines = [
         f"{'treadmill joins':23s} {'joins':>5s} {'released max':>12s} {'median':>8s} "
@@ -348,7 +350,8 @@ def joins_table(summaries: dict[str, list[dict]], tolerance: float) -> list[str]
     lines.append(
         f"joins: each released tile's largest kinetic energy over M g h after its join, and the tile "
         f"behind it's (nearer the vehicle), with the vehicle driving: an upper bound on the join's own; "
-        f"control: a fixed bed's grains as far ahead of its vehicle, over the same samples (no join); "
+        f"control: a fixed bed's free grains as far ahead of its vehicle, over the same samples (no join, "
+        f"no hold); "
         f"over tol: released tiles above the bed's at-rest tolerance ({tolerance:g})"
     )
     return lines

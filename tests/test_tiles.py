@@ -167,11 +167,11 @@ def test_a_treadmill_run_drives_past_its_window_with_a_constant_number_of_sphere
     # The window is half the soil: its tiles and the pool it lays the soil's other tiles from.
     assert tile["spheres"] / 2 < summary["spheres"] < 0.75 * tile["spheres"]
     moved = re.findall(
-        r"treadmill: window moved to x = \S+ m \((\d+) tiles\), (\d+) spheres",
+        r"treadmill: window moved to x = (\S+) m \((\d+) tiles\), (\d+) spheres",
         (tmp_path / "run.log").read_text(),
     )
-    assert [int(n) for n, _ in moved] == list(range(1, summary["treadmill_tiles_moved"] + 1))
-    assert {int(spheres) for _, spheres in moved} == {summary["spheres"]}
+    assert [int(n) for _, n, _ in moved] == list(range(1, summary["treadmill_tiles_moved"] + 1))
+    assert {int(spheres) for _, _, spheres in moved} == {summary["spheres"]}
     # Each move's record: iteration, wall seconds, x, spheres, resident memory (MiB), body slots,
     # CPU seconds.
     records = summary["treadmill_moves"]
@@ -184,6 +184,17 @@ def test_a_treadmill_run_drives_past_its_window_with_a_constant_number_of_sphere
     assert [row[0] for row in records] == sorted(row[0] for row in records)
     assert all(len(row) == 7 for row in records)  # and CPU seconds so far, growing
     assert all(later[6] > earlier[6] > 0 for earlier, later in itertools.pairwise(records))
+    # Where a fixed bed's control for these joins watches (bench.modes.join_control): the tile
+    # released after move k, window[-2], starts (n - 2) tiles past the window's rear, k tiles on;
+    # that far ahead of the vehicle's x at the move, within a sample's travel past the move's
+    # threshold.
+    from bench.modes import join_control
+
+    control, (tile_length, tiles) = join_control(config_module.validate(config)), WINDOW
+    for k, ((rear, _, _), row) in enumerate(zip(moved, records, strict=True), start=1):
+        assert float(rear) == pytest.approx(k * tile_length, abs=1e-3)
+        released = k * tile_length + (tiles - 2) * tile_length
+        assert 0 <= control["ahead"] - (released - row[2]) < 0.1 * tile_length, (k, row[2])
     series = read_series(tmp_path / "timeseries.csv")
     # Further than a fixed bed of the window's length lets a vehicle drive between its clearances.
     fixed_bed = {key: value for key, value in config["bed"].items() if key != "settled_length"}
@@ -387,4 +398,6 @@ def test_a_plane_strain_slab_is_periodic_across_and_its_wheel_carries_its_share(
     assert all(0 <= d < 0.5 * control["length"] for d in past), past
     ratios, behind = summary["join_control_kinetic_ratios"], summary["join_control_behind_kinetic_ratios"]
     assert len(ratios) == len(behind) and len(at) - 1 <= len(ratios) <= len(at)
-    assert min(ratios) > 0 and min(behind) > 0  # the wheel stirs the grains ahead of it
+    assert min(ratios) > 0 and min(behind) > 0
+    # The span nearer the wheel is stirred more (were the spans swapped or misplaced, not so).
+    assert np.median(behind) > np.median(ratios), (ratios, behind)

@@ -672,36 +672,40 @@ def join_control(spec: dict, start_x: float) -> dict:
 def watch_as_joins(control: dict, vehicle_x: float, bed_length: float) -> bool:
     """On a fixed bed, watch the grains where a treadmill would release a tile, as it would.
 
-    A treadmill of tiles ``length`` long moves a tile each ``length`` the vehicle drives and
-    releases the one that was the front tile, ``ahead`` of the vehicle: with the vehicle on
-    the bed, that tile's kinetic energy after its join (:func:`watch_join`) is the join's and
-    the vehicle's disturbance together. Here the same grains of an unbroken bed, the same
-    distance ahead, are watched over the same samples, and the tile-length behind them: what
-    the vehicle alone sets moving there. Called once a sample with :func:`watch_join` on
-    ``control``; a place whose tile would reach past ``bed_length`` is not watched.
+    A treadmill of tiles ``length`` long moves a tile each ``length`` the vehicle drives and,
+    one sample later, releases the one that was the front tile, ``ahead`` of the vehicle's
+    place at the move: with the vehicle on the bed, that tile's kinetic energy after its join
+    (:func:`watch_join`) is the join's and the vehicle's disturbance together. Here the same
+    span of an unbroken bed, as far ahead and one sample after the same place, is watched
+    over the same samples, and the tile length behind it: what the vehicle alone sets moving
+    there. It is a control for the vehicle's part, not a like-for-like twin: the treadmill's
+    tile was held until its release (at rest, against a held front tile after it), where the
+    control's grains were free all along. Called once a sample with :func:`watch_join` on
+    ``control``; a span reaching past ``bed_length`` (or empty) is not watched.
     Returns whether a watch started.
     """
     length = control["length"]
-    if vehicle_x < control["next_x"]:
+    due = control.pop("due", None)
+    if vehicle_x >= control["next_x"]:
+        # Where the treadmill's threshold was crossed, as its move records it: the vehicle's x then.
+        control["due"] = vehicle_x + control["ahead"]
+        control["next_x"] += length * (1 + math.floor((vehicle_x - control["next_x"]) / length))
+    if due is None or due + length > bed_length:
         return False
-    control["next_x"] += length * (1 + math.floor((vehicle_x - control["next_x"]) / length))
-    rear = vehicle_x + control["ahead"]
-    if rear + length > bed_length:
+    at = {clump: float(O.bodies[clump].state.pos[0]) for clump in clump_members()}
+    clumps = [clump for clump, x in at.items() if due <= x < due + length]
+    if not clumps:
         return False
     if control.get("watch"):  # one watch before the last one's ended: keep what it saw
         _keep_watch(control, control["watch"])
-    at = {clump: float(O.bodies[clump].state.pos[0]) for clump in clump_members()}
-    clumps = [clump for clump, x in at.items() if rear <= x < rear + length]
-    if not clumps:
-        raise SystemExit(f"join control: no grains {rear:.4f}-{rear + length:.4f} m along the bed")
     control["watch"] = {
         "clumps": clumps,
-        "behind": [clump for clump, x in at.items() if rear - length <= x < rear],
+        "behind": [clump for clump, x in at.items() if due - length <= x < due],
         "samples": 0,
         "max_ratio": 0.0,
         "behind_max_ratio": 0.0,
     }
-    control["at_x"].append(vehicle_x)
+    control["at_x"].append(due - control["ahead"])
     return True
 
 
