@@ -10,7 +10,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from analysis.campaign import expand, run_outputs
+from analysis.campaign import Campaign, expand, run_outputs
 from bench import records
 from workflows.yade_launch import run_yade
 
@@ -22,13 +22,15 @@ def job(
 
     With a ``record`` folder (:mod:`bench.records`), a run recorded there is restored
     instead of run, and a finished run is recorded. ``extra``: parameters the benchmark adds
-    to the run's (:func:`job_run`).
+    to the run's (:func:`job_run`). A run finished in ``where`` with other parameters is
+    refused, naming them (:func:`bench.records.check_finished`), rather than taken as this one.
     """
     campaign = expand(config)
-    run = job_run(config, run_id, extra)
+    run = job_run(campaign, run_id, extra)
     where.mkdir(parents=True, exist_ok=True)
     if record is not None:
         records.restore(record, where, run)
+    records.check_finished(where, run)
     bed = {"bed": str(where / "bed.yade.gz"), "meta": str(where / "bed.json")}
     if not Path(bed["meta"]).exists():
         _yade("settle_bed.py", {**campaign.beds[run["bed_id"]], "outputs": bed}, where / "bed", label)
@@ -40,10 +42,10 @@ def job(
     return json.loads(Path(outputs["summary"]).read_text())
 
 
-def job_run(config: dict, run_id: str, extra: dict | None = None) -> dict:
-    """The parameters of ``config``'s run ``run_id`` with the benchmark's ``extra`` ones (where it
-    runs aside): what a job runs and a record of it is checked against."""
-    return {**expand(config).runs[run_id], **(extra or {})}
+def job_run(campaign: Campaign, run_id: str, extra: dict | None = None) -> dict:
+    """The parameters of ``campaign``'s run ``run_id`` with the benchmark's ``extra`` ones (where
+    it runs aside): what a job runs and a record of it is checked against."""
+    return {**campaign.runs[run_id], **(extra or {})}
 
 
 def _yade(script: str, params: dict, stem: Path, label: str) -> None:

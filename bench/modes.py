@@ -532,8 +532,9 @@ def main(argv: list[str] | None = None) -> int:
         else {}
         for mode in args.modes
     }
+    campaigns = {mode: expand(config) for mode, config in configs.items()}
     for mode, config in configs.items():
-        run = expand(config).runs[RUN_ID.format(seed=1)]
+        run = campaigns[mode].runs[RUN_ID.format(seed=1)]
         print(
             f"{mode}: bed {config['bed']['length']} x {config['bed']['width']} x {config['bed']['depth']} m, "
             f"about {cost.run_spheres(run)} spheres, "
@@ -548,8 +549,9 @@ def main(argv: list[str] | None = None) -> int:
     checks: dict[str, list[dict]] = {mode: [] for mode in args.modes}
     for mode, seed in tasks:
         folder = args.out / mode / f"seed{seed}"
-        run = job_run(configs[mode], RUN_ID.format(seed=seed), extras[mode])
+        run = job_run(campaigns[mode], RUN_ID.format(seed=seed), extras[mode])
         records.restore(records.record_folder(args.out, folder), folder, run)
+        records.check_finished(folder, run)
         bed = json.loads((folder / "bed.json").read_text()) if (folder / "bed.json").exists() else None
         if bed:
             porosities[mode].append(bed["packing_porosity"])

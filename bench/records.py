@@ -59,6 +59,23 @@ def stale_keys(record: Path, run: dict) -> list[str]:
     return sorted(key for key in keys if recorded.get(key) != wanted.get(key))
 
 
+def check_finished(folder: Path, run: dict) -> None:
+    """Refuse (naming the keys) a run finished in ``folder`` with other parameters than ``run``.
+
+    A benchmark's folder can hold a run from before one of its parameters existed (a fixed
+    bed's ``join_control``, say): taken as done, its table would lack that parameter's rows
+    without saying so. Delete the folder's summary to rerun it.
+    """
+    if not (folder / "summary.json").exists() or not (folder / "run.params.json").exists():
+        return
+    stale = stale_keys(folder, run)
+    if stale:
+        raise ValueError(
+            f"{folder}: finished with other run parameters ({', '.join(stale)}); "
+            "delete its summary.json to rerun"
+        )
+
+
 def restore(record: Path, folder: Path, run: dict) -> bool:
     """Put a recorded run's files back into ``folder`` if it has no summary; whether it did.
 

@@ -397,7 +397,8 @@ def test_the_grouser_forcing_check_separates_a_locked_waveform_from_the_noise(tm
 def test_a_recorded_run_is_restored_whole_and_a_record_of_another_run_is_refused(tmp_path):
     """A finished run kept in ``bench/records`` comes back byte for byte on a machine without
     its folder, and then counts as done (``job`` neither settles nor drives it); a record made
-    with other run parameters is refused with the key named; an unfinished run is not kept."""
+    with other run parameters is refused with the key named, as is a finished run in the job's
+    folder that lacks a parameter the benchmark adds; an unfinished run is not kept."""
     import json
 
     from bench import records
@@ -434,6 +435,10 @@ def test_a_recorded_run_is_restored_whole_and_a_record_of_another_run_is_refused
     other = {**run, "rpm": 2 * run["rpm"]}
     with pytest.raises(ValueError, match=r"\(rpm\)"):
         records.restore(record, tmp_path / "other", other)
+    # A run finished before a parameter the benchmark now adds is not taken for the one asked.
+    control = {"join_control": {"ahead": 0.1, "length": 0.06}}
+    with pytest.raises(ValueError, match=r"again: finished with other run parameters \(join_control\)"):
+        job(config, RUN_ID.format(seed=1), again, "restored", None, control)
     unfinished = tmp_path / "unfinished"
     unfinished.mkdir()
     with pytest.raises(FileNotFoundError, match="summary.json"):
