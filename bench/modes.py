@@ -36,6 +36,7 @@ from analysis import clearance, cost
 from analysis.campaign import derive_sets, expand
 from analysis.clumps import mean_grain_size
 from analysis.config import load_config, validate
+from analysis.ranks import superiority
 from analysis.series_io import read_series
 from analysis.steady import (
     batch_means_se,
@@ -325,34 +326,56 @@ def joins_table(summaries: dict[str, list[dict]], tolerance: float) -> list[str]
     disturbance there. Not a twin: the treadmill's tile was held until its release and has a
     held tile ahead of it, the control's grains were free all along, so a released tile above
     its control shows the join and the hold together. Whether a join alone sets a tile moving
-    is the no-vehicle check's (``tests/test_tiles.py``).
+    is the no-vehicle check's (``tests/test_tiles.py``). Each treadmill beside the control of
+    its lateral mode gets the share of (released, control) pairs in which its tile moved more
+    and that share's exact two-sided p (:func:`analysis.ranks.superiority`): 0.5 when a join
+    adds nothing the vehicle does not already do to unbroken grains there.
     """
     lines = [
         f"{'treadmill joins':23s} {'joins':>5s} {'released max':>12s} {'median':>8s} "
-        f"{'behind max':>10s} {'median':>8s} {'over tol':>8s}"
+        f"{'behind max':>10s} {'median':>8s} {'over tol':>8s} {'>control':>8s} {'p':>5s}"
     ]
+
+    def watched(mode: str) -> tuple[str, str]:
+        if MODES[mode][0] == "treadmill":
+            return "treadmill_join", mode
+        return "join_control", f"{mode} control"
+
+    def pooled(runs: list[dict], key: str) -> list[float]:
+        return [value for s in runs for value in s.get(key, []) if value is not None]
+
+    controls = {
+        MODES[mode][1]: pooled(runs, "join_control_kinetic_ratios")
+        for mode, runs in summaries.items()
+        if MODES[mode][0] == "fixed"
+    }
     for mode, runs in summaries.items():
-        prefix, name = "treadmill_join", mode
-        if MODES[mode][0] != "treadmill":
-            prefix, name = "join_control", f"{mode} control"
-        released = [r for s in runs for r in s.get(f"{prefix}_kinetic_ratios", [])]
-        behind = [b for s in runs for b in s.get(f"{prefix}_behind_kinetic_ratios", []) if b is not None]
+        prefix, name = watched(mode)
+        released = pooled(runs, f"{prefix}_kinetic_ratios")
+        behind = pooled(runs, f"{prefix}_behind_kinetic_ratios")
         if not released:
             continue
         behind_text = f"{'-':>10s} {'-':>8s}"  # runs from before the tile behind was watched
         if behind:
             behind_text = f"{max(behind):10.2g} {np.median(behind):8.2g}"
+        control = controls.get(MODES[mode][1]) if MODES[mode][0] == "treadmill" else None
+        against = f"{'-':>8s} {'-':>5s}"
+        if control:
+            found = superiority(released, control)
+            against = f"{found.share:8.2f} {found.p_two_sided:5.2f}"
         over = sum(r > tolerance for r in released)
         lines.append(
             f"{name:23s} {len(released):5d} {max(released):12.2g} {np.median(released):8.2g} "
-            f"{behind_text} {over:8d}"
+            f"{behind_text} {over:8d} {against}"
         )
     lines.append(
         f"joins: each released tile's largest kinetic energy over M g h after its join, and the tile "
         f"behind it's (nearer the vehicle), with the vehicle driving: an upper bound on the join's own; "
         f"control: a fixed bed's free grains as far ahead of its vehicle, over the same samples (no join, "
         f"no hold); "
-        f"over tol: released tiles above the bed's at-rest tolerance ({tolerance:g})"
+        f"over tol: released tiles above the bed's at-rest tolerance ({tolerance:g}); "
+        f">control, p: the share of (released, control) pairs in which the treadmill's tile moved more "
+        f"(0.5: the join adds nothing the vehicle does not) and its exact two-sided p (Mann-Whitney)"
     )
     return lines
 

@@ -226,8 +226,9 @@ def test_the_joins_table_gives_each_treadmills_joins_and_the_tile_behind():
     fixed = {"treadmill_join_kinetic_ratios": [1.0]}  # a fixed bed never has joins: left out
     lines = joins_table({"fixed-walls": [fixed], "treadmill-slab6": [now, older]}, 1e-4)
     assert len(lines) == 3
-    mode, joins, released_max, median, behind_max, behind_median, over = lines[1].split()
+    mode, joins, released_max, median, behind_max, behind_median, over, *against = lines[1].split()
     assert (mode, int(joins), int(over)) == ("treadmill-slab6", 4, 2)  # 1e-4 itself is not over
+    assert against == ["-", "-"]  # no control of its lateral mode
     assert float(released_max) == pytest.approx(3e-4) and float(median) == pytest.approx(1.5e-4)
     assert float(behind_max) == pytest.approx(4e-4) and float(behind_median) == pytest.approx(2.5e-4)
     alone = joins_table({"treadmill-walls": [older]}, 1e-4)[1].split()
@@ -240,6 +241,14 @@ def test_the_joins_table_gives_each_treadmills_joins_and_the_tile_behind():
     lines = joins_table({"fixed-walls": [control], "treadmill-walls": [now]}, 1e-4)
     assert [line.split()[:2] for line in lines[1:3]] == [["fixed-walls", "control"], ["treadmill-walls", "3"]]
     assert [float(v) for v in lines[1].split()[3:7]] == pytest.approx([4e-4, 3e-4, 3e-3, 2e-3])
+    # Against its lateral mode's control: of the 6 (released, control) pairs the treadmill's tile
+    # moved more in one (3e-4 > 2e-4) and as much in one (2e-4, half); 3 of the 10 ways of
+    # labelling the 5 values are as far from even. The control's own row has no such comparison.
+    assert lines[1].split()[-2:] == ["-", "-"]
+    share, p = (float(v) for v in lines[2].split()[-2:])
+    assert share == pytest.approx(0.25, abs=0.005) and p == pytest.approx(0.5, abs=0.005)
+    slab = joins_table({"fixed-walls": [control], "treadmill-slab6": [now]}, 1e-4)[2].split()
+    assert slab[-2:] == ["-", "-"]  # a slab's lateral mode has no fixed bed here
 
 
 def test_a_fixed_beds_join_control_watches_where_its_treadmill_releases_its_first_tile():
