@@ -36,7 +36,7 @@ from analysis import clearance, cost
 from analysis.campaign import derive_sets, expand
 from analysis.clumps import mean_grain_size
 from analysis.config import load_config, validate
-from analysis.ranks import superiority
+from analysis.paired import sign_test
 from analysis.series_io import read_series
 from analysis.steady import (
     batch_means_se,
@@ -327,13 +327,15 @@ def joins_table(summaries: dict[str, list[dict]], tolerance: float) -> list[str]
     held tile ahead of it, the control's grains were free all along, so a released tile above
     its control shows the join and the hold together. Whether a join alone sets a tile moving
     is the no-vehicle check's (``tests/test_tiles.py``). Each treadmill beside the control of
-    its lateral mode gets the share of (released, control) pairs in which its tile moved more
-    and that share's exact two-sided p (:func:`analysis.ranks.superiority`): 0.5 when a join
-    adds nothing the vehicle does not already do to unbroken grains there.
+    its lateral mode pairs its k-th released tile with the control's k-th watch of the same
+    seed (each after k tile lengths driven) and gives the pairs, those in which its tile moved
+    more, the median ratio and the exact sign test's p (:func:`analysis.paired.sign_test`,
+    the pairs taken as independent, which pairs of one run are not: optimistic).
     """
     lines = [
         f"{'treadmill joins':23s} {'joins':>5s} {'released max':>12s} {'median':>8s} "
-        f"{'behind max':>10s} {'median':>8s} {'over tol':>8s} {'>control':>8s} {'p':>5s}"
+        f"{'behind max':>10s} {'median':>8s} {'over tol':>8s} {'pairs':>5s} {'more':>4s} {'ratio':>6s} "
+        f"{'p':>5s}"
     ]
 
     def watched(mode: str) -> tuple[str, str]:
@@ -344,11 +346,21 @@ def joins_table(summaries: dict[str, list[dict]], tolerance: float) -> list[str]
     def pooled(runs: list[dict], key: str) -> list[float]:
         return [value for s in runs for value in s.get(key, []) if value is not None]
 
-    controls = {
-        MODES[mode][1]: pooled(runs, "join_control_kinetic_ratios")
-        for mode, runs in summaries.items()
-        if MODES[mode][0] == "fixed"
-    }
+    def paired(runs: list[dict], control_runs: list[dict]) -> tuple[list[float], list[float]]:
+        """The k-th released tile and the k-th control watch of each seed both ran."""
+        controls = {s.get("seed"): s.get("join_control_kinetic_ratios", []) for s in control_runs}
+        ours: list[float] = []
+        theirs: list[float] = []
+        for s in runs:
+            # One run can watch a move more than the other before its drive ends: the common ones.
+            mine_all, its_all = s.get("treadmill_join_kinetic_ratios", []), controls.get(s.get("seed"), [])
+            for mine, its in zip(mine_all, its_all, strict=False):
+                if mine is not None and its is not None:
+                    ours.append(mine)
+                    theirs.append(its)
+        return ours, theirs
+
+    control_runs = {MODES[mode][1]: runs for mode, runs in summaries.items() if MODES[mode][0] == "fixed"}
     for mode, runs in summaries.items():
         prefix, name = watched(mode)
         released = pooled(runs, f"{prefix}_kinetic_ratios")
@@ -358,11 +370,15 @@ def joins_table(summaries: dict[str, list[dict]], tolerance: float) -> list[str]
         behind_text = f"{'-':>10s} {'-':>8s}"  # runs from before the tile behind was watched
         if behind:
             behind_text = f"{max(behind):10.2g} {np.median(behind):8.2g}"
-        control = controls.get(MODES[mode][1]) if MODES[mode][0] == "treadmill" else None
-        against = f"{'-':>8s} {'-':>5s}"
-        if control:
-            found = superiority(released, control)
-            against = f"{found.share:8.2f} {found.p_two_sided:5.2f}"
+        against = f"{'-':>5s} {'-':>4s} {'-':>6s} {'-':>5s}"
+        if MODES[mode][0] == "treadmill" and MODES[mode][1] in control_runs:
+            ours, theirs = paired(runs, control_runs[MODES[mode][1]])
+            if ours:
+                found = sign_test(ours, theirs)
+                ratio = np.median(
+                    np.divide(ours, theirs, out=np.full(len(ours), np.inf), where=np.array(theirs) > 0)
+                )
+                against = f"{len(ours):5d} {found.more:4d} {ratio:6.2g} {found.p_two_sided:5.2f}"
         over = sum(r > tolerance for r in released)
         lines.append(
             f"{name:23s} {len(released):5d} {max(released):12.2g} {np.median(released):8.2g} "
@@ -374,8 +390,10 @@ def joins_table(summaries: dict[str, list[dict]], tolerance: float) -> list[str]
         f"control: a fixed bed's free grains as far ahead of its vehicle, over the same samples (no join, "
         f"no hold); "
         f"over tol: released tiles above the bed's at-rest tolerance ({tolerance:g}); "
-        f">control, p: the share of (released, control) pairs in which the treadmill's tile moved more "
-        f"(0.5: the join adds nothing the vehicle does not) and its exact two-sided p (Mann-Whitney)"
+        f"pairs, more, ratio, p: each released tile against its control after as many tile lengths "
+        f"driven on the same seed, the pairs in which the released tile moved more, the median "
+        f"released/control, and the exact two-sided sign test (the join and the hold together, "
+        f"against another run; pairs taken as independent: optimistic)"
     )
     return lines
 
@@ -581,7 +599,7 @@ def main(argv: list[str] | None = None) -> int:
         if (folder / "summary.json").exists():
             summary = json.loads((folder / "summary.json").read_text())
             summaries[mode].append(
-                {**summary, "bed_packing_porosity": bed["packing_porosity"] if bed else None}
+                {**summary, "bed_packing_porosity": bed["packing_porosity"] if bed else None, "seed": seed}
             )
             check = forcing_check(folder)
             if check is not None:

@@ -219,6 +219,7 @@ def test_the_joins_table_gives_each_treadmills_joins_and_the_tile_behind():
     from bench.modes import joins_table
 
     now = {
+        "seed": 1,
         "treadmill_join_kinetic_ratios": [5e-5, 3e-4, 2e-4],
         "treadmill_join_behind_kinetic_ratios": [1e-4, 4e-4, None],
     }
@@ -228,27 +229,30 @@ def test_the_joins_table_gives_each_treadmills_joins_and_the_tile_behind():
     assert len(lines) == 3
     mode, joins, released_max, median, behind_max, behind_median, over, *against = lines[1].split()
     assert (mode, int(joins), int(over)) == ("treadmill-slab6", 4, 2)  # 1e-4 itself is not over
-    assert against == ["-", "-"]  # no control of its lateral mode
+    assert against == ["-", "-", "-", "-"]  # no control of its lateral mode
     assert float(released_max) == pytest.approx(3e-4) and float(median) == pytest.approx(1.5e-4)
     assert float(behind_max) == pytest.approx(4e-4) and float(behind_median) == pytest.approx(2.5e-4)
     alone = joins_table({"treadmill-walls": [older]}, 1e-4)[1].split()
     assert alone[4:6] == ["-", "-"] and alone[6] == "0"
     # A fixed bed's control (the same grains unbroken) is its row, beside the treadmills'.
     control = {
+        "seed": 1,
         "join_control_kinetic_ratios": [2e-4, 4e-4],
         "join_control_behind_kinetic_ratios": [1e-3, 3e-3],
     }
     lines = joins_table({"fixed-walls": [control], "treadmill-walls": [now]}, 1e-4)
     assert [line.split()[:2] for line in lines[1:3]] == [["fixed-walls", "control"], ["treadmill-walls", "3"]]
     assert [float(v) for v in lines[1].split()[3:7]] == pytest.approx([4e-4, 3e-4, 3e-3, 2e-3])
-    # Against its lateral mode's control: of the 6 (released, control) pairs the treadmill's tile
-    # moved more in one (3e-4 > 2e-4) and as much in one (2e-4, half); 3 of the 10 ways of
-    # labelling the 5 values are as far from even. The control's own row has no such comparison.
-    assert lines[1].split()[-2:] == ["-", "-"]
-    share, p = (float(v) for v in lines[2].split()[-2:])
-    assert share == pytest.approx(0.25, abs=0.005) and p == pytest.approx(0.5, abs=0.005)
+    # Paired by seed and move with its lateral mode's control: (5e-5, 2e-4), (3e-4, 4e-4); the
+    # third tile has no control watch. Neither moved more: 0 of 2, ratios 0.25 and 0.75, p 0.5.
+    # The control's own row has no such comparison, nor a control of another seed.
+    assert lines[1].split()[-4:] == ["-", "-", "-", "-"]
+    pairs, more, ratio, p = lines[2].split()[-4:]
+    assert (int(pairs), int(more), float(ratio), float(p)) == (2, 0, pytest.approx(0.5), 0.5)
+    other_seed = joins_table({"fixed-walls": [{**control, "seed": 2}], "treadmill-walls": [now]}, 1e-4)
+    assert other_seed[2].split()[-4:] == ["-", "-", "-", "-"]
     slab = joins_table({"fixed-walls": [control], "treadmill-slab6": [now]}, 1e-4)[2].split()
-    assert slab[-2:] == ["-", "-"]  # a slab's lateral mode has no fixed bed here
+    assert slab[-4:] == ["-", "-", "-", "-"]  # a slab's lateral mode has no fixed bed here
 
 
 def test_a_fixed_beds_join_control_watches_where_its_treadmill_releases_its_first_tile():
