@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from tests import tiers
-from tests.helpers import TINY_CONFIG, TINY_SCREW_CONFIG, run_campaign, shared_campaign
+from tests.helpers import TINY_CONFIG, TINY_SCREW_CONFIG, shared_campaign
 
 
 @pytest.hookimpl(tryfirst=True)
@@ -66,8 +66,9 @@ def tiny_campaign(tmp_path_factory):
 
 @pytest.fixture(scope="session")
 def tiny_screw_campaign(tmp_path_factory):
-    """The tiny screw campaign run once through Snakemake with real YADE: (workdir, config, results)."""
-    return run_campaign(tmp_path_factory, TINY_SCREW_CONFIG)
+    """The tiny screw campaign run once through Snakemake with real YADE, for every worker:
+    (workdir, config, results). Tests only read it."""
+    return shared_campaign(tmp_path_factory, TINY_SCREW_CONFIG)
 
 
 @pytest.fixture

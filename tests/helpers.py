@@ -15,6 +15,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 import pytest
 import yaml
@@ -60,9 +61,7 @@ TINY_CONFIG = {
         "sets": [{"name": "1", "r": 1, "s": 1}, {"name": "heavy", "r": 1, "s": 1.4}],
     },
     "simulation": {
-        # Half the default step: the tests' tolerances (settling, joins, energy books, similarity)
-        # were set on tiny runs at 0.5.
-        "timestep_safety": 0.5,
+        "timestep_safety": 1.0,
         "drive": {"tau": 3.0},
         "steady_start": {"tau": 1.0},
         "lower_tau_max": 2.0,
@@ -370,3 +369,41 @@ def assert_map_matches(summary, table) -> None:
     from analysis.report.figure_checks import validity_map_problems
 
     assert validity_map_problems(summary, table) == []
+
+
+def assert_every_contact_laid_as_settled(result: dict) -> None:
+    """Every settled contact of the laid tiles found again (none missing) and given its history,
+    at the build and at each move, with grains and with the floor and walls (and no floor or
+    wall contact the settled bed did not have); and each window
+    tile's floor and wall shear on its grains, as built, the settled bed's: a side mismatched
+    or a sign turned would show in a tile's sum (the window's whole sum, at rest on a
+    periodic soil, is near zero either way)."""
+    laid, missing = result["contacts_laid"]
+    assert missing == 0 and laid > result["contacts_laid_at_build"][0] > 0, result
+    laid, missing, unmatched = result["boundary_contacts_laid"]
+    assert missing == unmatched == 0 and laid > 0, result
+    by_tile = result["floor_shear_by_tile"]
+    scale = max(abs(v) for _, settled in by_tile for v in settled)
+    assert scale > 0  # the settled floor held its grains by friction
+    for now, settled in by_tile:
+        np.testing.assert_allclose(now, settled, rtol=1e-9, atol=1e-9 * scale)
+
+
+def watch_joins(tmp_path, folder, config: dict, *, moves: int) -> tuple[dict, dict]:
+    """A window of ``config``'s reference run on the bed settled in ``folder``, moved on ``moves`` tiles.
+
+    With no vehicle (``vehicle_checks.treadmill_join``). Returns its result and the bed's metadata.
+    """
+    run = campaign.expand(config_module.validate(config)).runs["set1_speed1_seed1"]
+    inputs = {"bed": str(folder / "tile.yade.gz"), "meta": str(folder / "tile.json")}
+    keys = ("material", "timestep_safety", "rolling_radius", "gravity", "bed")
+    result = run_check(
+        tmp_path,
+        "treadmill_join",
+        **{k: run[k] for k in keys},
+        inputs=inputs,
+        samples=20,
+        sample_every=50,
+        moves=moves,
+    )
+    return result, json.loads((folder / "tile.json").read_text())

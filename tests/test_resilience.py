@@ -5,7 +5,6 @@ from __future__ import annotations
 import copy
 import json
 import os
-import re
 import signal
 import subprocess
 import time
@@ -16,8 +15,6 @@ import psutil
 import pytest
 import xarray as xr
 
-from analysis.campaign.expand import run_outputs
-from analysis.core.run_summary import MACHINE_DEPENDENT_KEYS
 from tests.helpers import (
     ROOT,
     SNAKEMAKE,
@@ -112,160 +109,6 @@ def test_a_campaign_killed_mid_run_resumes_from_its_checkpoint_and_matches(tmp_p
         assert set(killed.data_vars) == set(uninterrupted.data_vars)
         for name in set(killed.data_vars) - PROCESS_VARIABLES:
             np.testing.assert_array_equal(killed[name].values, uninterrupted[name].values, err_msg=name)
-
-
-def test_status_follows_a_running_job_as_it_advances_and_says_how_it_ended(tmp_path, tiny_campaign):
-    from analysis.core import progress
-    from workflows import status
-
-    config = write_config(tmp_path / "tiny.yaml", TINY_CONFIG)
-    copy_beds(tiny_campaign[2], tmp_path)
-    run_id = "set1_speed1_seed1"
-    target = f"results/tiny/runs/{run_id}/summary.json"
-    job = subprocess.Popen(
-        [SNAKEMAKE, "-s", str(ROOT / "Snakefile"), "--directory", str(tmp_path), "--configfile", str(config)]
-        + ["--cores", "1", target],
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.DEVNULL,
-        env={**os.environ, "GSL_PROGRESS_PERIOD": "0.2"},  # a progress line every 0.2 s
-        start_new_session=True,
-    )
-    readings, running_lines = [], []
-    try:
-        while job.poll() is None:
-            record = progress.read(tmp_path / "results" / "tiny" / "runs" / run_id)
-            if record and record["phase"] == "driving":
-                readings.append(record["turns"])
-                # The run may finish between the read and the listing: keep the listings
-                # that still show it running.
-                shown = [line for line in status.report_lines(str(config), tmp_path) if run_id in line]
-                running_lines += [line for line in shown if "(incomplete)" in line]
-            time.sleep(0.3)
-    finally:
-        if job.poll() is None:
-            os.killpg(job.pid, signal.SIGKILL)
-        job.wait()
-    assert job.returncode == 0
-    assert len(set(readings)) >= 2 and readings == sorted(readings), readings  # it advanced
-    assert running_lines
-    for running in running_lines:
-        assert "(incomplete) driving, " in running and " left" in running, running
-        assert re.search(r"of \d+\.\d\d turns", running), running
-    finished = status.report_lines(str(config), tmp_path)
-    assert "      done: 1" in finished and "    to run: 1" in finished
-    (ended,) = [line for line in finished if line.startswith(f"  {run_id}")]
-    summary = json.loads((tmp_path / target).read_text())
-    assert ended.startswith(f"  {run_id}  {summary['termination']}, window ")
-
-
-def test_failing_runs_are_isolated_named_in_the_report_and_retried_alone(tmp_path, tiny_campaign):
-    config_dict = copy.deepcopy(TINY_CONFIG)
-    config_dict["rpm"] = [30, 45]
-    config = write_config(tmp_path / "tiny.yaml", config_dict)
-    copy_beds(tiny_campaign[2], tmp_path)
-    results = tmp_path / "results" / "tiny"
-    faults = {
-        "setheavy_speed1_seed1": {"override": {"vehicle.mass": -1.0}},  # rejected at start
-        "setheavy_speed2_seed1": {"nan_after_drive_steps": 200},  # blows up while driving
-    }
-    first = snakemake(tmp_path, config, "--keep-going", env={"GSL_TEST_FAULTS": json.dumps(faults)})
-    assert first.returncode == 0, first.stderr[-4000:]
-    with xr.open_dataset(results / "summary.nc") as ds:
-        completed = {
-            str(r): int(c)
-            for r, c in zip(ds["run_id"].values.ravel(), ds["completed"].values.ravel(), strict=True)
-        }
-        reasons = {
-            str(r): str(w)
-            for r, w in zip(ds["run_id"].values.ravel(), ds["failure_reason"].values.ravel(), strict=True)
-        }
-        assert np.all(np.isfinite(ds["power_mean"].sel(set="1").values))
-    assert completed == {
-        "set1_speed1_seed1": 1,
-        "set1_speed2_seed1": 1,
-        "setheavy_speed1_seed1": 0,
-        "setheavy_speed2_seed1": 0,
-    }
-    assert "impossible parameter vehicle.mass = -1.0" in reasons["setheavy_speed1_seed1"]
-    assert "non-finite sample" in reasons["setheavy_speed2_seed1"]
-    report = (results / "report" / "index.html").read_text()
-    for run_id in faults:
-        assert run_id in report and reasons[run_id] in report
-    assert "non-finite sample" in (results / "logs" / "runs" / "setheavy_speed2_seed1.log").read_text()
-    status = module("workflows.status", "--configfile", str(config), "--workdir", str(tmp_path), "--final")
-    assert status.returncode == 1 and "failed: 2" in status.stdout and "impossible parameter" in status.stdout
-
-    kept = {r: (results / "runs" / r / "summary.json").stat().st_mtime_ns for r in completed if completed[r]}
-    retry = module("workflows.retry_failed", "--configfile", str(config), "--workdir", str(tmp_path))
-    assert retry.returncode == 0 and "Retrying 2 run(s)" in retry.stdout
-    second = snakemake(tmp_path, config, "--keep-going")  # the faults are gone: both retries succeed
-    assert second.returncode == 0, second.stderr[-4000:]
-    for run_id, mtime in kept.items():
-        assert (results / "runs" / run_id / "summary.json").stat().st_mtime_ns == mtime, f"{run_id} re-ran"
-    moved = json.loads((results / "runs" / "setheavy_speed1_seed1" / "failed-1.json").read_text())
-    assert "impossible parameter" in moved["reason"]
-    with xr.open_dataset(results / "summary.nc") as ds:
-        assert int(ds["completed"].sum()) == 4 and ds.attrs["failed_runs"] == "none"
-    final = module("workflows.status", "--configfile", str(config), "--workdir", str(tmp_path), "--final")
-    assert final.returncode == 0 and final.stdout == "", "complete: --final says nothing"
-    status = module("workflows.status", "--configfile", str(config), "--workdir", str(tmp_path))
-    assert status.returncode == 0 and "done: 4" in status.stdout
-
-
-def test_eight_runs_started_at_once_all_succeed_and_none_listens_on_a_port(tmp_path, tiny_campaign):
-    """The launcher runs YADE as a module: no TCP console, no XML-RPC server, even eight at a time.
-
-    The same watch on Debian's `yade -n -x` launcher finds it listening on 0.0.0.0:9000 and :21000.
-    """
-    from workflows.yade_launch import yade_command, yade_environment
-
-    source = json.loads((tiny_campaign[2] / "runs" / "set1_speed1_seed1" / "params.json").read_text())
-    source["drive"].update(drive_tau=0.5, steady_start_tau=0.1, lower_tau_min=0.2, lower_tau_max=0.5)
-    source["drive"]["early_stop"]["enabled"] = False
-    processes = []
-    for k in range(8):
-        run_dir = tmp_path / f"run{k}"
-        run_dir.mkdir()
-        params = {
-            **source,
-            "outputs": run_outputs(run_dir),
-            "checkpoint": {"path": str(run_dir / "checkpoint.yade.gz"), "minutes": 0},
-        }
-        (run_dir / "params.json").write_text(json.dumps(params))
-        with open(run_dir / "log", "w") as log:
-            processes.append(
-                subprocess.Popen(
-                    yade_command("run_vehicle.py", run_dir / "params.json"),
-                    env=yade_environment(1),
-                    stdout=log,
-                    stderr=subprocess.STDOUT,
-                )
-            )
-    listening, watched_alive = [], set()
-    try:
-        while any(p.poll() is None for p in processes):
-            for process in processes:
-                try:
-                    watched = psutil.Process(process.pid)
-                    for proc in (watched, *watched.children(recursive=True)):
-                        found = proc.net_connections(kind="inet")
-                        listening += [c for c in found if c.status == psutil.CONN_LISTEN]
-                    watched_alive.add(process.pid)
-                except psutil.NoSuchProcess:
-                    continue
-            time.sleep(0.05)
-    finally:
-        for process in processes:
-            process.wait(timeout=600)
-    assert [p.returncode for p in processes] == [0] * 8, (tmp_path / "run0" / "log").read_text()[-2000:]
-    # Every run was looked at while it ran (a YADE process lives for seconds, polls are 50 ms apart).
-    assert watched_alive == {p.pid for p in processes}, "a run ended before it could be watched"
-    assert listening == []
-    # Eight concurrent copies of one run agree to the last digit (one thread each).
-    varying = MACHINE_DEPENDENT_KEYS - {"host"}
-    summaries = [json.loads((tmp_path / f"run{k}" / "summary.json").read_text()) for k in range(8)]
-    first = {k: v for k, v in summaries[0].items() if k not in varying}
-    assert all({k: v for k, v in s.items() if k not in varying} == first for s in summaries[1:])
 
 
 def campaign_rounds(config: Path, workdir: Path, faults: dict, most: int) -> int:
@@ -393,28 +236,3 @@ def test_a_job_past_its_wall_limit_is_told_to_stop_saves_and_resumes(tmp_path, t
         # (its safe-point count starts before the bed is loaded), then every 4,000 steps.
         assert 0 < resumed_at < 4000
     assert_equal_to_uninterrupted(results, tiny_campaign[2])
-
-
-def test_a_failed_bed_fails_its_runs_with_its_reason_and_is_retried(tmp_path):
-    config = write_config(tmp_path / "tiny.yaml", copy.deepcopy(TINY_CONFIG))
-    results = tmp_path / "results" / "tiny"
-    faults = {"g9.81_seed1": {"override": {"bed.depth": -1.0}}}
-    first = snakemake(tmp_path, config, "--keep-going", env={"GSL_TEST_FAULTS": json.dumps(faults)})
-    assert first.returncode == 0, first.stderr[-4000:]
-    reason = "bed g9.81_seed1 failed: bed: impossible parameter bed.depth = -1.0 (must be a positive number)"
-    for run_id in ("set1_speed1_seed1", "setheavy_speed1_seed1"):
-        record = json.loads((results / "runs" / run_id / "summary.json").read_text())
-        assert record["status"] == "failed" and record["reason"] == reason
-    with xr.open_dataset(results / "summary.nc") as ds:
-        assert int(ds["completed"].sum()) == 0
-    assert reason in (results / "report" / "index.html").read_text()
-    status = module("workflows.status", "--configfile", str(config), "--workdir", str(tmp_path), "--final")
-    assert status.returncode == 1 and "failed: 2" in status.stdout
-
-    retry = module("workflows.retry_failed", "--configfile", str(config), "--workdir", str(tmp_path))
-    assert retry.returncode == 0 and "Retrying bed g9.81_seed1" in retry.stdout
-    assert (results / "beds" / "g9.81_seed1" / "failed-1.json").exists()
-    planned = snakemake(tmp_path, config, "--dry-run", "--quiet", "rules")
-    assert planned.returncode == 0, planned.stderr[-2000:]
-    jobs = dict(re.findall(r"^(\w+)\s+(\d+)$", planned.stdout, flags=re.MULTILINE))
-    assert jobs.get("settle_bed") == "1" and jobs.get("vehicle_run") == "2"

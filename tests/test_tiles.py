@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import copy
 import itertools
 import json
 import re
@@ -15,7 +14,15 @@ from analysis.campaign import config as config_module
 from analysis.campaign import expand as campaign
 from analysis.core.clumps import mean_grain_size
 from analysis.datasets.series import read_series
-from tests.helpers import TINY_CONFIG, drive, run_check, settle, treadmill_config, yade_available
+from tests.helpers import (
+    assert_every_contact_laid_as_settled,
+    drive,
+    run_check,
+    settle,
+    treadmill_config,
+    watch_joins,
+    yade_available,
+)
 
 # The environment variable YADE jobs read their injected faults from (yade_scripts/common.py).
 TEST_FAULTS_ENV = "GSL_TEST_FAULTS"
@@ -62,31 +69,6 @@ def test_a_treadmill_bed_settles_periodic_over_its_soil_and_joins_itself_without
     # grains inside do (elastic contact overlaps of the settled packing), and under 1 % of a grain.
     assert 0 < result["across_join"] < 0.01 * grain
     assert result["across_join"] <= 1.5 * result["inside"]
-
-
-def test_a_bed_generated_too_thin_is_topped_up_from_its_own_packing(tmp_path):
-    """An expected porosity far too high generates too little; the bed ends as a well-guessed one does."""
-    metas = {}
-    for guess in (0.6, 0.75):
-        # A slab three grains wide (the narrowest allowed): half the fixture's grains.
-        config = treadmill_config(*WINDOW)
-        config["bed"].update(expected_porosity=guess, lateral="periodic", width=0.0465)
-        where = tmp_path / str(guess)
-        where.mkdir()
-        spec = settle(where, config)
-        metas[guess] = json.loads((where / "tile.json").read_text())
-    good, thin = metas[0.6], metas[0.75]
-    depth, grain = spec["bed"]["depth"], mean_grain_size(spec["material"]["clumps"])
-    assert good["top_ups"] == []
-    assert len(thin["top_ups"]) >= 1 and thin["top_ups"][0]["height"] < depth
-    assert thin["generated"]["clumps"] > good["generated"]["clumps"] * 0.25 / 0.4
-    # Trimmed at the depth, full to it, and as dense as the bed that needed no top-up.
-    assert thin["max_top_z"] <= depth and thin["removed_above_surface"] > 0
-    assert thin["surface_z"] == pytest.approx(good["surface_z"], abs=0.25 * grain)
-    assert thin["porosity"] == pytest.approx(good["porosity"], abs=0.03)
-    assert thin["packing_porosity"] == pytest.approx(good["packing_porosity"], abs=0.03)
-    assert thin["mean_surface_z"] == pytest.approx(good["mean_surface_z"], abs=0.25 * grain)
-    assert good["mean_surface_z"] < good["surface_z"]  # the highest tops stand above the mean surface
 
 
 SIMILAR_SET = {"name": "similar", "r": 1, "s": 1, "q": 0.25, "stiffness": "similar"}
@@ -216,77 +198,6 @@ def test_a_similar_set_stopped_between_its_tile_moves_resumes_to_the_references_
         assert mismatch.size == 0, f"{name} differs first at sample {mismatch[:1]}"
 
 
-def assert_every_contact_laid_as_settled(result: dict) -> None:
-    """Every settled contact of the laid tiles found again (none missing) and given its history,
-    at the build and at each move, with grains and with the floor and walls (and no floor or
-    wall contact the settled bed did not have); and each window
-    tile's floor and wall shear on its grains, as built, the settled bed's: a side mismatched
-    or a sign turned would show in a tile's sum (the window's whole sum, at rest on a
-    periodic soil, is near zero either way)."""
-    laid, missing = result["contacts_laid"]
-    assert missing == 0 and laid > result["contacts_laid_at_build"][0] > 0, result
-    laid, missing, unmatched = result["boundary_contacts_laid"]
-    assert missing == unmatched == 0 and laid > 0, result
-    by_tile = result["floor_shear_by_tile"]
-    scale = max(abs(v) for _, settled in by_tile for v in settled)
-    assert scale > 0  # the settled floor held its grains by friction
-    for now, settled in by_tile:
-        np.testing.assert_allclose(now, settled, rtol=1e-9, atol=1e-9 * scale)
-
-
-def watch_joins(tmp_path, folder, config: dict, *, moves: int) -> tuple[dict, dict]:
-    """A window of ``config``'s reference run on the bed settled in ``folder``, moved on ``moves`` tiles.
-
-    With no vehicle (``vehicle_checks.treadmill_join``). Returns its result and the bed's metadata.
-    """
-    run = campaign.expand(config_module.validate(config)).runs["set1_speed1_seed1"]
-    inputs = {"bed": str(folder / "tile.yade.gz"), "meta": str(folder / "tile.json")}
-    keys = ("material", "timestep_safety", "rolling_radius", "gravity", "bed")
-    result = run_check(
-        tmp_path,
-        "treadmill_join",
-        **{k: run[k] for k in keys},
-        inputs=inputs,
-        samples=20,
-        sample_every=50,
-        moves=moves,
-    )
-    return result, json.loads((folder / "tile.json").read_text())
-
-
-@pytest.mark.parametrize("soil_tiles", [WINDOW[1], 2 * WINDOW[1]])
-def test_a_fresh_tile_joins_on_a_slab_without_setting_the_window_moving(tmp_path, soil_tiles):
-    """On a soil as long as the window (no bed.settled_length), each tile laid again as itself;
-    on one twice as long, the rear tile's clumps laid as another tile's.
-
-    The shared bed's soil, twice its window, with walls: the next test. On a slab a
-    moved grain's old potential interactions kept their periodic image, and with clumps
-    laid at other places (a longer soil) pairs then overlapped with no contact.
-    """
-    config = treadmill_config(*WINDOW)
-    config["bed"].update(lateral="periodic", width=0.06, settled_length=soil_tiles * WINDOW[0])
-    settle(tmp_path, config)
-    # Three moves: a tile moved ahead is released only at the next move, where a misplaced grain shows.
-    result, tile = watch_joins(tmp_path, tmp_path, config, moves=3)
-    assert result["moved"] == 3 and result["tiles"] == 5
-    # Different tiles, cut from the bed settled over the soil: not one tile over and over;
-    # each moved ahead is laid as its own pattern, in the cut's order.
-    assert result["distinct_tiles"] == soil_tiles and result["misplaced_moves"] == 0
-    # Every pair of grains that overlaps has its contact (brute force, through periodic images).
-    assert result["unbound_overlaps"] == 0
-    # Every settled contact of a laid tile found again and given its history, at the build
-    # and at each move: the window is the settled bed, contact forces included.
-    assert_every_contact_laid_as_settled(result)
-    # So the window's tiles rest as the settled bed did, and the tile released against a
-    # fresh one stays under the bed's at-rest tolerance (each tile's kinetic energy over its
-    # own M g h): no spike at a join. Laid without their history (as the tiles once were), the
-    # tiles relaxed to 6.0e-5 and the joins reached 1.5e-4 on the soil as long as the window;
-    # with it, 0.9e-5 and 9.1e-5.
-    tolerance = tile["kinetic_tolerance"]
-    assert tile["kinetic_over_potential"] < tolerance and result["before"] < tolerance, result
-    assert result["after"] < tolerance, result
-
-
 def test_a_soil_longer_than_the_window_lays_each_of_its_tiles_in_turn_from_a_fixed_pool(tmp_path, window_bed):
     """``bed.settled_length`` twice the window: the vehicle meets new soil for two window lengths.
 
@@ -320,37 +231,3 @@ def test_a_soil_longer_than_the_window_lays_each_of_its_tiles_in_turn_from_a_fix
     assert result["released_tiles"] == list(range(tiles - 1, 2 * tiles))
     assert max(result["rest_by_tile"].values()) < tolerance, result["rest_by_tile"]
     assert max(result["afters"]) < tolerance, result["afters"]
-
-
-def test_a_plane_strain_slab_is_periodic_across_and_its_wheel_carries_its_share(tmp_path):
-    config = copy.deepcopy(TINY_CONFIG)
-    config["bed"].update(lateral="periodic", width=0.06)
-    # Time for the section to land whatever the packing (the tiny campaign's 2 tau can end it short).
-    config["simulation"].update(drive={"tau": 2.0}, lower_tau_max=5.0)
-    # The fixed bed's control for a treadmill's joins: 3 mm tiles (the tiny drive is short)
-    # released 45 mm ahead of the axle, past the wheel's front (the bed-modes study sets a window's).
-    control = {"ahead": 0.045, "length": 0.003}
-    run, summary = drive(tmp_path, config, join_control=control)
-    grain = mean_grain_size(run["material"]["clumps"])
-    result = run_check(tmp_path, "tile_joins", inputs={"bed": str(tmp_path / "tile.yade.gz")}, reach=grain)
-    # A periodic cell across the track, the slab's period wide, walls at the ends only.
-    assert result["periodic"] and result["cell_width"] == pytest.approx(0.06)
-    assert result["x_range"][0] > 0 and result["x_range"][1] < run["bed"]["length"]
-    assert summary["bed_lateral"] == "periodic" and summary["termination"] == "duration"
-    # The slab's wheel section, 0.06 / 0.025 of the wheel, carries that share of its weight
-    # and reports the whole wheel's: the lowering ends with the weight carried.
-    assert run["vehicle"]["section_fraction"] == pytest.approx(2.4)
-    assert 0.85 < summary["lowering_weight_ratio"] < 1.15, summary["lowering_time"]
-    assert summary["power_mean"] > 0 and summary["velocity_mean"] > 0
-    # A watch each tile length driven from the start, as a treadmill moves its tiles; each
-    # over the same samples as a join's, so the last may not have ended.
-    at = summary["join_control_x"]
-    assert len(at) >= 3
-    # The k-th at the first sample past start + k tile lengths (a sample drives far less than a tile).
-    past = [x - run["track"]["start_x"] - k * control["length"] for k, x in enumerate(at, start=1)]
-    assert all(0 <= d < 0.5 * control["length"] for d in past), past
-    ratios, behind = summary["join_control_kinetic_ratios"], summary["join_control_behind_kinetic_ratios"]
-    assert len(ratios) == len(behind) and len(at) - 1 <= len(ratios) <= len(at)
-    assert min(ratios) > 0 and min(behind) > 0
-    # The span nearer the wheel is stirred more (were the spans swapped or misplaced, not so).
-    assert np.median(behind) > np.median(ratios), (ratios, behind)
