@@ -295,5 +295,5 @@ def test_the_stiffness_effect_is_the_real_set_against_its_similar_twin(tiny_conf
     assert all(r["effect"] == pytest.approx(0.0, abs=1e-9) for r in velocity)
     table_ds = errors.error_table(ds, sinkage_criterion_grains=10)
     assert table_ds["stiffness"].sel(set="moon-similar").item() == "similar"
-    html = report._stiffness_html(ds)
-    assert "What the stiffness does" in html and "+7.5 ±" in html
+    (printed,) = {r["effect_txt"] for r in report.stiffness_rows(ds) if r["quantity"] == "power"}
+    assert printed.startswith("+7.5 ± ")

@@ -7,7 +7,6 @@ laid side by side. Writes ``report/fields.html`` and its figures.
 
 from __future__ import annotations
 
-import html
 import math
 from collections.abc import Sequence
 from pathlib import Path
@@ -23,6 +22,7 @@ import xarray as xr  # noqa: E402
 from analysis.comparisons import wong_reece_prediction as reduced_order  # noqa: E402
 from analysis.datasets import fields as fields_dataset  # noqa: E402
 from analysis.report.figures import COLUMN_WIDTH, MARKERS, PAGE_WIDTH, paper_style, save  # noqa: E402
+from analysis.report.templating import render  # noqa: E402
 from analysis.stats.seeds import over_seeds  # noqa: E402
 
 # The maps drawn per set and speed: variable, colour-bar label, colour map. The first, the
@@ -169,30 +169,50 @@ def _shared(row: dict, field: str) -> str:
     return f"{100 * shared:+.1f} % [{100 * low:+.1f}, {100 * high:+.1f}], {verdict}"
 
 
-def differences_html(rows: list[dict]) -> str:
-    """The field-level test as an HTML table: a row per set, speed and field compared."""
-    head = (
-        "<tr><th>set</th><th>speed</th><th>field</th><th>difference</th><th>reference seeds' own</th>"
-        "<th>shared by every seed (95 %)</th></tr>"
-    )
-    body = []
+DIFFERENCE_COLUMNS = [
+    ("set", "set"),
+    ("speed", "speed"),
+    ("field", "field"),
+    ("difference", "difference"),
+    ("reference_spread", "reference seeds' own"),
+    ("shared", "shared by every seed (95 %)"),
+]
+
+
+def difference_rows(rows: list[dict]) -> list[dict]:
+    """The field-level test's table: a row per set, speed and field compared, as printed."""
+    table = []
     for row in rows:
         for field, label in fields_dataset.COMPARED_FIELDS.items():
             spread = row[f"{field}_reference_spread"]
-            cells = [
-                html.escape(row["set"]),
-                str(row["speed"]),
-                html.escape(label),
-                _percent(row[f"{field}_difference"], row[f"{field}_ci95"]),
-                f"{100 * spread:.1f} %" if math.isfinite(spread) else "–",
-                _shared(row, field),
-            ]
-            body.append("<tr>" + "".join(f"<td>{c}</td>" for c in cells) + "</tr>")
-    return f"<table>{head}{''.join(body)}</table>"
+            table.append(
+                {
+                    "set": row["set"],
+                    "speed": str(row["speed"]),
+                    "field": label,
+                    "difference": _percent(row[f"{field}_difference"], row[f"{field}_ci95"]),
+                    "reference_spread": f"{100 * spread:.1f} %" if math.isfinite(spread) else "–",
+                    "shared": _shared(row, field),
+                }
+            )
+    return table
 
 
-def reduced_order_html(rows: list[dict]) -> str:
-    """Wong-Reece and the law against the measured torque and sinkage, as an HTML table."""
+REDUCED_ORDER_COLUMNS = [
+    ("set", "set"),
+    ("speed", "speed"),
+    ("measured_torque", "torque measured"),
+    ("law_torque", "law"),
+    ("wong_reece_torque", "Wong-Reece"),
+    ("measured_sinkage", "sinkage measured"),
+    ("law_sinkage", "law"),
+    ("wong_reece_sinkage", "Wong-Reece"),
+    ("note", "note"),
+]
+
+
+def reduced_order_rows(rows: list[dict]) -> list[dict]:
+    """Wong-Reece and the law against the measured torque and sinkage, as printed."""
 
     def cell(value: float, error: float, unit: str, scale: float) -> str:
         if not math.isfinite(value):
@@ -200,25 +220,22 @@ def reduced_order_html(rows: list[dict]) -> str:
         text = f"{value * scale:.4g} {unit}"
         return f"{text} ({100 * error:+.1f} %)" if math.isfinite(error) else text
 
-    head = (
-        "<tr><th>set</th><th>speed</th><th>torque measured</th><th>law</th><th>Wong-Reece</th>"
-        "<th>sinkage measured</th><th>law</th><th>Wong-Reece</th><th>note</th></tr>"
-    )
-    body = []
-    for row in rows:
-        cells = [
-            html.escape(row["set"]),
-            str(row["speed"]),
-            f"{row['measured_torque']:.4g} N m",
-            cell(row["law_torque"], row["law_torque_error"], "N m", 1.0),
-            cell(row["wong_reece_torque"], row["wong_reece_torque_error"], "N m", 1.0),
-            f"{1000 * row['measured_sinkage']:.3g} mm",
-            cell(row["law_sinkage"], row["law_sinkage_error"], "mm", 1000.0),
-            cell(row["wong_reece_sinkage"], row["wong_reece_sinkage_error"], "mm", 1000.0),
-            html.escape(row["note"]),
-        ]
-        body.append("<tr>" + "".join(f"<td>{c}</td>" for c in cells) + "</tr>")
-    return f"<table>{head}{''.join(body)}</table>"
+    return [
+        {
+            "set": row["set"],
+            "speed": str(row["speed"]),
+            "measured_torque": f"{row['measured_torque']:.4g} N m",
+            "law_torque": cell(row["law_torque"], row["law_torque_error"], "N m", 1.0),
+            "wong_reece_torque": cell(row["wong_reece_torque"], row["wong_reece_torque_error"], "N m", 1.0),
+            "measured_sinkage": f"{1000 * row['measured_sinkage']:.3g} mm",
+            "law_sinkage": cell(row["law_sinkage"], row["law_sinkage_error"], "mm", 1000.0),
+            "wong_reece_sinkage": cell(
+                row["wong_reece_sinkage"], row["wong_reece_sinkage_error"], "mm", 1000.0
+            ),
+            "note": row["note"],
+        }
+        for row in rows
+    ]
 
 
 def write_fields_page(
@@ -228,68 +245,35 @@ def write_fields_page(
     out_dir: str | Path,
     *,
     formats: Sequence[str] = ("png", "pdf"),
-    style: str = "",
 ) -> Path:
     """Write ``fields.html`` and its figures into ``out_dir`` (the report's folder); returns its path."""
     out = Path(out_dir)
     figures = out / "figures" / "fields"
     sampled = int((ds["field_samples"] > 0).sum())
     sections = []
-    if sampled == 0:
-        sections.append(
-            "<p>No run sampled fields (<code>fields.enabled</code> off, or no run completed).</p>"
-        )
-    else:
+    if sampled:
         with paper_style():
             for speed in ds["speed"].values:
                 uri = save(maps_figure(ds, int(speed)), figures, f"maps_speed{int(speed)}", formats)
-                sections.append(
-                    f"<h2>Speed {int(speed)}</h2><img src='{uri}' alt='maps at speed {int(speed)}'>"
-                )
+                sections.append((f"Speed {int(speed)}", uri, f"maps at speed {int(speed)}"))
             if "angle" in ds.dims:
                 uri = save(rim_figure(ds), figures, "rim_stresses", formats)
-                sections.append(f"<h2>Rim stresses</h2><img src='{uri}' alt='rim stresses'>")
+                sections.append(("Rim stresses", uri, "rim stresses"))
             uri = save(stress_dilatancy_figure(ds), figures, "stress_dilatancy", formats)
-            sections.append(f"<h2>Stress and dilatancy</h2><img src='{uri}' alt='stress-dilatancy'>")
+            sections.append(("Stress and dilatancy", uri, "stress-dilatancy"))
     rows = fields_dataset.field_differences(ds, reference) if sampled else []
     wheel = sampled and "angle" in ds.dims
-    reduced = (
-        reduced_order_html(reduced_order.compare(summary, ds, reference))
-        if wheel
-        else "<p>No rim: not a wheel.</p>"
+    page = render(
+        "fields.html",
+        campaign=ds.attrs.get("campaign"),
+        reference=reference,
+        sampled=sampled,
+        sections=sections,
+        difference_rows=difference_rows(rows),
+        difference_columns=DIFFERENCE_COLUMNS,
+        reduced_rows=reduced_order_rows(reduced_order.compare(summary, ds, reference)) if wheel else None,
+        reduced_columns=REDUCED_ORDER_COLUMNS,
     )
-    campaign = html.escape(str(ds.attrs.get("campaign")))
-    page = f"""<!DOCTYPE html><html><head><meta charset="utf-8"><title>Fields</title><style>{style}</style>
-</head><body><h1>Fields under the vehicle, campaign <code>{campaign}</code></h1>
-<p><a href="index.html">back to the report</a>. Grains binned during the averaging window on a grid that
-moves with the axle ({sampled} runs sampled): x along travel from the axle, z from the undisturbed mean
-surface, both over the vehicle length l; velocities relative to the axle over sqrt(g l); stresses
-(Love-Weber, compression positive) over rho_bulk g l. Cells with too few grain samples are left blank.
-Data: <code>fields.nc</code>.</p>
-<h2>Field-level test of the law</h2>
-<p>Per scaled set and speed, the relative root-mean-square difference of its dimensionless field from the
-reference set's (<code>{html.escape(reference)}</code>) over the cells both report, seed by seed on the bed
-they share, then over seeds ± the half-width of a 95 % Student-t interval. The law says zero; a norm is
-never negative and noise alone makes it positive: "reference seeds' own" is the same norm between the
-reference set's own seeds, the size of the noise. "Shared by every seed" is the part of the difference
-that does not average out over seeds: the mean over pairs of seeds of the product of their difference
-maps (noise, independent from seed to seed, averages to zero in it; a departure from the law, shared
-by every seed, does not), as a signed relative root-mean-square with a jackknife 95 % interval. It can
-be negative, so it can hold zero: the exact-similarity control must, and a set whose interval leaves
-zero out departs from the law in its fields.</p>
-{differences_html(rows)}
-<h2>Bekker-Wong beside the law</h2>
-<p>The Wong-Reece model fitted to the reference set's rim stresses at each speed (sinkage exponent,
-modulus k, peak angle; c, tan phi and K of Janosi-Hanamoto shear, at its measured slip), then asked,
-as it is used in practice, for each set's drive torque and sinkage from its radius, width, weight and
-measured slip; beside it the law's prediction from the reference (the same T / (m g l) and sinkage / l),
-both against the measured means over seeds, errors in brackets. The reference's own row is the model's
-fit quality; the law reproduces the reference by construction. Sinkage: measured below the bed's
-undisturbed mean surface; the model's is r (1 - cos theta_1).</p>
-{reduced}
-{"".join(sections)}
-</body></html>
-"""
     path = out / "fields.html"
     path.write_text(page)
     return path

@@ -8,7 +8,6 @@ notes are :mod:`analysis.report.validity_notes`.
 
 from __future__ import annotations
 
-import html
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -20,34 +19,9 @@ from analysis.comparisons.averaging_windows import WINDOW_COLUMNS, window_row_cl
 from analysis.comparisons.prediction_errors import error_frame, reference_set, stiffness_effects
 from analysis.core import quantities
 from analysis.report import figures as figures_module
+from analysis.report.templating import render
 from analysis.report.validity_notes import failed_runs, validity_notes
 from analysis.stats.uncertainty import consistent_with_zero
-
-STYLE = """
-body{font-family:system-ui,sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222}
-table{border-collapse:collapse;font-size:0.85em;margin:1em 0}
-td,th{border:1px solid #ccc;padding:3px 6px;text-align:right}
-th{background:#f2f2f2} td.l,th.l{text-align:left}
-.warn{background:#fff3cd} .bad{background:#f8d7da}
-img{max-width:100%} code{background:#f4f4f4;padding:0 3px}
-"""
-
-
-def _table(rows: list[dict], columns: list[tuple[str, str]], warn=None) -> str:
-    head = "".join(f"<th>{html.escape(label)}</th>" for _, label in columns)
-    body = []
-    for row in rows:
-        cls = f' class="{warn(row)}"' if warn and warn(row) else ""
-        cells = []
-        for key, _ in columns:
-            value = row[key]
-            if isinstance(value, float | np.floating):
-                text = f"{value:.4g}" if np.isfinite(value) else ""
-            else:
-                text = html.escape(str(value))
-            cells.append(f"<td>{text}</td>")
-        body.append(f"<tr{cls}>{''.join(cells)}</tr>")
-    return f"<table><tr>{head}</tr>{''.join(body)}</table>"
 
 
 def error_bar(row: dict, name: str) -> float:
@@ -106,11 +80,18 @@ def _row_class(row: dict) -> str:
     return "" if row["sinkage_ok"] else "warn"
 
 
-def _stiffness_html(summary: xr.Dataset) -> str:
-    """The stiffness effect of each real-material set against its similar twin, or nothing."""
+STIFFNESS_COLUMNS = [
+    ("set", "real material"),
+    ("similar_set", "similar twin"),
+    ("reference_rpm", "ref. rpm"),
+    ("quantity", "quantity"),
+    ("effect_txt", "real / similar - 1 [%]"),
+]
+
+
+def stiffness_rows(summary: xr.Dataset) -> list[dict]:
+    """The stiffness effect of each real-material set against its similar twin (none without twins)."""
     rows = stiffness_effects(summary)
-    if not rows:
-        return ""
     for row in rows:
         bar = (
             f"{row['ci95']:.1f} (95 %, {row['seeds']} seeds)"
@@ -118,19 +99,7 @@ def _stiffness_html(summary: xr.Dataset) -> str:
             else (f"{row['u']:.1f} (within-run only: 1 seed)")
         )
         row["effect_txt"] = f"{row['effect']:+.1f} ± {bar}"
-    columns = [
-        ("set", "real material"),
-        ("similar_set", "similar twin"),
-        ("reference_rpm", "ref. rpm"),
-        ("quantity", "quantity"),
-        ("effect_txt", "real / similar - 1 [%]"),
-    ]
-    return (
-        "<h2>What the stiffness does</h2><p>Each set of the real material against its twin with the "
-        "stiffness scaled by q (the reference's problem exactly), seed by seed on their shared packings: "
-        "the part of the real set's prediction error the contact stiffness makes, which a gravity test "
-        f"with a fixed stiffness cannot tell from the law's.</p>{_table(rows, columns)}"
-    )
+    return rows
 
 
 def _criteria_of(errors: xr.Dataset) -> tuple[criteria.Criterion, ...]:
@@ -182,8 +151,8 @@ def control_text(row: dict) -> str:
     )
 
 
-def _criteria_html(rows: list[dict], checks: Sequence[criteria.Criterion]) -> str:
-    table_rows = [
+def _criteria_rows(rows: list[dict], checks: Sequence[criteria.Criterion]) -> list[dict]:
+    return [
         {
             "set": r["set"],
             "reference_rpm": r["reference_rpm"],
@@ -192,20 +161,18 @@ def _criteria_html(rows: list[dict], checks: Sequence[criteria.Criterion]) -> st
         }
         for r in rows
     ]
-    columns = [("set", "set"), ("reference_rpm", "ref. rpm"), *((c.name, c.heading) for c in checks)]
-    return _table(
-        table_rows,
-        [*columns, ("valid", "every criterion")],
-        warn=lambda r: "" if r["valid"] == "valid" else "warn",
-    )
 
 
-def _failed_html(failed: dict[str, str]) -> str:
-    if not failed:
-        return ""
-    rows = [{"run": r, "reason": why, "log": f"logs/runs/{r}.log"} for r, why in failed.items()]
-    table = _table(rows, [("run", "run"), ("reason", "reason"), ("log", "log (under the results folder)")])
-    return f"<h2>Failed runs</h2>{table.replace('<td>', '<td class=l>')}"
+def _criteria_columns(checks: Sequence[criteria.Criterion]) -> list[tuple[str, str]]:
+    return [
+        ("set", "set"),
+        ("reference_rpm", "ref. rpm"),
+        *((c.name, c.heading) for c in checks),
+        ("valid", "every criterion"),
+    ]
+
+
+FAILED_COLUMNS = [("run", "run"), ("reason", "reason"), ("log", "log (under the results folder)")]
 
 
 def write_report(
@@ -226,7 +193,6 @@ def write_report(
         }
     rows = _error_rows(errors)
     checks = _criteria_of(errors)
-    verdict_html = "".join(f"<p>{html.escape(line)}</p>" for line in verdict_text(rows, checks))
     criterion = errors.attrs["sinkage_criterion_grains"]
     notes = validity_notes(summary, rows, criterion)
     failed = failed_runs(summary)
@@ -245,66 +211,30 @@ def write_report(
         ("error and interval", errors.attrs.get("error_method")),
         ("averaging window", attrs.get("window_method")),
     ]
-    prov_html = "".join(
-        f"<tr><th class='l'>{html.escape(k)}</th><td class='l'>{html.escape(str(v))}</td></tr>"
-        for k, v in provenance
+    index = render(
+        "index.html",
+        campaign=attrs.get("campaign"),
+        window_method=attrs.get("window_method"),
+        verdict=verdict_text(rows, checks),
+        images=images,
+        criteria_rows=_criteria_rows(rows, checks),
+        criteria_columns=_criteria_columns(checks),
+        criteria_row_class=lambda r: "" if r["valid"] == "valid" else "warn",
+        provenance=provenance,
+        notes=notes,
+        failed_rows=[{"run": r, "reason": why, "log": f"logs/runs/{r}.log"} for r, why in failed.items()],
+        failed_columns=FAILED_COLUMNS,
+        criterion=criterion,
+        error_rows=rows,
+        error_columns=ERROR_COLUMNS,
+        error_row_class=_row_class,
+        stiffness_rows=stiffness_rows(summary),
+        stiffness_columns=STIFFNESS_COLUMNS,
+        window_rows=window_rows(summary),
+        window_columns=WINDOW_COLUMNS,
+        window_row_class=window_row_class,
     )
-    notes_html = "".join(f"<li>{html.escape(n)}</li>" for n in notes) or "<li>none</li>"
-    index = f"""<!DOCTYPE html><html><head><meta charset="utf-8">
-<title>GSL campaign {html.escape(str(attrs.get("campaign")))}</title><style>{STYLE}</style></head><body>
-<h1>Granular scaling-law campaign <code>{html.escape(str(attrs.get("campaign")))}</code></h1>
-<h2>Verdict</h2>
-{verdict_html}
-<img src="{images["validity_map"]}" alt="validity map">
-<p>The validity map: the absolute prediction error of every comparison against its sinkage, slip,
-Froude number, window length and grain size over the vehicle's length; filled markers meet every
-criterion below, open ones do not; dashed lines: the sinkage criterion and the shortest window.</p>
-<h2>Criteria each comparison meets</h2>
-{_criteria_html(rows, checks)}
-<table>{prov_html}</table>
-<h2>Validity flags</h2><ul>{notes_html}</ul>
-{_failed_html(failed)}
-<h2>Prediction errors</h2>
-<p>Error = (measured − predicted) / predicted, in percent, seed by seed on the bed both sets
-share, averaged over the seeds both completed, ± the half-width of its 95 % Student-t interval over
-those seeds (the seed-to-seed spread and the runs' own noise together). With one seed the spread of
-packings is unknown: the bar is then the within-run standard uncertainty alone (from the
-autocorrelation-corrected standard errors of both means, see the runs table), and says so.
-"seed sd" is the spread of the scaled set's run means over bed seeds (blank with one seed);
-"both met tolerance": every run of both sets reached the early-stop tolerance on its means.
-Rows in yellow: sinkage below {criterion:g} grain diameters; red: not steady.</p>
-{_table(rows, ERROR_COLUMNS, warn=_row_class)}
-{_stiffness_html(summary)}
-<h2>Runs: averaging windows and the uncertainty of their means</h2>
-<p>Window in t sqrt(g/l) since the drive started ({html.escape(str(attrs.get("window_method")))}) and
-the vehicle's turns and distance driven (in grain diameters) in it; means ± standard errors corrected
-for the correlation of successive samples; n_eff = samples / integrated autocorrelation time, the number
-of independent samples the error rests on (signals decorrelate over a fraction of a grain diameter to
-about one driven, so n_eff grows with the travel, not with the sampling rate). "ended by": converged
-(the early-stop rule), duration (the maximum) or end_of_bed. "needed": the window the tolerance would
-need, extrapolated from this one (errors falling as T^-1/2). Yellow: the means did not reach the
-tolerance; red: the window is not steady.
-Time series: <a href="runs.html">runs.html</a>.</p>
-{_table(window_rows(summary), WINDOW_COLUMNS, warn=window_row_class)}
-<h2>Predicted against measured</h2>
-<img src="{images["predicted_vs_measured"]}" alt="predicted vs measured">
-<h2>Measured against predicted ratios</h2><img src="{images["ratios"]}" alt="ratios">
-<h2>Error against speed</h2><img src="{images["error_vs_rpm"]}" alt="error vs rpm">
-<h2>Power and velocity against speed</h2>
-<img src="{images["power_velocity_vs_rpm"]}" alt="power and velocity">
-<h2>Each scaled set against the law's prediction</h2>
-<p>Line and band: what the law predicts from the reference set, ± the standard error of the
-reference's seed mean; points: what the set measured, ± the standard error of its seed mean (from the
-seeds' spread with two or more seeds, the runs' own errors with one).</p>
-<img src="{images["law_vs_speed"]}" alt="law against speed">
-<p>Per-run time series: <a href="runs.html">runs.html</a>. Fields under the vehicle (velocity, stress,
-dilatancy, rim stresses, the field-level test of the law): <a href="fields.html">fields.html</a>.
-Figures as PNG and PDF in <code>figures/</code>;
-data in <code>summary.nc</code>, <code>errors.nc</code>, <code>errors.csv</code>,
-<code>timeseries.nc</code>, <code>fields.nc</code>.</p>
-</body></html>
-"""
-    run_sections = []
+    runs = []
     for run_id in timeseries["run"].values:
         run_id = str(run_id)
         figure = (
@@ -312,16 +242,9 @@ data in <code>summary.nc</code>, <code>errors.nc</code>, <code>errors.csv</code>
             if run_id in failed
             else figures_module.run_series(timeseries, run_id, summary)
         )
-        uri = figures_module.save(figure, figures / "runs", run_id, ("png",))
-        run_sections.append(
-            f"<h2 id='{html.escape(str(run_id))}'>{html.escape(str(run_id))}</h2>"
-            f"<img src='{uri}' alt='{html.escape(str(run_id))}'>"
-        )
-    runs = f"""<!DOCTYPE html><html><head><meta charset="utf-8"><title>Runs</title><style>{STYLE}</style>
-</head><body><h1>Runs of campaign <code>{html.escape(str(attrs.get("campaign")))}</code></h1>
-<p><a href="index.html">back to the report</a></p>{"".join(run_sections)}</body></html>
-"""
+        runs.append((run_id, figures_module.save(figure, figures / "runs", run_id, ("png",))))
+    runs_page = render("runs.html", campaign=attrs.get("campaign"), runs=runs)
     index_path, runs_path = out / "index.html", out / "runs.html"
     index_path.write_text(index)
-    runs_path.write_text(runs)
+    runs_path.write_text(runs_page)
     return index_path, runs_path

@@ -10,7 +10,6 @@ import xarray as xr  # noqa: E402
 
 from analysis.comparisons.prediction_errors import reference_set  # noqa: E402
 from analysis.report.field_figures import write_fields_page  # noqa: E402
-from analysis.report.pages import STYLE  # noqa: E402
 
 job = snakemake  # noqa: F821
 with xr.open_dataset(job.input.fields) as fields, xr.open_dataset(job.input.summary) as summary:
@@ -21,5 +20,4 @@ with xr.open_dataset(job.input.fields) as fields, xr.open_dataset(job.input.summ
         reference_set(summary),
         Path(job.output.html).parent,
         formats=job.params.options["figure_formats"],
-        style=STYLE,
     )
