@@ -129,7 +129,7 @@ def mode_config(
 
 def join_control(treadmill: dict) -> dict:
     """Where the treadmill of config ``treadmill`` releases its tiles, for a fixed bed's control
-    of its joins (the run parameter ``join_control``, ``treadmill.watch_as_joins``).
+    of its joins (the run parameter ``join_control``, ``treadmill.joins.watch_as_joins``).
 
     The window of ``n`` tiles of length ``L`` moves a tile each ``L`` the vehicle drives from
     its start ``x0`` (window coordinates): at the move at ``x0 + k L`` the released tile spans
@@ -149,7 +149,22 @@ def mode_job(config: dict, mode: str, seed: int, out: Path = OUT, extra: dict | 
     """
     folder = out / mode / f"seed{seed}"
     record = records.record_folder(out, folder)
-    return job(config, RUN_ID.format(seed=seed), folder, f"{mode}-seed{seed}", record, extra)
+    return job(
+        config, RUN_ID.format(seed=seed), folder, f"{mode}-seed{seed}", record, extra, derive_from_series
+    )
+
+
+def derive_from_series(folder: Path) -> dict:
+    """What the report computes from a finished run's series, kept in its record: the forcing check."""
+    return {"forcing_check": forcing_check(folder)}
+
+
+def recorded_forcing_check(folder: Path) -> dict | None:
+    """:func:`forcing_check` of the run in ``folder``: from its series, or from its record's
+    (a restored run has no series, its record keeps what the check gave)."""
+    if (folder / records.SERIES).exists():
+        return forcing_check(folder)
+    return records.derived(folder).get("forcing_check")
 
 
 def steps_to_one_percent(summary: dict) -> float:
@@ -319,9 +334,9 @@ def joins_table(summaries: dict[str, list[dict]], tolerance: float) -> list[str]
 
     With a vehicle on the bed the released tile also moves with the vehicle's disturbance,
     so these bound a join's own motion from above; the tile behind it, nearer the vehicle,
-    shows how much the vehicle stirs there (``treadmill.watch_join``). A fixed bed's row
+    shows how much the vehicle stirs there (``treadmill.joins.watch_join``). A fixed bed's row
     (``<mode> control``) is the control: the same figures of its unbroken grains where its
-    lateral mode's treadmill releases a tile (``treadmill.watch_as_joins``), the vehicle's
+    lateral mode's treadmill releases a tile (``treadmill.joins.watch_as_joins``), the vehicle's
     disturbance there. Not a twin: the treadmill's tile was held until its release and has a
     held tile ahead of it, the control's grains were free all along, so a released tile above
     its control shows the join and the hold together. Whether a join alone sets a tile moving
@@ -600,7 +615,7 @@ def main(argv: list[str] | None = None) -> int:
             summaries[mode].append(
                 {**summary, "bed_packing_porosity": bed["packing_porosity"] if bed else None, "seed": seed}
             )
-            check = forcing_check(folder)
+            check = recorded_forcing_check(folder)
             if check is not None:
                 checks[mode].append(check)
     summaries = {mode: runs for mode, runs in summaries.items() if runs}

@@ -8,6 +8,7 @@ again and an interrupted one resumes from its checkpoint.
 from __future__ import annotations
 
 import json
+from collections.abc import Callable
 from pathlib import Path
 
 from analysis.campaign.expand import Campaign, expand, run_outputs
@@ -16,13 +17,20 @@ from workflows.yade_launch import run_yade
 
 
 def job(
-    config: dict, run_id: str, where: Path, label: str, record: Path | None = None, extra: dict | None = None
+    config: dict,
+    run_id: str,
+    where: Path,
+    label: str,
+    record: Path | None = None,
+    extra: dict | None = None,
+    derive: Callable[[Path], dict] | None = None,
 ) -> dict:
     """Settle the bed of ``config``'s run ``run_id`` and drive it in ``where``; returns its summary.
 
     With a ``record`` folder (:mod:`studies.records`), a run recorded there is restored
     instead of run, and a finished run is recorded. ``extra``: parameters the benchmark adds
-    to the run's (:func:`job_run`). A run finished in ``where`` with other parameters is
+    to the run's (:func:`job_run`); ``derive(where)``: what the study computes from the finished
+    run's series, kept in its record (the series is not). A run finished in ``where`` with other parameters is
     refused, naming them (:func:`studies.records.check_finished`), rather than taken as this one.
     """
     campaign = expand(config)
@@ -37,8 +45,8 @@ def job(
     outputs = run_outputs(where)
     if not Path(outputs["summary"]).exists():
         _yade("run_vehicle.py", {**run, "inputs": bed, "outputs": outputs}, where / "run", label)
-    if record is not None:
-        records.keep(where, record)
+    if record is not None and not (record / "summary.json").exists():
+        records.keep(where, record, derive(where) if derive and (where / records.SERIES).exists() else None)
     return json.loads(Path(outputs["summary"]).read_text())
 
 

@@ -1,27 +1,30 @@
 """Finished benchmark runs kept in the repository, so that a benchmark outlives its machine.
 
-A long benchmark (``make bed-modes`` on 2-turn windows: hours a run) spans sessions, and a
-session's machine can be a fresh one: its ``studies/out-*`` folders (beds, checkpoints, tens
-of MB a run) are not kept. What its tables are made of is: a run's ``summary.json``, its
-bed's ``bed.json``, its ``run.params.json`` and its ``timeseries.csv`` (gzipped). Each
-finished run is copied into ``studies/records/<out folder>/<mode>/seed<n>/`` and committed; a
-run whose record is there is restored from it instead of being run again, and the report
-reads restored runs like any other.
+A long study (``make bed-modes`` on 2-turn windows: hours a run) outlives the machine it ran
+on: its ``studies/out-*`` folders (beds, checkpoints, tens of MB a run) are not kept. What its
+tables are made of is: a run's ``summary.json``, its bed's ``bed.json``, its
+``run.params.json``, and what the study computed from its time series (``series.json``:
+the study's ``derived`` figures, and the series' row count and SHA-256). Each finished run is
+copied into ``studies/records/<out folder>/<mode>/seed<n>/`` and committed; a run whose record
+is there is restored from it instead of being run again, and the report reads restored runs
+like any other. The series itself (half a megabyte a run, gzipped) is not kept, so the
+repository does not grow with every record: rerunning the run gives it back (the runs are
+deterministic on one YADE build), and its digest tells whether it is the recorded one.
 """
 
 from __future__ import annotations
 
-import gzip
+import hashlib
 import json
-import os
 import shutil
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 RECORDS = ROOT / "studies" / "records"
-# The files a benchmark's tables read of a finished run; the series is kept gzipped.
+# The files a study's tables read of a finished run, and what it derived from the series.
 KEPT = ("bed.json", "run.params.json", "summary.json")
 SERIES = "timeseries.csv"
+SERIES_RECORD = "series.json"
 
 
 def record_folder(out: Path, folder: Path, records: Path = RECORDS) -> Path:
@@ -29,22 +32,33 @@ def record_folder(out: Path, folder: Path, records: Path = RECORDS) -> Path:
     return records / out.name / folder.relative_to(out)
 
 
-def keep(folder: Path, record: Path) -> None:
-    """Copy a finished run's files into ``record`` (the summary last: a record is whole once it has one)."""
+def keep(folder: Path, record: Path, derived: dict | None = None) -> None:
+    """Copy a finished run's files into ``record`` (the summary last: a record is whole once it has one).
+
+    ``derived``: what the study computed from the run's series (kept in ``series.json``
+    beside the series' digest: the series itself is not kept).
+    """
     if not (folder / "summary.json").exists():
         raise FileNotFoundError(f"{folder}: no summary.json, the run is not finished")
     record.mkdir(parents=True, exist_ok=True)
     if (folder / SERIES).exists():
-        # mtime 0: the same series gives the same bytes, so a re-kept record shows no change in git.
-        with (
-            open(folder / SERIES, "rb") as source,
-            open(record / f"{SERIES}.gz", "wb") as raw,
-            gzip.GzipFile(fileobj=raw, mode="wb", mtime=0, filename="") as packed,
-        ):
-            shutil.copyfileobj(source, packed)
+        data = (folder / SERIES).read_bytes()
+        series = {
+            "file": SERIES,
+            "rows": max(data.count(b"\n") - 1, 0),  # a header line, then a row a line
+            "sha256": hashlib.sha256(data).hexdigest(),
+            "derived": derived or {},
+        }
+        (record / SERIES_RECORD).write_text(json.dumps(series, indent=1, sort_keys=True) + "\n")
     for name in sorted(KEPT, key=lambda name: name == "summary.json"):
         if (folder / name).exists():
             shutil.copyfile(folder / name, record / name)
+
+
+def derived(folder: Path) -> dict:
+    """What a study derived from the series of the run in ``folder`` (a restored record's), or {}."""
+    path = folder / SERIES_RECORD
+    return json.loads(path.read_text())["derived"] if path.exists() else {}
 
 
 # A run's parameters that name where it ran, not what it ran.
@@ -90,10 +104,8 @@ def restore(record: Path, folder: Path, run: dict) -> bool:
             f"{record}: recorded with other run parameters ({', '.join(stale)}); delete it to rerun"
         )
     folder.mkdir(parents=True, exist_ok=True)
-    if (record / f"{SERIES}.gz").exists():
-        with gzip.open(record / f"{SERIES}.gz", "rb") as packed, open(folder / f"{SERIES}.tmp", "wb") as out:
-            shutil.copyfileobj(packed, out)
-        os.replace(folder / f"{SERIES}.tmp", folder / SERIES)
+    if (record / SERIES_RECORD).exists():
+        shutil.copyfile(record / SERIES_RECORD, folder / SERIES_RECORD)
     for name in sorted(KEPT, key=lambda name: name == "summary.json"):
         if (record / name).exists():
             shutil.copyfile(record / name, folder / name)

@@ -408,14 +408,18 @@ def test_the_grouser_forcing_check_separates_a_locked_waveform_from_the_noise(tm
 
 
 def test_a_recorded_run_is_restored_whole_and_a_record_of_another_run_is_refused(tmp_path):
-    """A finished run kept in ``studies/records`` comes back byte for byte on a machine without
-    its folder, and then counts as done (``job`` neither settles nor drives it); a record made
-    with other run parameters is refused with the key named, as is a finished run in the job's
-    folder that lacks a parameter the benchmark adds; an unfinished run is not kept."""
+    """A finished run kept in ``studies/records`` comes back on a machine without its folder (its
+    summary, bed and parameters byte for byte; of its series, what the study derived from it,
+    which the report reads in its place), and then counts as done (``job`` neither settles nor
+    drives it); a record made with other run parameters is refused with the key named, as is a
+    finished run in the job's folder that lacks a parameter the benchmark adds; an unfinished run
+    is not kept."""
+    import hashlib
     import json
 
+    from analysis.datasets.series import read_series
     from studies import records
-    from studies.bed_modes import CASE, RUN_ID, mode_config
+    from studies.bed_modes import CASE, RUN_ID, mode_config, recorded_forcing_check
     from studies.jobs import job
 
     config = mode_config(load_config(CASE), "treadmill-slab6", transient=2, window=2, seeds=1, tile=0.062)
@@ -428,17 +432,25 @@ def test_a_recorded_run_is_restored_whole_and_a_record_of_another_run_is_refused
     (folder / "bed.json").write_text(json.dumps({"packing_porosity": 0.58}))
     record = records.record_folder(out, folder, records=tmp_path / "records")
     assert record == tmp_path / "records" / "out-case" / "treadmill-slab6" / "seed1"
-    records.keep(folder, record)
+    records.keep(folder, record, {"forcing_check": {"forcing_share": 0.25}})
+    # The series is not kept: its row count and digest are, beside what the study derived from it.
     assert sorted(p.name for p in record.iterdir()) == [
         "bed.json",
         "run.params.json",
+        "series.json",
         "summary.json",
-        "timeseries.csv.gz",
     ]
+    kept = json.loads((record / "series.json").read_text())
+    series = (folder / "timeseries.csv").read_bytes()
+    assert kept["sha256"] == hashlib.sha256(series).hexdigest()
+    assert kept["rows"] == len(read_series(folder / "timeseries.csv")) > 0
     fresh = tmp_path / "fresh" / "treadmill-slab6" / "seed1"
     assert records.restore(record, fresh, run)
-    for name in ("bed.json", "run.params.json", "summary.json", "timeseries.csv"):
+    for name in ("bed.json", "run.params.json", "summary.json"):
         assert (fresh / name).read_bytes() == (folder / name).read_bytes(), name
+    assert not (fresh / "timeseries.csv").exists()
+    assert records.derived(fresh) == {"forcing_check": {"forcing_share": 0.25}}
+    assert recorded_forcing_check(fresh) == {"forcing_share": 0.25}
     assert not records.restore(record, fresh, run)  # a folder with a summary is left as it is
     # Restored, the run is done: no YADE job starts (it would fail here, with no bed file).
     again = tmp_path / "again"
