@@ -68,9 +68,11 @@ status: setup
 
 PYTEST := $(VENV)/bin/python -m pytest -n $(TEST_WORKERS) --dist loadfile --no-loadscope-reorder
 
-# docs/config.md from the schema's descriptions (a test fails when it is stale).
+# docs/config.md from the schema's descriptions, docs/code.md from the modules' docstrings
+# (a test fails when either is stale).
 docs: setup
 	$(VENV)/bin/python -m workflows.config_reference
+	$(VENV)/bin/python -m workflows.code_map
 
 # The fast tier (at most 5 minutes on 2 cores, real YADE): the tests tests/durations.json
 # prices within its budget (tests/tiers.py); the rest are marked slow.
@@ -94,6 +96,7 @@ lint: setup
 	$(VENV)/bin/ruff format --check .
 	$(VENV)/bin/lint-imports
 	$(VENV)/bin/python -m workflows.config_reference --check
+	$(VENV)/bin/python -m workflows.code_map --check
 	$(SNAKEMAKE) --configfile $(CONFIG) --lint
 
 # The default campaign's cost and errors, then the bed modes side by side from what

@@ -13,16 +13,14 @@ import time
 
 import numpy as np
 
-from yade_scripts.common import (
-    load_params,
-    sphere_count,
-)
+from yade_scripts.job import load_params
 from yade_scripts.run_vehicle import load_bed_scene
 from yade_scripts.sampling import step
+from yade_scripts.scene import sphere_count
 from yade_scripts.vehicles import build_vehicle
 
 params = load_params(sys.argv)
-ids, _, meta = load_bed_scene(params)
+ids, _, meta, _ = load_bed_scene(params)
 vehicle = params["vehicle"]
 centre = np.array([vehicle["diameter"], 0.0, meta["surface_z"] + vehicle["diameter"] / 2])
 wheel = build_vehicle(vehicle, ids["wheel"], centre)

@@ -6,9 +6,15 @@ import copy
 from pathlib import Path
 
 import pytest
+from hypothesis import settings
 
 from tests import tiers
 from tests.helpers import TINY_CONFIG, TINY_SCREW_CONFIG, shared_campaign
+
+# No test verdict may depend on how fast the machine is: hypothesis's per-example deadline
+# (200 ms) fails a property test on a loaded machine, so it is off for every test.
+settings.register_profile("no-deadline", deadline=None)
+settings.load_profile("no-deadline")
 
 
 @pytest.hookimpl(tryfirst=True)

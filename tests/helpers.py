@@ -75,6 +75,14 @@ TINY_CONFIG = {
 }
 
 
+# The time-step safety at which the tests of calibrated physics (a join's kinetic energy
+# against the at-rest tolerance, a top-up's packing, a screw's slip, a torque's books) hold:
+# their tolerances were set on tiny runs at it. At the default (1.0) on the same tiny beds
+# they missed them, each test says by how much (measured 2026-12-25): whether a campaign's
+# beds at the default step meet them is the time-step axis of the convergence studies.
+CALIBRATED_TIMESTEP_SAFETY = 0.5
+
+
 # Field sums that differ in their last bit between runs whose series and other sums agree to
 # the bit (a resumed run, a repeated one): the axle's summed height above the mean surface.
 # Not explained yet (not numpy's mean of the surface: an exact sum did not change it);

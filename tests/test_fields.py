@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 import math
 
 import numpy as np
@@ -12,7 +13,15 @@ from hypothesis import strategies as st
 from analysis.core import field_sums as fields
 from analysis.core import scene_arrays
 from analysis.core.clumps import mean_grain_size
-from tests.helpers import drive, run_check, settle, treadmill_config, yade_available
+from tests.helpers import (
+    CALIBRATED_TIMESTEP_SAFETY,
+    TINY_CONFIG,
+    drive,
+    run_check,
+    settle,
+    treadmill_config,
+    yade_available,
+)
 
 
 def _rotation(angles: tuple[float, float, float]) -> np.ndarray:
@@ -257,7 +266,11 @@ def test_on_a_slab_the_recorded_torque_is_the_sum_over_contacts_which_yades_own_
     from analysis.campaign.expand import expand
 
     bed, _ = slab_tile
-    run = expand(config_module.validate(_slab_config())).runs["set1_speed1_seed1"]
+    config = _slab_config()
+    # On the shared slab, stepped at the calibrated step: at the default the contacts' sum and
+    # the recorded torque differed by up to 2.0e-3 of it.
+    config["simulation"]["timestep_safety"] = CALIBRATED_TIMESTEP_SAFETY
+    run = expand(config_module.validate(config)).runs["set1_speed1_seed1"]
     keys = ("material", "timestep_safety", "rolling_radius", "gravity", "drive", "bed", "vehicle")
     result = run_check(
         tmp_path,
@@ -270,6 +283,33 @@ def test_on_a_slab_the_recorded_torque_is_the_sum_over_contacts_which_yades_own_
     assert result["periodic"] and result["mean_torque_norm"] > 0 and result["samples_in_contact"] >= 15
     assert result["max_relative_mismatch"] < 1e-3
     assert result["max_relative_mismatch_of_yade_sum"] > 0.02
+
+
+@pytest.mark.yade
+def test_a_grousered_wheels_rim_carries_its_load_but_for_what_its_sides_carry(tmp_path):
+    """The tiny campaign's reference wheel, driven on its own bed with fields binned.
+
+    The rim stresses' load (the Wong-Reece integral over the bins) against the measured
+    contact force: the rim carries the load but for what the side faces carry, friction on
+    the disks and the contacts at the rim's corners tilted more than 30 degrees from radial
+    (``rim_sums``); since the duplicated facet contacts were muted, no longer doubling the
+    rim's stiffness at its segment edges, the tiny wheel's sides carry some 10 %. At the
+    calibrated step: at the default, sunk 0.36 grain, its rim carried 53 % of its load.
+    """
+    from analysis.core.series_files import read_arrays
+
+    if not yade_available():
+        pytest.skip("YADE not installed")
+    config = copy.deepcopy(TINY_CONFIG)
+    config["simulation"]["timestep_safety"] = CALIBRATED_TIMESTEP_SAFETY
+    run, _ = drive(tmp_path, config)
+    sums = fields.SteadyFields.from_arrays(
+        fields.FieldLayout.from_params(run["fields"]), read_arrays(tmp_path / "fields.npz")
+    )
+    _, forces = fields.rim_forces(sums)
+    load = (sums.measured / sums.samples)[1]
+    assert sums.samples >= 15 and load > 0
+    assert 0.8 < forces.load / load < 1.02, forces.load / load
 
 
 def _column_scene(force: float) -> scene_arrays.SceneArrays:

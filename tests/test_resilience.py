@@ -15,6 +15,7 @@ import psutil
 import pytest
 import xarray as xr
 
+from analysis.campaign import config as config_module
 from tests.helpers import (
     ROOT,
     SNAKEMAKE,
@@ -172,13 +173,16 @@ def test_jobs_stopped_by_sigterm_resume_until_the_campaign_completes(tmp_path, t
     stops = {"g9.81_seed1": int(0.6 * reference["iterations"])}
     stops.update({r: run_steps[r] // 2 + 1 for r in runs})
     totals = {"g9.81_seed1": reference["iterations"], **run_steps}
-    # A stop lands on the first safe point at or past its step count: at most a safe-point
-    # interval (4,000 steps) and one chunk of the job's loop later (a bed relaxes in chunks of
-    # about 1,400 steps, a run samples every few dozen). With these margins each job is
-    # stopped exactly once, and its second attempt ends it.
-    overshoot = {"g9.81_seed1": 4000 + 1500, **{r: 4000 + 200 for r in runs}}
+    # A stop lands on the first safe point at or past its step count (safe points every
+    # simulation.checkpoint.safe_point_steps from the attempt's start), at most one chunk of the
+    # job's loop later (a bed relaxes in chunks of about 1,400 steps, a run samples every few
+    # dozen). Landing before the job's end, each job is stopped exactly once, and its second
+    # attempt (more than half the steps again) ends it.
+    interval = config_module.validate(config_dict)["simulation"]["checkpoint"]["safe_point_steps"]
+    chunk = {"g9.81_seed1": 1500, **{r: 200 for r in runs}}
     for job, stop in stops.items():
-        assert 2 * stop > totals[job] and stop + overshoot[job] < totals[job], job
+        landing = -(-stop // interval) * interval + chunk[job]
+        assert 2 * stop > totals[job] and landing < totals[job], job
     faults = {job: {"stop_after_steps": stop} for job, stop in stops.items()}
     assert campaign_rounds(config, tmp_path, faults, most=6) == 3
     bed = json.loads((results / "beds" / "g9.81_seed1" / "bed.json").read_text())

@@ -8,7 +8,7 @@ import math
 import pytest
 
 from analysis.core.clumps import mean_grain_size
-from tests.helpers import TINY_SCREW_CONFIG, drive, yade_available
+from tests.helpers import CALIBRATED_TIMESTEP_SAFETY, TINY_SCREW_CONFIG, drive, yade_available
 
 pytestmark = [pytest.mark.yade, pytest.mark.skipif(not yade_available(), reason="YADE not installed")]
 
@@ -32,6 +32,9 @@ def test_a_screw_on_grains_a_quarter_of_its_pitch_moves_forward_with_a_slip_betw
     config["bed"].update(lateral="symmetry", length=0.3, width=0.22, depth=0.047)
     config["bed"]["clearance"]["section"] = 0.5
     config["simulation"].update(drive={"tau": 6.0}, steady_start={"tau": 2.0})
+    # At the default step the screw ran 6 % faster than a nut on the bolt (0.0656 against
+    # 0.062 m/s, a negative slip) on this bed.
+    config["simulation"]["timestep_safety"] = CALIBRATED_TIMESTEP_SAFETY
     run, summary = drive(tmp_path, config)
     assert mean_grain_size(run["material"]["clumps"]) <= config["vehicle"]["pitch"] / 4
     advance = run["vehicle"]["omega"] * config["vehicle"]["pitch"] / (2 * math.pi)

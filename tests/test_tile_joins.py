@@ -10,6 +10,7 @@ import pytest
 
 from analysis.core.clumps import mean_grain_size
 from tests.helpers import (
+    CALIBRATED_TIMESTEP_SAFETY,
     TINY_CONFIG,
     assert_every_contact_laid_as_settled,
     drive,
@@ -20,7 +21,7 @@ from tests.helpers import (
     yade_available,
 )
 
-# The environment variable YADE jobs read their injected faults from (yade_scripts/common.py).
+# The environment variable YADE jobs read their injected faults from (yade_scripts/job.py).
 TEST_FAULTS_ENV = "GSL_TEST_FAULTS"
 
 pytestmark = [pytest.mark.yade, pytest.mark.skipif(not yade_available(), reason="YADE not installed")]
@@ -39,6 +40,9 @@ def test_a_bed_generated_too_thin_is_topped_up_from_its_own_packing(tmp_path):
         # A slab three grains wide (the narrowest allowed): half the fixture's grains.
         config = treadmill_config(*WINDOW)
         config["bed"].update(expected_porosity=guess, lateral="periodic", width=0.0465)
+        # At the default step the topped-up bed packed to porosity 0.534 against the
+        # well-guessed one's 0.575, outside the 0.03 below.
+        config["simulation"]["timestep_safety"] = CALIBRATED_TIMESTEP_SAFETY
         where = tmp_path / str(guess)
         where.mkdir()
         spec = settle(where, config)
@@ -68,6 +72,9 @@ def test_a_fresh_tile_joins_on_a_slab_without_setting_the_window_moving(tmp_path
     """
     config = treadmill_config(*WINDOW)
     config["bed"].update(lateral="periodic", width=0.06, settled_length=soil_tiles * WINDOW[0])
+    # At the default step the soil of ten tiles's third join reached 1.09e-4 M g h, over the
+    # tolerance (1e-4); at the calibrated step 9.1e-5 (the numbers below).
+    config["simulation"]["timestep_safety"] = CALIBRATED_TIMESTEP_SAFETY
     settle(tmp_path, config)
     # Three moves: a tile moved ahead is released only at the next move, where a misplaced grain shows.
     result, tile = watch_joins(tmp_path, tmp_path, config, moves=3)

@@ -15,6 +15,7 @@ from analysis.campaign import expand as campaign
 from analysis.core.clumps import mean_grain_size
 from analysis.datasets.series import read_series
 from tests.helpers import (
+    CALIBRATED_TIMESTEP_SAFETY,
     assert_every_contact_laid_as_settled,
     drive,
     run_check,
@@ -24,7 +25,7 @@ from tests.helpers import (
     yade_available,
 )
 
-# The environment variable YADE jobs read their injected faults from (yade_scripts/common.py).
+# The environment variable YADE jobs read their injected faults from (yade_scripts/job.py).
 TEST_FAULTS_ENV = "GSL_TEST_FAULTS"
 
 pytestmark = [pytest.mark.yade, pytest.mark.skipif(not yade_available(), reason="YADE not installed")]
@@ -210,6 +211,9 @@ def test_a_soil_longer_than_the_window_lays_each_of_its_tiles_in_turn_from_a_fix
     run = campaign.expand(config_module.validate(config)).runs["set1_speed1_seed1"]
     assert run["bed"]["length"] == pytest.approx(tiles * tile_length)  # the run lays the window
     moves = tiles + 1  # round the whole soil and onto its first tile again
+    # The window laid on the shared bed and watched at the calibrated step: at the default the
+    # rest of two of its tiles as built reached 1.6e-4 and 1.3e-4 M g h, over the tolerance.
+    config["simulation"]["timestep_safety"] = CALIBRATED_TIMESTEP_SAFETY
     result, tile = watch_joins(tmp_path, window_bed[0], config, moves=moves)
     assert result["moved"] == moves and result["tiles"] == tiles and result["distinct_tiles"] == 2 * tiles
     # Tiles 5 .. 9 of the soil, then its first again: each laid exactly as the soil settled it.

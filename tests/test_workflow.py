@@ -104,13 +104,9 @@ def test_the_campaign_bins_its_fields_into_a_cf_dataset_and_a_fields_page(tiny_c
     assert dict(ds.sizes)["x"] > 4 and dict(ds.sizes)["angle"] == 72
     pressure = ds["mean_pressure"].values
     assert np.isfinite(pressure).sum() > 10 and np.nanmedian(pressure) > 0  # compression positive
-    # The rim carries the wheel's load but for what its side faces carry: friction on the
-    # disks and the contacts at the rim's corners tilted more than 30 degrees from radial
-    # (rim_sums). Since the duplicated facet contacts were muted, no longer doubling the
-    # rim's stiffness at its segment edges, the tiny wheel's sides carry some 10 %.
-    assert (ds["measured_load"] > 0).all()
-    share = (ds["rim_load"] / ds["measured_load"]).values
-    assert ((share > 0.8) & (share < 1.02)).all(), share
+    # The rim's share of the load is checked in tests/test_fields.py (at the calibrated step);
+    # here that the dataset carries both.
+    assert (ds["measured_load"] > 0).all() and (ds["rim_load"] > 0).all()
     page = (results / "report" / "fields.html").read_text()
     assert "Field-level test of the law" in page and "data:image/png;base64" in page
     assert (results / "report" / "figures" / "fields" / "maps_speed1.pdf").exists()

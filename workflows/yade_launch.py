@@ -35,7 +35,7 @@ def yade_environment(threads: int) -> dict[str, str]:
     """Environment of a YADE process: OpenMP threads, import path, nothing from the venv.
 
     The project root goes on the path so that the YADE scripts import the project's
-    numpy-only modules as packages (``analysis.core.steady_state``, ``yade_scripts.common``): the one
+    numpy-only modules as packages (``analysis.core.steady_state``, ``yade_scripts.job``): the one
     deliberate path entry of the project, for Debian's python3, which has no venv.
     """
     env = {k: v for k, v in os.environ.items() if k not in ("VIRTUAL_ENV", "PYTHONHOME", "PYTHONPATH")}

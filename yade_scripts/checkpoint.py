@@ -36,6 +36,7 @@ trajectory.
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import json
 import os
@@ -47,7 +48,7 @@ from yade import O
 
 from analysis.core import quantities
 from analysis.core.series_files import Series, read_arrays, write_arrays
-from yade_scripts.common import log, save_scene_atomic
+from yade_scripts.job import log, save_scene_atomic
 
 KEY_TAG, STATE_TAG = "gsl_checkpoint_key", "gsl_state"
 # The YADE version that wrote a checkpoint: another version's scene would not continue its
@@ -72,13 +73,23 @@ def job_key(params: dict) -> str:
     # in the side file) would resume with its earlier samples silently dropped.
     parts["series_storage"] = "side-file"
     # A treadmill's tiles: cut from a bed settled over the window, read from the bed file
-    # (a checkpoint of the layout whose state held one tile's pattern, copied, is not used).
-    parts["treadmill_layout"] = "window-cut"
+    # (a checkpoint of the layout whose state held one tile's pattern, copied, is not used),
+    # the window's state a record of treadmill.window.Window (a checkpoint whose state held
+    # it as a loose dict of other keys is not used either).
+    parts["treadmill_layout"] = "window-cut-record"
     meta = params.get("inputs", {}).get("meta")
     if meta:
         with open(meta, "rb") as handle:
             parts["input_meta_sha256"] = hashlib.sha256(handle.read()).hexdigest()
     return hashlib.sha256(json.dumps(parts, sort_keys=True).encode()).hexdigest()
+
+
+def _as_record(value):
+    """A dataclass in the job's state (a treadmill's window) as its record, for JSON; the job
+    rebuilds it from the record on a resume (``Window.from_record``)."""
+    if dataclasses.is_dataclass(value) and not isinstance(value, type):
+        return dataclasses.asdict(value)
+    raise TypeError(f"{type(value).__name__} in a job's state is not JSON")
 
 
 def refuse_other_version(path: str, written_by: str | None) -> None:
@@ -201,7 +212,7 @@ class Checkpointer:
             state[FIELD_SAMPLES] = self.fields.samples
             self.fields_at_safe_point = {k: v.copy() for k, v in self.fields.arrays().items()}
         O.tags[KEY_TAG] = self.key
-        O.tags[STATE_TAG] = json.dumps(state)
+        O.tags[STATE_TAG] = json.dumps(state, default=_as_record)
         O.tags[VERSION_TAG] = str(yade.config.version)
         O.saveTmp("safe_point")
         self.holds_safe_point = True

@@ -12,7 +12,7 @@ import numpy as np
 from yade import O
 
 from analysis.core import laws as gsl
-from yade_scripts.common import Progress
+from yade_scripts.job import Progress
 from yade_scripts.sampling import step
 
 

@@ -2,7 +2,7 @@
 
 Runs inside YADE (Debian python3 + numpy) and in the project venv (tests), so it
 imports nothing but numpy. The treadmill puts a tile's clumps back where the
-settled tile had them (``yade_scripts/treadmill.py``): each clump keeps the
+settled tile had them (``yade_scripts/treadmill/``): each clump keeps the
 members' positions in its own principal frame, and that frame is defined only up
 to a half-turn (two copies of one tile can come out with their frames flipped),
 so a clump's pose is fitted to its own members, not copied from another clump.

@@ -18,6 +18,7 @@ from yade.minieigenHP import Quaternion, Vector3
 
 from analysis.core import lateral
 from analysis.core import laws as gsl
+from analysis.core.atomic_files import write_json_atomic
 from analysis.core.clumps import (
     clump_members,
     generated_clump_counts,
@@ -29,25 +30,24 @@ from analysis.core.clumps import (
     top_up_level,
 )
 from yade_scripts.checkpoint import Checkpointer
-from yade_scripts.common import (
+from yade_scripts.contact_model import add_materials, contact_functor, material_ids
+from yade_scripts.faults import injected_stop
+from yade_scripts.job import (
     Progress,
-    add_materials,
-    advance,
-    build_engines,
-    contact_functor,
-    critical_timestep,
-    facet_rectangle,
-    injected_stop,
     load_params,
     log,
-    material_ids,
     provenance,
     require_positive,
     save_scene_atomic,
-    side_walls,
     spent,
+)
+from yade_scripts.scene import (
+    advance,
+    build_engines,
+    critical_timestep,
+    facet_rectangle,
+    side_walls,
     sphere_count,
-    write_json_atomic,
 )
 
 

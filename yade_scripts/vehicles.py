@@ -16,7 +16,7 @@ from yade import O, utils
 from yade.minieigenHP import Vector3
 
 from analysis.core.outlines import outer_radius
-from yade_scripts.common import rolling_limit
+from yade_scripts.contact_model import rolling_limit
 from yade_scripts.geometry import SECTIONS, screw_mesh, wheel_mesh
 from yade_scripts.vehicle_contacts import FacetContacts, facet_bodies
 

@@ -157,7 +157,7 @@ def settled_bed(bed: dict) -> dict:
     """What a bed job settles: the bed itself, or for a treadmill its soil, ``bed.settled_length`` long.
 
     The tiles a treadmill window is laid from and moves ahead are cut from this soil
-    (``yade_scripts/treadmill.py``), so the soil comes round after that much travel.
+    (``yade_scripts/treadmill/``), so the soil comes round after that much travel.
     """
     if bed["mode"] != "treadmill":
         return bed
@@ -326,7 +326,7 @@ def expand(config: dict) -> Campaign:
     campaign = Campaign(config=config, name=config["campaign"], sets=sets)
     bed_common = {
         # A treadmill's bed is settled periodic along x at the window's length; its run cuts it
-        # into the tiles it moves (yade_scripts/treadmill.py).
+        # into the tiles it moves (yade_scripts/treadmill/).
         "bed": settled_bed(config["bed"]),
         **({"periodic_x": True} if config["bed"]["mode"] == "treadmill" else {}),
         "timestep_safety": sim["timestep_safety"],

@@ -229,7 +229,7 @@ def clump_kind(members: list) -> str:
 
     Every clump of a kind is a copy of one template (:func:`clump_members`, members in
     its order), so any clump of the kind can be put where another was, its pose fitted
-    to the place (a treadmill's, ``yade_scripts/treadmill.py``).
+    to the place (a treadmill's, ``yade_scripts/treadmill/``).
     """
     return ",".join(f"{float(member[-1]):.12g}" for member in members)
 

@@ -1,6 +1,6 @@
 """A job's own progress file, ``progress.json`` beside its checkpoint: what ``make status`` reads.
 
-Standard library only: the YADE jobs write it (``yade_scripts.common.Progress``,
+Standard library only: the YADE jobs write it (``yade_scripts.job.Progress``,
 atomically, at every progress line of their log) and the status command reads it.
 It holds the phase (``settling``, ``lowering``, ``driving``, ...), the simulated time
 done of the phase's maximum, the job's own throughput and the time left at it, the

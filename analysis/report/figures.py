@@ -242,7 +242,7 @@ def seed_mean_errors(summary: xr.Dataset, errors: xr.Dataset, quantity: str, nam
     se = seed_mean_se(summary, quantity)
     mean, _ = seed_mean(summary, quantity)
     reference = str(errors.attrs["reference_set"])
-    relative = (se / mean).sel(set=reference).values
+    relative = np.abs((se / mean).sel(set=reference).values)  # a mean may be negative (a screw backing)
     predicted = errors[f"{quantity}_predicted"].sel(set=name).values
     return np.abs(predicted) * relative, se.sel(set=name).values
 

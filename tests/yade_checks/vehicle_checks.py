@@ -13,16 +13,16 @@ import numpy as np
 from yade import O, Sphere, utils
 from yade.minieigenHP import Vector3
 
-from yade_scripts.common import (
-    add_materials,
-    advance,
-    build_engines,
-    contact_functor,
-    load_params,
-)
+from yade_scripts.contact_model import add_materials, contact_functor
+from yade_scripts.job import load_params
 from yade_scripts.lowering import lower
 from yade_scripts.run_vehicle import load_bed_scene
 from yade_scripts.sampling import step
+from yade_scripts.scene import advance, build_engines
+from yade_scripts.treadmill.contacts import is_boundary
+from yade_scripts.treadmill.joins import clump_kinetic_ratio
+from yade_scripts.treadmill.soil import read_tiles
+from yade_scripts.treadmill.window import follow, lay_window_contacts
 from yade_scripts.vehicle_contacts import mute_contact, restore_coefficients
 from yade_scripts.vehicles import _force_and_torque, build_vehicle, periodic_torque_correction, vehicle_class
 
@@ -186,7 +186,7 @@ def bed_torque(params: dict) -> dict:
 
     Also reports the rolling coefficient its contacts and the bed's carry (per pair).
     """
-    ids, _, meta = load_bed_scene(params)
+    ids, _, meta, _ = load_bed_scene(params)
     surface = meta["surface_z"]
     spec = params["vehicle"]
     wheel = build_vehicle(
@@ -487,7 +487,7 @@ def power_balance(params: dict) -> dict:
     books them. Rolling resistance is switched off here: the law does not book its
     dissipation, and this check is about the power reading, not that channel.
     """
-    ids, _, meta = load_bed_scene(params)
+    ids, _, meta, _ = load_bed_scene(params)
     law = O.engines[2].lawDispatcher.functors[0]
     law.includeMoment = False
     law.calcEnergy = True
@@ -599,22 +599,20 @@ def unbound_overlaps() -> int:
     return unbound
 
 
-def floor_shear_by_tile(state: dict, soil) -> list[list[list[float]]]:
+def floor_shear_by_tile(state, soil) -> list[list[list[float]]]:
     """Each window tile's floor and wall shear forces on its grains, summed: as the window
     holds them now, and as the settled bed held them (``soil.boundary``)."""
-    from yade_scripts import treadmill
-
     sums = []
-    for place, tile in enumerate(state["tiles"]):
+    for place, tile in enumerate(state.tiles):
         now = [0.0, 0.0, 0.0]
         for clump_id in tile:
             for member_id in O.bodies[clump_id].shape.members:
                 for contact in O.interactions.withBody(member_id):
-                    if treadmill._is_boundary(contact.id2 if contact.id1 == member_id else contact.id1):
+                    if is_boundary(contact.id2 if contact.id1 == member_id else contact.id1):
                         sign = -1.0 if contact.id1 == member_id else 1.0
                         shear = contact.phys.shearElastic
                         now = [a + sign * float(b) for a, b in zip(now, shear, strict=True)]
-        records = soil.boundary[treadmill.soil_tile(state, place, soil)]
+        records = soil.boundary[state.soil_tile(place, soil)]
         settled = [math.fsum(record[3][k] for record in records) for k in range(3)]
         sums.append([now, settled])
     return sums
@@ -624,24 +622,22 @@ def treadmill_join(params: dict) -> dict:
     """A treadmill window with no vehicle, moved on ``moves`` tiles: does a join set the released tile moving?
 
     The window is built and run as a run builds it (``load_bed_scene``, then
-    ``treadmill.lay_window_contacts``); each free
+    ``treadmill.window.lay_window_contacts``); each free
     tile's kinetic energy over its ``M g depth`` is sampled before the first move (the
     window's own rest, the largest of any tile) and the released tile's after each move
     (``after``: the largest).
     More than one move: a tile joined on ahead is released at the next move, so only
     then does a flaw of the moved tile (a grain put where its clump's pose does not hold it)
     show. The window's tiles are laid with their settled contacts' history
-    (``treadmill.lay_contacts``); ``contacts_laid`` counts those given it and those not found.
+    (``treadmill.contacts.lay_contacts``); ``contacts_laid`` counts those given it and those not found.
     """
-    from yade_scripts import treadmill
-
-    soil = treadmill.read_tiles(params["inputs"]["bed"], params["bed"])
-    load_bed_scene(params, soil)
-    treadmill.lay_window_contacts(params["treadmill"], soil)
-    state, bed = params["treadmill"], params["bed"]
+    soil = read_tiles(params["inputs"]["bed"], params["bed"])
+    _, _, _, state = load_bed_scene(params, soil)
+    lay_window_contacts(state, soil)
+    bed = params["bed"]
     gravity, depth = params["gravity"], bed["depth"]
     patterns = soil.patterns
-    laid_at_build = list(state["contacts_laid"])
+    laid_at_build = list(state.contacts_laid)
     floor_shear = floor_shear_by_tile(state, soil)
 
     def largest_each(tiles: list[list[int]], samples: int) -> list[float]:
@@ -650,8 +646,7 @@ def treadmill_join(params: dict) -> dict:
         for _ in range(samples):
             advance(params["sample_every"])
             ratios = [
-                max(r, treadmill.clump_kinetic_ratio(c, gravity, depth))
-                for r, c in zip(ratios, tiles, strict=True)
+                max(r, clump_kinetic_ratio(c, gravity, depth)) for r, c in zip(ratios, tiles, strict=True)
             ]
         return ratios
 
@@ -661,33 +656,33 @@ def treadmill_join(params: dict) -> dict:
     def soil_tile(window_index: int) -> int:
         """The soil's tile (in the bed file's order) at a place of the window now.
 
-        Stated here apart from ``treadmill.soil_tile``: the order the treadmill must follow.
+        Stated here apart from ``Window.soil_tile``: the order the treadmill must follow.
         """
-        return (window_index + state["shifts"]) % len(patterns)
+        return (window_index + state.shifts) % len(patterns)
 
     distinct = len({json.dumps(pattern) for pattern in patterns})
     # Each free tile alone, as the released tile is watched alone: a tile laid without its
     # contacts' history would relax from it (one of the tiny soil's to 2.2e-4 M g h).
-    rests = largest_each(state["tiles"][1:-1], params["samples"])
+    rests = largest_each(state.tiles[1:-1], params["samples"])
     before = max(rests)
     rest_by_tile = {soil_tile(k + 1): ratio for k, ratio in enumerate(rests)}
     slots = len(O.bodies)
     behind, moved, after, misplaced, laid_patterns = 0.0, 0, [], 0, []
     from_pool, released = [], []
     for move in range(params.get("moves", 1)):
-        was_parked = {c for ids in state.get("parked", {}).values() for c in ids}
-        vehicle_x = behind + (move + 1.5) * state["tile_length"]
-        moved += treadmill.follow(state, soil, vehicle_x, behind)
+        was_parked = {c for ids in state.pool.parked.values() for c in ids}
+        vehicle_x = behind + (move + 1.5) * state.tile_length
+        moved += follow(state, soil, vehicle_x, behind)
         # As a run calls it once a sample: at the next call the old front tile is released.
         advance(params["sample_every"])
-        treadmill.follow(state, soil, vehicle_x, behind)
-        after.append(largest([state["tiles"][-2]], params["samples"]))
-        released.append(soil_tile(len(state["tiles"]) - 2))
+        follow(state, soil, vehicle_x, behind)
+        after.append(largest([state.tiles[-2]], params["samples"]))
+        released.append(soil_tile(len(state.tiles) - 2))
         # The tile moved ahead is its pattern, laid at the window's new front end.
-        front = state["x_rear"] + (len(state["tiles"]) - 1) * state["tile_length"]
+        front = state.x_rear + (len(state.tiles) - 1) * state.tile_length
         expected = sorted(
             (round(m[0] + front, 9), round(m[1], 9), round(m[2], 9))
-            for clump in patterns[soil_tile(len(state["tiles"]) - 1)]
+            for clump in patterns[soil_tile(len(state.tiles) - 1)]
             for m in clump
         )
         laid = sorted(
@@ -696,21 +691,21 @@ def treadmill_join(params: dict) -> dict:
                 round(float(b.state.pos[1]), 9),
                 round(float(b.state.pos[2]), 9),
             )
-            for clump_id in state["tiles"][-1]
+            for clump_id in state.tiles[-1]
             for b in (O.bodies[member] for member in O.bodies[clump_id].shape.members)
         )
         misplaced += int(laid != expected)
-        from_pool.append(len(was_parked & set(state["tiles"][-1])))
-        laid_patterns.append(soil_tile(len(state["tiles"]) - 1))
-    in_window = {c for tile in state["tiles"] for c in tile}
-    parked = [c for ids in state.get("parked", {}).values() for c in ids]
+        from_pool.append(len(was_parked & set(state.tiles[-1])))
+        laid_patterns.append(soil_tile(len(state.tiles) - 1))
+    in_window = {c for tile in state.tiles for c in tile}
+    parked = [c for ids in state.pool.parked.values() for c in ids]
     spheres = [b for b in O.bodies if b is not None and isinstance(b.shape, Sphere)]
     return {
         "moved": moved,
         "before": before,
         "after": max(after),
         "afters": after,
-        "tiles": len(state["tiles"]),
+        "tiles": len(state.tiles),
         "distinct_tiles": distinct,
         "misplaced_moves": misplaced,
         # The soil's tile each move laid ahead (the window first held tiles 0 .. n-1).
@@ -732,8 +727,8 @@ def treadmill_join(params: dict) -> dict:
         "unbound_overlaps": unbound_overlaps(),
         # The contacts given their settled history, and those not found: at the build, in all.
         "contacts_laid_at_build": laid_at_build,
-        "contacts_laid": state["contacts_laid"],
-        "boundary_contacts_laid": state["boundary_contacts_laid"],
+        "contacts_laid": state.contacts_laid,
+        "boundary_contacts_laid": state.boundary_contacts_laid,
         "floor_shear_by_tile": floor_shear,
         "interactions_of_masked": sum(
             1 for i in O.interactions if O.bodies[i.id1].groupMask == 0 or O.bodies[i.id2].groupMask == 0
@@ -752,7 +747,7 @@ def rest_stress(params: dict) -> dict:
     """
     from analysis.core import field_sums as fields
     from analysis.core import scene_arrays
-    from yade_scripts.common import material_ids
+    from yade_scripts.contact_model import material_ids
     from yade_scripts.fields_sampler import read_scene
 
     O.load(params["inputs"]["bed"])
@@ -800,7 +795,7 @@ def rigid_fields(params: dict) -> dict:
     first sample's.
     """
     from analysis.core import field_sums as fields
-    from yade_scripts.common import material_ids
+    from yade_scripts.contact_model import material_ids
     from yade_scripts.fields_sampler import read_scene
 
     O.load(params["inputs"]["bed"])
@@ -879,7 +874,7 @@ def checkpoint_version(params: dict) -> dict:
     import yade
 
     from yade_scripts.checkpoint import Checkpointer
-    from yade_scripts.common import TESTED_YADE_VERSION, untested_yade_warning
+    from yade_scripts.job import TESTED_YADE_VERSION, untested_yade_warning
 
     path = params["checkpoint"]["path"]
     O.bodies.append(utils.sphere((0, 0, 0), 0.01))
