@@ -342,6 +342,14 @@ def settle(tmp_path, config: dict) -> dict:
     return spec
 
 
+# The tiny treadmill's window: tiles four grains long, the fewest the tiny wheel's clearances
+# allow, five of them.
+WINDOW = (0.06, 5)
+
+# Provenance of the process, not of the physics: differs between any two campaigns.
+PROCESS_VARIABLES = {"wall_time_s"}
+
+
 def treadmill_config(tile_length: float, tiles: int) -> dict:
     config = copy.deepcopy(TINY_CONFIG)
     config["bed"].update(mode="treadmill", tile_length=tile_length, length=tiles * tile_length)

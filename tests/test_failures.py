@@ -21,9 +21,6 @@ from tests.helpers import (
 
 pytestmark = pytest.mark.skipif(not yade_available(), reason="YADE not installed")
 
-# Provenance of the process, not of the physics: differs between any two campaigns.
-PROCESS_VARIABLES = {"wall_time_s"}
-
 
 def test_failing_runs_are_isolated_named_in_the_report_and_retried_alone(tmp_path, tiny_campaign):
     config_dict = copy.deepcopy(TINY_CONFIG)

@@ -17,6 +17,7 @@ import xarray as xr
 
 from analysis.campaign import config as config_module
 from tests.helpers import (
+    PROCESS_VARIABLES,
     ROOT,
     SNAKEMAKE,
     TINY_CONFIG,
@@ -29,9 +30,6 @@ from tests.helpers import (
 )
 
 pytestmark = pytest.mark.skipif(not yade_available(), reason="YADE not installed")
-
-# Provenance of the process, not of the physics: differs between any two campaigns.
-PROCESS_VARIABLES = {"wall_time_s"}
 
 
 def processes_under(path: Path) -> list[psutil.Process]:

@@ -25,9 +25,6 @@ from tests.helpers import (
 
 pytestmark = pytest.mark.skipif(not yade_available(), reason="YADE not installed")
 
-# Provenance of the process, not of the physics: differs between any two campaigns.
-PROCESS_VARIABLES = {"wall_time_s"}
-
 
 def test_status_follows_a_running_job_as_it_advances_and_says_how_it_ended(tmp_path, tiny_campaign):
     from analysis.core import progress

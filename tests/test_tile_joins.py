@@ -12,6 +12,7 @@ from analysis.core.clumps import mean_grain_size
 from tests.helpers import (
     CALIBRATED_TIMESTEP_SAFETY,
     TINY_CONFIG,
+    WINDOW,
     assert_every_contact_laid_as_settled,
     drive,
     run_check,
@@ -21,16 +22,7 @@ from tests.helpers import (
     yade_available,
 )
 
-# The environment variable YADE jobs read their injected faults from (yade_scripts/job.py).
-TEST_FAULTS_ENV = "GSL_TEST_FAULTS"
-
 pytestmark = [pytest.mark.yade, pytest.mark.skipif(not yade_available(), reason="YADE not installed")]
-
-
-WINDOW = (0.06, 5)  # tiles four grains long, the fewest the tiny wheel's clearances allow
-# The shared bed's soil is twice the window (bed.settled_length): its runs meet new soil for
-# two window lengths, and lay tiles with other clump counts than the rear tile's.
-SOIL_TILES = 2 * WINDOW[1]
 
 
 def test_a_bed_generated_too_thin_is_topped_up_from_its_own_packing(tmp_path):

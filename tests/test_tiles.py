@@ -16,6 +16,7 @@ from analysis.core.clumps import mean_grain_size
 from analysis.datasets.series import read_series
 from tests.helpers import (
     CALIBRATED_TIMESTEP_SAFETY,
+    WINDOW,
     assert_every_contact_laid_as_settled,
     drive,
     run_check,
@@ -31,7 +32,6 @@ TEST_FAULTS_ENV = "GSL_TEST_FAULTS"
 pytestmark = [pytest.mark.yade, pytest.mark.skipif(not yade_available(), reason="YADE not installed")]
 
 
-WINDOW = (0.06, 5)  # tiles four grains long, the fewest the tiny wheel's clearances allow
 # The shared bed's soil is twice the window (bed.settled_length): its runs meet new soil for
 # two window lengths, and lay tiles with other clump counts than the rear tile's.
 SOIL_TILES = 2 * WINDOW[1]

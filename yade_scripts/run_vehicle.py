@@ -188,6 +188,88 @@ def surface_function(params: dict, state: dict):
     return lambda x: float(np.interp(x, xs, zs))
 
 
+def lowering_phase(params: dict, vehicle, state: dict, safe_points: SafePoints) -> None:
+    """Lower the vehicle until it carries its weight, then set it spinning: the drive starts."""
+    landing = lower(vehicle, params, params["gravity"], state["lowering"], safe_points)
+    log(f"lowering done: {landing['duration']:.3f} s, weight carried {100 * landing['weight_ratio']:.1f} %")
+    vehicle.drive(params["vehicle"]["omega"])
+    safe_points.driving_started()
+    state.update(phase="driving", landing=landing, driving={"t_start": O.time, "iter_start": O.iter})
+    if params.get("join_control") and params["bed"]["mode"] == "fixed":
+        state["join_control"] = JoinControl.from_spec(params["join_control"], state["start_x"])
+
+
+def field_recorder(params: dict, checkpoint: Checkpointer, state: dict, vehicle) -> RunFields | None:
+    """The run's field recorder, binning from the averaging window's start (None: fields off)."""
+    if not params["fields"]["enabled"]:
+        return None
+    return RunFields(
+        params,
+        checkpoint,
+        window_start=gsl.time_from_dimensionless(
+            tau=params["drive"]["steady_start_tau"], gravity=params["gravity"], length=vehicle.length
+        ),
+        surface_z=exact_mean(np.asarray(state["surface"]["z"], dtype=float)),
+        grain_material=material_ids()["grain"],
+    )
+
+
+def driving_run(params: dict, vehicle, state: dict, checkpoint: Checkpointer, safe_points: SafePoints):
+    """What the driving phase's observers share (``driving.DrivingRun``)."""
+    if checkpoint.series is None:
+        checkpoint.series = Series(quantity_count())
+    drive_params, gravity = params["drive"], params["gravity"]
+    return DrivingRun(
+        params=params,
+        vehicle=vehicle,
+        state=state,
+        series=checkpoint.series,
+        surface_at=surface_function(params, state),
+        t_start=state["driving"]["t_start"],
+        iter_start=state["driving"]["iter_start"],
+        t_drive=gsl.time_from_dimensionless(
+            tau=drive_params["drive_tau"], gravity=gravity, length=vehicle.length
+        ),
+        interval=max(1, int(round(drive_params["sample_interval"] / O.dt))),
+        started=safe_points.started,
+        earlier=safe_points.earlier,
+    )
+
+
+def run_record(run: DrivingRun, reason: str, safe_points: SafePoints, contact: dict) -> dict:
+    """The run's own part of its summary: how its phases went, its scene, its provenance."""
+    params, state = run.params, run.state
+    landing, bed_meta = state["landing"], read_bed_meta(params)
+    return {
+        "vehicle_kind": run.vehicle.kind,
+        "termination": reason,
+        "drive_time": float(O.time - run.t_start),
+        "drive_steps": int(O.iter - run.iter_start),
+        "max_drive_steps": int(round(run.t_drive / O.dt)),
+        "drive_wall_time_s": safe_points.drive_wall(),
+        "sphere_steps_total": int(sphere_count() * (O.iter - state["iter_before_vehicle"])),
+        "total_steps": int(O.iter),
+        "timestep": O.dt,
+        "critical_timestep": state["critical_timestep"],
+        "timestep_ratio": params["timestep_safety"],
+        "spheres": sphere_count(),
+        "sphere_steps": int(sphere_count() * (O.iter - run.iter_start)),
+        "lowering_time": landing["duration"],
+        "lowering_weight_ratio": landing["weight_ratio"],
+        "lowering_reached": bool(landing["reached"]),
+        "grain_size": params["grain_size"],
+        "bed_porosity": bed_meta["porosity"],
+        "bed_surface_z": bed_meta["surface_z"],
+        "resumes": state["resumes"],
+        "bed_mode": params["bed"]["mode"],
+        "bed_lateral": params["bed"]["lateral"],
+        # This attempt's CPU seconds (with fields_cpu_s: what the fields cost).
+        "attempt_cpu_s": time.process_time(),
+        **contact,
+        **provenance(params, safe_points.started, safe_points.earlier),
+    }
+
+
 def main() -> None:
     started = time.time()
     params = load_params(sys.argv)
@@ -196,9 +278,8 @@ def main() -> None:
     except ValueError as error:
         raise SystemExit(f"run: {error}") from None
     require_positive(params, POSITIVE_PARAMS + [f"vehicle.{k}" for k in kind.length_params], "run")
-    spec, drive_params, bed = params["vehicle"], params["drive"], params["bed"]
-    gravity = params["gravity"]
-    checkpoint = Checkpointer(params, drive_params["safe_point_steps"])
+    spec, bed = params["vehicle"], params["bed"]
+    checkpoint = Checkpointer(params, params["drive"]["safe_point_steps"])
     # A treadmill's tiles come from its bed file, read before a checkpoint's scene is loaded.
     tiles = read_tiles(params["inputs"]["bed"], bed) if bed["mode"] == "treadmill" else None
     state = checkpoint.resume()
@@ -211,60 +292,20 @@ def main() -> None:
         )
         state["resumes"].append({"iteration": O.iter, "time": O.time, "phase": state["phase"]})
     safe_points = SafePoints(checkpoint, state, vehicle, started, after_checkpoint=injected_stop(params))
-
-    bed_meta = read_bed_meta(params)
-    critical = state["critical_timestep"]
     contact = contact_description(params["material"], params["rolling_radius"])
     log("contact model: " + ", ".join(f"{k} = {v}" for k, v in contact.items()))
     log(
         f"run: {sphere_count()} spheres, {vehicle.kind} of {vehicle.facet_count} facets, dt = {O.dt:.3e} s "
-        f"({params['timestep_safety']} of critical {critical:.3e} s), g = {gravity} m/s2, "
-        f"omega = {spec['omega']:.4f} rad/s, mass = {spec['mass']} kg"
+        f"({params['timestep_safety']} of critical {state['critical_timestep']:.3e} s), "
+        f"g = {params['gravity']} m/s2, omega = {spec['omega']:.4f} rad/s, mass = {spec['mass']} kg"
     )
     if state["phase"] == "lowering":
-        landing = lower(vehicle, params, gravity, state["lowering"], safe_points)
-        log(
-            f"lowering done: {landing['duration']:.3f} s, "
-            f"weight carried {100 * landing['weight_ratio']:.1f} %"
-        )
-        vehicle.drive(spec["omega"])
-        safe_points.driving_started()
-        state.update(phase="driving", landing=landing, driving={"t_start": O.time, "iter_start": O.iter})
-        if params.get("join_control") and bed["mode"] == "fixed":
-            state["join_control"] = JoinControl.from_spec(params["join_control"], state["start_x"])
-    landing = state["landing"]
-    if checkpoint.series is None:
-        checkpoint.series = Series(quantity_count())
-    recorder = None
-    if params["fields"]["enabled"]:
-        recorder = RunFields(
-            params,
-            checkpoint,
-            window_start=gsl.time_from_dimensionless(
-                tau=drive_params["steady_start_tau"], gravity=gravity, length=vehicle.length
-            ),
-            surface_z=exact_mean(np.asarray(state["surface"]["z"], dtype=float)),
-            grain_material=material_ids()["grain"],
-        )
-    run = DrivingRun(
-        params=params,
-        vehicle=vehicle,
-        state=state,
-        series=checkpoint.series,
-        surface_at=surface_function(params, state),
-        t_start=state["driving"]["t_start"],
-        iter_start=state["driving"]["iter_start"],
-        t_drive=gsl.time_from_dimensionless(
-            tau=drive_params["drive_tau"], gravity=gravity, length=vehicle.length
-        ),
-        interval=max(1, int(round(drive_params["sample_interval"] / O.dt))),
-        started=started,
-        earlier=safe_points.earlier,
-    )
+        lowering_phase(params, vehicle, state, safe_points)
+    run = driving_run(params, vehicle, state, checkpoint, safe_points)
     control = state.get("join_control")
     observers = production_observers(
         run,
-        fields=recorder,
+        fields=field_recorder(params, checkpoint, state, vehicle),
         window=state.get("treadmill"),
         soil=tiles,
         safe_points=safe_points,
@@ -274,36 +315,7 @@ def main() -> None:
     summary = conclude(run, observers)
     if control is None:
         no_join_control(summary)
-    summary.update(
-        {
-            "vehicle_kind": vehicle.kind,
-            "termination": reason,
-            "drive_time": float(O.time - run.t_start),
-            "drive_steps": int(O.iter - run.iter_start),
-            "max_drive_steps": int(round(run.t_drive / O.dt)),
-            "drive_wall_time_s": safe_points.drive_wall(),
-            "sphere_steps_total": int(sphere_count() * (O.iter - state["iter_before_vehicle"])),
-            "total_steps": int(O.iter),
-            "timestep": O.dt,
-            "critical_timestep": critical,
-            "timestep_ratio": params["timestep_safety"],
-            "spheres": sphere_count(),
-            "sphere_steps": int(sphere_count() * (O.iter - run.iter_start)),
-            "lowering_time": landing["duration"],
-            "lowering_weight_ratio": landing["weight_ratio"],
-            "lowering_reached": bool(landing["reached"]),
-            "grain_size": params["grain_size"],
-            "bed_porosity": bed_meta["porosity"],
-            "bed_surface_z": bed_meta["surface_z"],
-            "resumes": state["resumes"],
-            "bed_mode": bed["mode"],
-            "bed_lateral": bed["lateral"],
-            # This attempt's CPU seconds (with fields_cpu_s: what the fields cost).
-            "attempt_cpu_s": time.process_time(),
-            **contact,
-            **provenance(params, started, safe_points.earlier),
-        }
-    )
+    summary.update(run_record(run, reason, safe_points, contact))
     grousers = run_summary.grouser_check(spec, summary)
     if grousers and not grousers["grouser_spacing_ok"]:
         log(
