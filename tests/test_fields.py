@@ -216,6 +216,9 @@ def _slab_config() -> dict:
     config = treadmill_config(0.05, 5)
     config["bed"].update(lateral="periodic", width=0.06, depth=0.14)
     config["bed"]["clearance"]["ends"] = 0.1
+    # At the calibrated step: settled at the default, the torque books below missed by 1.0e-3
+    # of the torque stepped at 0.5 and by 2.0e-3 at 1.0 (held to 1e-3).
+    config["simulation"]["timestep_safety"] = CALIBRATED_TIMESTEP_SAFETY
     return config
 
 
@@ -266,11 +269,7 @@ def test_on_a_slab_the_recorded_torque_is_the_sum_over_contacts_which_yades_own_
     from analysis.campaign.expand import expand
 
     bed, _ = slab_tile
-    config = _slab_config()
-    # On the shared slab, stepped at the calibrated step: at the default the contacts' sum and
-    # the recorded torque differed by up to 2.0e-3 of it.
-    config["simulation"]["timestep_safety"] = CALIBRATED_TIMESTEP_SAFETY
-    run = expand(config_module.validate(config)).runs["set1_speed1_seed1"]
+    run = expand(config_module.validate(_slab_config())).runs["set1_speed1_seed1"]
     keys = ("material", "timestep_safety", "rolling_radius", "gravity", "drive", "bed", "vehicle")
     result = run_check(
         tmp_path,

@@ -41,6 +41,9 @@ def window_config() -> dict:
     """The treadmill of :data:`WINDOW` on a soil of :data:`SOIL_TILES` tiles (the shared bed's config)."""
     config = treadmill_config(*WINDOW)
     config["bed"]["settled_length"] = SOIL_TILES * WINDOW[0]
+    # At the calibrated step: settled at the default, two tiles of its window as built rested at
+    # 1.6e-4 and 1.3e-4 M g h, over the at-rest tolerance (1e-4), watched at either step.
+    config["simulation"]["timestep_safety"] = CALIBRATED_TIMESTEP_SAFETY
     return config
 
 
@@ -211,9 +214,6 @@ def test_a_soil_longer_than_the_window_lays_each_of_its_tiles_in_turn_from_a_fix
     run = campaign.expand(config_module.validate(config)).runs["set1_speed1_seed1"]
     assert run["bed"]["length"] == pytest.approx(tiles * tile_length)  # the run lays the window
     moves = tiles + 1  # round the whole soil and onto its first tile again
-    # The window laid on the shared bed and watched at the calibrated step: at the default the
-    # rest of two of its tiles as built reached 1.6e-4 and 1.3e-4 M g h, over the tolerance.
-    config["simulation"]["timestep_safety"] = CALIBRATED_TIMESTEP_SAFETY
     result, tile = watch_joins(tmp_path, window_bed[0], config, moves=moves)
     assert result["moved"] == moves and result["tiles"] == tiles and result["distinct_tiles"] == 2 * tiles
     # Tiles 5 .. 9 of the soil, then its first again: each laid exactly as the soil settled it.
