@@ -110,7 +110,13 @@ def checker_failures(path: str | Path, standard: str = "cf:1.8") -> list[str]:
 
     suite = CheckSuite()
     suite.load_all_available_checkers()
-    groups, raised = suite.run_all(suite.load_dataset(str(path)), [standard], skip_checks=[])[standard]
+    # Closed here, not left to the garbage collector: a netCDF4 handle finalised in the middle
+    # of another HDF5 call (xarray opening a file) crashes the process.
+    dataset = suite.load_dataset(str(path))
+    try:
+        groups, raised = suite.run_all(dataset, [standard], skip_checks=[])[standard]
+    finally:
+        dataset.close()
     found = [
         f"{name}: the checker raised {error[0]!r}"
         for name, error in raised.items()
