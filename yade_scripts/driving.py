@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from yade import O
 
-from analysis.core import quantities, run_summary
+from analysis.core import run_summary
 from analysis.core import series_files as series_io
 from analysis.core.series_files import Series
 from yade_scripts.fields_sampler import RunFields
@@ -320,10 +320,10 @@ class SafePoints(Observer):
         return self.earlier["drive_wall"] + time.time() - self.drive_wall_start
 
     def __call__(self) -> None:
+        driving = self.state["phase"] == "driving"
         self.state["spent"] = {
             **spent(self.started, self.earlier),
-            "drive_wall": self.earlier["drive_wall"]
-            + (time.time() - self.drive_wall_start if self.state["phase"] == "driving" else 0.0),
+            "drive_wall": self.drive_wall() if driving else self.earlier["drive_wall"],
         }
         if self.checkpoint.safe_point(self.state):
             self.vehicle.rebind()
@@ -357,8 +357,3 @@ def production_observers(
         StopRule(),
         safe_points,
     ]
-
-
-def quantity_count() -> int:
-    """Columns of a run's time series (the declared quantities)."""
-    return len(quantities.SERIES_NAMES)

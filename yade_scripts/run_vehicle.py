@@ -25,7 +25,7 @@ import time
 import numpy as np
 from yade import O
 
-from analysis.core import lateral, run_summary
+from analysis.core import lateral, quantities, run_summary
 from analysis.core import laws as gsl
 from analysis.core import vehicle_kinds as kinds
 from analysis.core.atomic_files import write_json_atomic
@@ -39,8 +39,8 @@ from yade_scripts.contact_model import (
     material_ids,
     wheel_material,
 )
-from yade_scripts.controls import JoinWatchOnFixedBed, no_join_control
-from yade_scripts.driving import DrivingRun, SafePoints, conclude, drive, production_observers, quantity_count
+from yade_scripts.controls import JoinWatchOnFixedBed
+from yade_scripts.driving import DrivingRun, SafePoints, conclude, drive, production_observers
 from yade_scripts.faults import fault_observers, injected_stop
 from yade_scripts.fields_sampler import RunFields
 from yade_scripts.job import load_params, log, provenance, require_positive
@@ -217,7 +217,7 @@ def field_recorder(params: dict, checkpoint: Checkpointer, state: dict, vehicle)
 def driving_run(params: dict, vehicle, state: dict, checkpoint: Checkpointer, safe_points: SafePoints):
     """What the driving phase's observers share (``driving.DrivingRun``)."""
     if checkpoint.series is None:
-        checkpoint.series = Series(quantity_count())
+        checkpoint.series = Series(len(quantities.SERIES_NAMES))
     drive_params, gravity = params["drive"], params["gravity"]
     return DrivingRun(
         params=params,
@@ -302,19 +302,16 @@ def main() -> None:
     if state["phase"] == "lowering":
         lowering_phase(params, vehicle, state, safe_points)
     run = driving_run(params, vehicle, state, checkpoint, safe_points)
-    control = state.get("join_control")
     observers = production_observers(
         run,
         fields=field_recorder(params, checkpoint, state, vehicle),
         window=state.get("treadmill"),
         soil=tiles,
         safe_points=safe_points,
-        controls=[*fault_observers(params), *([JoinWatchOnFixedBed(control)] if control else [])],
+        controls=[*fault_observers(params), JoinWatchOnFixedBed(state.get("join_control"))],
     )
     reason = drive(run, observers)
     summary = conclude(run, observers)
-    if control is None:
-        no_join_control(summary)
     summary.update(run_record(run, reason, safe_points, contact))
     grousers = run_summary.grouser_check(spec, summary)
     if grousers and not grousers["grouser_spacing_ok"]:
