@@ -15,7 +15,7 @@ SNAKEMAKE := $(VENV)/bin/snakemake
 SNAKEMAKE_FLAGS := --configfile $(CONFIG) --cores $(CORES) --rerun-incomplete --keep-going --printshellcmds
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: campaign campaign-slurm report-archive status test test-all test-durations docs lint bench bench-treadmill bench-fields split-halves error-bar-coverage bed-modes pilot verify setup yade venv dry-run
+.PHONY: campaign campaign-slurm study report-archive status test test-all test-durations docs lint bench bench-treadmill bench-fields split-halves error-bar-coverage bed-modes pilot verify setup yade venv dry-run
 
 setup: yade venv
 
@@ -61,6 +61,14 @@ report-archive: setup
 
 dry-run: setup
 	$(SNAKEMAKE) $(SNAKEMAKE_FLAGS) --dry-run
+
+# A convergence study (config/studies/*.yaml): a campaign a rung, each finished run recorded in
+# studies/records/<study>/, then study.nc and its page in results/studies/<study>/
+# (PUBLISH=1: the page into docs/studies/ too). PROFILE=profiles/slurm: the rungs' jobs on a cluster.
+study: setup
+	@test -n "$(STUDY)" || { echo "usage: make study STUDY=config/studies/<name>.yaml [CORES=n] [PROFILE=dir]" >&2; exit 2; }
+	$(VENV)/bin/python -m workflows.study run $(STUDY) --cores $(CORES) $(if $(PROFILE),--profile $(PROFILE))
+	$(if $(PUBLISH),$(VENV)/bin/python -m workflows.study collect $(STUDY) --publish)
 
 # WATCH=1: redrawn in place every 5 s until interrupted.
 status: setup

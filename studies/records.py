@@ -38,11 +38,17 @@ def keep(folder: Path, record: Path, derived: dict | None = None) -> None:
     ``derived``: what the study computed from the run's series (kept in ``series.json``
     beside the series' digest: the series itself is not kept).
     """
-    if not (folder / "summary.json").exists():
-        raise FileNotFoundError(f"{folder}: no summary.json, the run is not finished")
+    keep_files({name: folder / name for name in (*KEPT, SERIES)}, record, derived)
+
+
+def keep_files(files: dict[str, Path], record: Path, derived: dict | None = None) -> None:
+    """:func:`keep` of files from anywhere: ``files`` maps a record's file names (``KEPT``,
+    ``SERIES``) to where they are; missing ones but the summary are left out."""
+    if not files["summary.json"].exists():
+        raise FileNotFoundError(f"{files['summary.json']}: no summary, the run is not finished")
     record.mkdir(parents=True, exist_ok=True)
-    if (folder / SERIES).exists():
-        data = (folder / SERIES).read_bytes()
+    if SERIES in files and files[SERIES].exists():
+        data = files[SERIES].read_bytes()
         series = {
             "file": SERIES,
             "rows": max(data.count(b"\n") - 1, 0),  # a header line, then a row a line
@@ -51,8 +57,8 @@ def keep(folder: Path, record: Path, derived: dict | None = None) -> None:
         }
         (record / SERIES_RECORD).write_text(json.dumps(series, indent=1, sort_keys=True) + "\n")
     for name in sorted(KEPT, key=lambda name: name == "summary.json"):
-        if (folder / name).exists():
-            shutil.copyfile(folder / name, record / name)
+        if name in files and files[name].exists():
+            shutil.copyfile(files[name], record / name)
 
 
 def derived(folder: Path) -> dict:
@@ -61,8 +67,10 @@ def derived(folder: Path) -> dict:
     return json.loads(path.read_text())["derived"] if path.exists() else {}
 
 
-# A run's parameters that name where it ran, not what it ran.
-WHERE_KEYS = frozenset({"inputs", "outputs", "job_id", "checkpoint"})
+# A run's parameters that name where, by which revision and from which campaign file it ran, not what it ran.
+WHERE_KEYS = frozenset(
+    {"inputs", "outputs", "job_id", "checkpoint", "git_revision", "config_hash", "campaign_config"}
+)
 
 
 def stale_keys(record: Path, run: dict) -> list[str]:

@@ -163,6 +163,26 @@ def test_bed_seeds_are_derived_from_material_box_and_replicate_only(tiny_config)
     }
 
 
+def test_a_replicate_seed_is_the_same_whatever_the_material_gravity_or_box(tiny_config):
+    def seeds(config: dict) -> dict[int, int]:
+        return {bed["replicate"]: bed["seed"] for bed in expand(config_module.validate(config)).beds.values()}
+
+    tiny_config["seeds"] = 2
+    by_material = seeds(tiny_config)
+    tiny_config["packing_seed"] = "replicate"
+    shared = seeds(tiny_config)
+    other = copy.deepcopy(tiny_config)
+    other["material"]["grain"]["young"] *= 6
+    other["material"]["grain"]["density"] = 2600
+    other["gravity"] = 1.62
+    other["bed"]["width"] = 0.12
+    assert seeds(other) == shared and shared[1] != shared[2]
+    other["packing_seed"] = "material"
+    assert set(seeds(other).values()).isdisjoint(by_material.values())
+    # The default keeps the seeds campaigns had before the option existed.
+    assert by_material == {1: 1136201259, 2: 3679349415}
+
+
 def test_a_similar_set_scales_both_stiffnesses_with_gravity_and_shares_the_packing(tiny_config):
     import re
 

@@ -8,6 +8,7 @@ import pytest
 from analysis.comparisons import prediction_errors as errors
 from analysis.core import laws as gsl
 from analysis.datasets import summary as dataset
+from analysis.stats import seeds
 from tests.helpers import PROVENANCE, assert_map_matches, synthetic
 
 
@@ -185,12 +186,11 @@ def test_a_failed_run_meets_no_criterion_of_its_comparisons(tiny_config):
 
 
 def test_a_seed_means_error_holds_the_seeds_spread_and_with_one_seed_the_runs_own(tiny_config):
-    from analysis.report import figures
 
     summary, _ = _table(tiny_config)
     power = summary["power_mean"].sel(set="1", speed=1).values  # the synthetic seeds differ by 0.01 W
-    se = figures.seed_mean_se(summary, "power").sel(set="1", speed=1)
+    se = seeds.seed_mean_se(summary, "power").sel(set="1", speed=1)
     assert float(se) == pytest.approx(abs(power[0] - power[1]) / 2, rel=1e-12)  # sd / sqrt(2)
     one = summary.isel(seed=[0])
     within = float(one["power_se"].sel(set="1", speed=1).item())
-    assert float(figures.seed_mean_se(one, "power").sel(set="1", speed=1)) == pytest.approx(within)
+    assert float(seeds.seed_mean_se(one, "power").sel(set="1", speed=1)) == pytest.approx(within)

@@ -17,6 +17,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
+from analysis.campaign import config as config_module
 from analysis.datasets.fields import COMPARED_FIELDS, field_differences
 from analysis.datasets.series import read_series
 from tests.helpers import TINY_CONFIG, TINY_SCREW_CONFIG, snakemake, write_config, yade_available
@@ -101,3 +102,39 @@ def test_a_similar_set_at_a_quarter_gravity_is_the_reference_bit_for_bit(tmp_pat
         )
     for row in field_differences(fields, "1"):
         assert all(row[f"{field}_difference"] == 0.0 for field in COMPARED_FIELDS), row
+
+
+def test_two_campaigns_of_one_dimensionless_problem_share_the_packing_and_the_run(tmp_path):
+    """A campaign at a quarter of the gravity, every Young's modulus over 4 and the speed
+    halved is the reference campaign's problem: asked to share its packing
+    (``packing_seed: replicate``), its run is the reference's in the law's units, bit for bit.
+    """
+    reference = copy.deepcopy(TINY_CONFIG)
+    reference.update(campaign="earth", packing_seed="replicate")
+    reference["vehicle"]["sets"] = [{"name": "1", "r": 1, "s": 1}]
+    reference["simulation"].update(drive={"tau": 1.0}, steady_start={"tau": 0.3}, threads=1)
+    reference["simulation"]["early_stop"]["enabled"] = False
+    quarter = copy.deepcopy(config_module.validate(reference))
+    quarter.update(
+        campaign="quarter", gravity=Q * reference["gravity"], rpm=[Q**0.5 * rpm for rpm in reference["rpm"]]
+    )
+    for body in ("grain", "wheel"):
+        quarter["material"][body]["young"] *= Q
+    run = "runs/set1_speed1_seed1/summary.json"
+    for config in (reference, quarter):
+        path = write_config(tmp_path / f"{config['campaign']}.yaml", config)
+        result = snakemake(tmp_path, path, f"results/{config['campaign']}/{run}")
+        assert result.returncode == 0, result.stderr[-3000:]
+    runs = {name: tmp_path / "results" / name / "runs" / "set1_speed1_seed1" for name in ("earth", "quarter")}
+    series = {name: read_series(folder / "timeseries.csv") for name, folder in runs.items()}
+    assert len(series["earth"]) > 20 and len(series["quarter"]) == len(series["earth"])
+    for name, factor in FACTORS.items():
+        scaled = factor * series["earth"][name].to_numpy()
+        mismatch = np.flatnonzero(series["quarter"][name].to_numpy() != scaled)
+        assert mismatch.size == 0, f"{name} differs first at sample {mismatch[:1]}"
+    beds = {
+        name: json.loads(next((tmp_path / "results" / name / "beds").glob("*/bed.json")).read_text())
+        for name in runs
+    }
+    for key in ("porosity", "surface_z", "clumps", "packing_porosity"):
+        assert beds["quarter"][key] == beds["earth"][key], key

@@ -30,6 +30,7 @@ PACKAGES = {
     "analysis/comparisons": "Tests of the law: prediction errors, criteria, windows, Wong-Reece.",
     "analysis/report": "Figures and pages (no statistics), from Jinja2 templates.",
     "analysis/cli": "Command-line tools over finished campaigns.",
+    "analysis/studies": "Convergence studies: a base campaign stepped along one axis, a campaign a rung.",
     "studies": "Research studies and their recorded runs.",
     "bench": "Performance benchmarks.",
 }

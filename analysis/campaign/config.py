@@ -71,10 +71,13 @@ def _yaml11_floats(value):
     return value
 
 
-def validate(config: dict) -> dict:
-    """Validated copy of ``config`` with defaults filled in; raises :class:`ConfigError`."""
+def validate(config: dict, schema: dict | None = None) -> dict:
+    """Validated copy of ``config`` with defaults filled in; raises :class:`ConfigError`.
+
+    ``schema``: another schema than the campaign config's (a study's, say).
+    """
     instance = _yaml11_floats(copy.deepcopy(config))
-    validator = _fill_defaults(jsonschema.Draft202012Validator)(load_schema())
+    validator = _fill_defaults(jsonschema.Draft202012Validator)(schema or load_schema())
     # Two passes: defaults filled by the first (e.g. a whole `material` block)
     # are validated, with their own nested defaults, by the second.
     for _ in range(2):

@@ -88,20 +88,25 @@ def bed_seed(config: dict, replicate: int, material: dict | None = None) -> int:
     numbers), so their difference is not blurred by packing-to-packing noise.
     ``material``: a set's own packing material (:func:`set_material` unscaled), by default
     the campaign's; a stiffness scaled with gravity is left out with gravity.
+    With ``packing_seed: replicate``, the replicate number alone: every campaign draws the
+    same initial grain positions for it, whatever its material or gravity.
     """
-    # Clearances say where vehicles drive, not how the bed packs.
-    box = {key: value for key, value in config["bed"].items() if key != "clearance"}
-    parts = {"material": bed_material(material or config["material"]), "bed": box, "replicate": replicate}
+    if config["packing_seed"] == "replicate":
+        parts: dict = {"replicate": replicate}
+    else:
+        # Clearances say where vehicles drive, not how the bed packs.
+        box = {key: value for key, value in config["bed"].items() if key != "clearance"}
+        parts = {"material": bed_material(material or config["material"]), "bed": box, "replicate": replicate}
     digest = hashlib.sha256(json.dumps(parts, sort_keys=True).encode()).hexdigest()
     return int(digest[:8], 16)
 
 
-def _merged(base: dict, changes: dict) -> dict:
+def merged(base: dict, changes: dict) -> dict:
     """``base`` with ``changes`` merged in key by key (nested dicts merged, not replaced)."""
     out = copy.deepcopy(base)
     for key, value in changes.items():
         nested = isinstance(value, dict) and isinstance(out.get(key), dict)
-        out[key] = _merged(out[key], value) if nested else value
+        out[key] = merged(out[key], value) if nested else value
     return out
 
 
@@ -112,7 +117,7 @@ def set_material(config: dict, index: int, *, scaled: bool = True) -> dict:
     similarity asks, and the overlaps stay the reference's.
     """
     item = config["vehicle"]["sets"][index]
-    material = _merged(config["material"], item.get("material", {}))
+    material = merged(config["material"], item.get("material", {}))
     if scaled and config_checks.set_stiffness(config, index) == "similar":
         gravity_name = config_checks.vehicle_kind(config).law.scalar_names[2]
         factor = config_checks.set_scalars(config, index)[gravity_name]

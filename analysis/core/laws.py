@@ -240,6 +240,11 @@ def velocity_number(*, velocity: float, gravity: float, length: float) -> float:
     return velocity / math.sqrt(length * gravity)
 
 
+def sinkage_number(*, sinkage: float, length: float) -> float:
+    """``z / L``."""
+    return sinkage / length
+
+
 def froude_number(*, omega: float, gravity: float, length: float) -> float:
     """``g / (L omega^2)``, the law's rotational Froude-like group."""
     return gravity / (length * omega**2)

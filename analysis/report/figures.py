@@ -26,7 +26,7 @@ from matplotlib import ticker  # noqa: E402
 
 from analysis.core import quantities  # noqa: E402
 from analysis.core import vehicle_kinds as kinds  # noqa: E402
-from analysis.stats.seeds import seed_mean, seed_spread  # noqa: E402
+from analysis.stats.seeds import seed_mean, seed_mean_se  # noqa: E402
 
 MARKERS = "osD^v<>p*h"
 
@@ -220,17 +220,6 @@ def power_velocity_vs_rpm(summary: xr.Dataset):
         ax.grid(alpha=0.3)
     fig.tight_layout()
     return fig
-
-
-def seed_mean_se(summary: xr.Dataset, quantity: str) -> xr.DataArray:
-    """Standard error of each set's seed mean on ``(set, speed)``: from the seeds' spread with two or more.
-
-    ``sd / sqrt(n)`` over the completed seeds holds the packings' spread and the runs' own
-    noise together; with one seed only the run's own (autocorrelation-corrected) error is known.
-    """
-    _, within = seed_mean(summary, quantity)
-    n = summary[f"{quantity}_mean"].notnull().sum("seed")
-    return xr.where(n >= 2, seed_spread(summary, quantity) / np.sqrt(n), within)
 
 
 def seed_mean_errors(summary: xr.Dataset, errors: xr.Dataset, quantity: str, name: str) -> tuple:

@@ -1,4 +1,4 @@
-"""The report's HTML pages, rendered from the Jinja2 templates in ``analysis/report/templates``.
+"""The report's HTML pages and the study pages (Markdown), from the Jinja2 templates in ``templates/``.
 
 The templates hold the pages' markup and prose; the modules that write the pages
 (:mod:`analysis.report.pages`, :mod:`analysis.report.field_figures`) hand them rows of
@@ -28,10 +28,10 @@ def cell(value: Any) -> str:
 
 @cache
 def environment() -> jinja2.Environment:
-    """The templates' environment: autoescaped, undefined names an error."""
+    """The templates' environment: HTML pages autoescaped (Markdown ones not), undefined names an error."""
     env = jinja2.Environment(
         loader=jinja2.FileSystemLoader(TEMPLATES),
-        autoescape=True,
+        autoescape=jinja2.select_autoescape(["html"]),
         undefined=jinja2.StrictUndefined,
         keep_trailing_newline=True,
     )

@@ -32,3 +32,14 @@ def seed_spread(summary: xr.Dataset, name: str) -> xr.DataArray:
     if summary.sizes["seed"] < 2:
         return xr.full_like(summary[f"{name}_mean"].isel(seed=0, drop=True), np.nan)
     return summary[f"{name}_mean"].std("seed", ddof=1)
+
+
+def seed_mean_se(summary: xr.Dataset, quantity: str) -> xr.DataArray:
+    """Standard error of each set's seed mean on ``(set, speed)``: from the seeds' spread with two or more.
+
+    ``sd / sqrt(n)`` over the completed seeds holds the packings' spread and the runs' own
+    noise together; with one seed only the run's own (autocorrelation-corrected) error is known.
+    """
+    _, within = seed_mean(summary, quantity)
+    n = summary[f"{quantity}_mean"].notnull().sum("seed")
+    return xr.where(n >= 2, seed_spread(summary, quantity) / np.sqrt(n), within)

@@ -72,11 +72,15 @@ properties:
     items: {$ref: "#/$defs/positive"}
     description: "rotation speeds of the reference set's vehicle, rev/min, one run per speed, set and seed; a scaled set turns at q^1/2 r^-1/2 (screws: c^1/2 a^-1/2) times these, so the sets at one speed index share the Froude number"
   seeds:
-    description: "bed replicates: a count n (replicates 1..n) or an explicit list of replicate numbers; each replicate settles its own beds (packing seed derived from the material, the bed box and the number) and repeats every run on them"
+    description: "bed replicates: a count n (replicates 1..n) or an explicit list of replicate numbers; each replicate settles its own beds (packing seed as packing_seed says) and repeats every run on them"
     default: 1
     oneOf:
       - {type: integer, minimum: 1}
       - {type: array, minItems: 1, uniqueItems: true, items: {type: integer, minimum: 0}}
+  packing_seed:
+    enum: [material, replicate]
+    default: material
+    description: "what a replicate's random packing is drawn from. material: a hash of the bed's material (grains, their contacts, clumps), its box and the replicate number, so campaigns of other materials settle independent packings; replicate: the replicate number alone, so every campaign (and every rung of a study) draws the same initial grain positions for the same replicate whatever its stiffness, density, friction or gravity: two campaigns that are one dimensionless problem then settle one packing in the law's units, and their runs differ only in what they change (common random numbers)"
   material:
     type: object
     additionalProperties: false
@@ -200,8 +204,8 @@ properties:
               band: {type: number, minimum: 0, exclusiveMaximum: 1, default: 0.2, description: "width of the bare middle band, as a fraction of the wheel's width"}
       sets:
         type: array
-        minItems: 2
-        description: "the reference set (all scalars 1) first, then the scaled sets, each derived from the reference by the law; wheels take r, s, q, screws a, b, c"
+        minItems: 1
+        description: "the reference set (all scalars 1) first, then the scaled sets, each derived from the reference by the law; wheels take r, s, q, screws a, b, c (the reference alone measures without a comparison, as a study's rung may)"
         items:
           type: object
           additionalProperties: false

@@ -1,0 +1,165 @@
+"""The numerical axes a study steps along: what each rung changes in its campaign config.
+
+Each axis maps a rung's value onto a validated campaign config and names the variable a
+fit to the limit is made against (zero at the limit: the contact overlap over the grain
+size for stiffness, d / l for grain size, and so on).
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from analysis.campaign.config import ConfigError
+from analysis.core.clumps import CLUMP_KINDS, mean_grain_size
+from analysis.core.vehicle_kinds import kind_of
+
+
+@dataclass(frozen=True)
+class Axis:
+    """One axis: how a rung's value changes a config, and the limit variable of the fit.
+
+    ``limit_variable``: its name and units as a study dataset stores it; the value comes
+    from the rung's runs (``limit_of_run``), since some (a contact overlap) are measured.
+    """
+
+    name: str
+    long_name: str
+    units: str
+    apply: Callable[[dict, float], dict]
+    limit_name: str
+    limit_long_name: str
+    limit_of_run: Callable[[float, dict], float]
+
+
+def _young_scaled(config: dict, factor: float) -> dict:
+    out = copy.deepcopy(config)
+    materials = [
+        out["material"],
+        *(item["material"] for item in out["vehicle"]["sets"] if "material" in item),
+    ]
+    for material in materials:
+        for body in ("grain", "wheel"):
+            if "young" in material.get(body, {}):
+                material[body]["young"] *= factor
+    return out
+
+
+def _unchanged(factor: float) -> bool:
+    """A factor of one but for rounding: the base's rung is the base itself, so its runs are the base's."""
+    return math.isclose(factor, 1.0, rel_tol=1e-12)
+
+
+def _length_key(config: dict) -> str:
+    return kind_of(config["vehicle"]["kind"]).law.length_key
+
+
+def _slab_scaled(config: dict, factor: float) -> dict:
+    """A periodic slab ``factor`` times as wide, its wheel's width and mass with it (M / w kept)."""
+    out = copy.deepcopy(config)
+    if _unchanged(factor):
+        return out
+    out["bed"]["width"] *= factor
+    out["vehicle"]["width"] *= factor
+    out["vehicle"]["mass"] *= factor
+    return out
+
+
+def _require_slab(config: dict, axis: str) -> None:
+    if config["bed"]["lateral"] != "periodic" or config["vehicle"]["kind"] != "wheel":
+        raise ConfigError(
+            f"study key axis.name: {axis} needs a wheel on a periodic slab (bed.lateral: periodic)"
+        )
+
+
+def _grain_size(config: dict, length_in_grains: float) -> dict:
+    grain = mean_grain_size(config["material"]["clumps"])
+    factor = config["vehicle"][_length_key(config)] / length_in_grains / grain
+    out = copy.deepcopy(config)
+    if _unchanged(factor):
+        return out
+    for kind in CLUMP_KINDS:
+        out["material"]["clumps"][f"{kind}_size"] *= factor
+    # A slab keeps its grains across: its width is not confounded with the grain size.
+    return _slab_scaled(out, factor) if out["bed"]["lateral"] == "periodic" else out
+
+
+def _slab_width(config: dict, width_in_grains: float) -> dict:
+    _require_slab(config, "slab_width")
+    grain = mean_grain_size(config["material"]["clumps"])
+    return _slab_scaled(config, width_in_grains * grain / config["bed"]["width"])
+
+
+def _window_turns(config: dict, turns: float) -> dict:
+    sim = config["simulation"]
+    if "turns" not in sim["steady_start"] or "turns" not in sim["drive"]:
+        raise ConfigError(
+            "study key axis.name: window_turns needs simulation.drive and simulation.steady_start in turns"
+        )
+    out = copy.deepcopy(config)
+    out["simulation"]["drive"] = {"turns": sim["steady_start"]["turns"] + turns}
+    return out
+
+
+def _timestep_safety(config: dict, safety: float) -> dict:
+    out = copy.deepcopy(config)
+    out["simulation"]["timestep_safety"] = safety
+    return out
+
+
+def _overlap_over_grain(value: float, run: dict) -> float:
+    return run["bed_mean_overlap"] / run["grain_size"]
+
+
+AXES = {
+    axis.name: axis
+    for axis in (
+        Axis(
+            "stiffness",
+            "factor on every Young's modulus",
+            "1",
+            _young_scaled,
+            "mean_overlap_number",
+            "mean grain contact overlap of the settled bed over the mean grain size",
+            _overlap_over_grain,
+        ),
+        Axis(
+            "grain_size",
+            "vehicle length over the mean grain size",
+            "1",
+            _grain_size,
+            "grain_over_length",
+            "mean grain size over the vehicle length",
+            lambda value, run: 1 / value,
+        ),
+        Axis(
+            "slab_width",
+            "slab width over the mean grain size",
+            "1",
+            _slab_width,
+            "grain_over_slab_width",
+            "mean grain size over the slab width",
+            lambda value, run: 1 / value,
+        ),
+        Axis(
+            "window_turns",
+            "averaging window",
+            "turns",
+            _window_turns,
+            "inverse_window_turns",
+            "one over the averaging window in turns",
+            lambda value, run: 1 / value,
+        ),
+        Axis(
+            "timestep_safety",
+            "time step over the P-wave time step",
+            "1",
+            _timestep_safety,
+            "timestep_safety",
+            "time step over the P-wave time step",
+            lambda value, run: value,
+        ),
+    )
+}

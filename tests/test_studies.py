@@ -1,0 +1,196 @@
+"""Convergence studies: the axes, the study config, the verdicts, and a tiny study run end to end."""
+
+from __future__ import annotations
+
+import copy
+import json
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+import xarray as xr
+import yaml
+
+from analysis.campaign import config as config_module
+from analysis.campaign.config import ConfigError
+from analysis.core.clumps import mean_grain_size
+from analysis.datasets.cf import checker_failures
+from analysis.stats.uncertainty import PairedError, student_t_quantile
+from analysis.studies import convergence
+from analysis.studies.axes import AXES
+from analysis.studies.config import load_study
+from tests.helpers import ROOT, TINY_CONFIG, yade_available
+
+
+def _write_study(tmp_path, base: dict, **study) -> object:
+    (tmp_path / "base.yaml").write_text(yaml.safe_dump(base))
+    path = tmp_path / "study.yaml"
+    path.write_text(yaml.safe_dump({"study": "tiny", "base": "base.yaml", **study}))
+    return path
+
+
+def _slab(config: dict) -> dict:
+    slab = copy.deepcopy(config)
+    slab["bed"].update(lateral="periodic", width=0.0465)
+    slab["vehicle"].update(width=0.0465, outline={"type": "smooth"})
+    return slab
+
+
+def test_the_stiffness_axis_scales_every_youngs_modulus_and_nothing_else(tiny_config):
+    config = config_module.validate(tiny_config)
+    scaled = AXES["stiffness"].apply(config, 6.0)
+    for body in ("grain", "wheel"):
+        assert scaled["material"][body]["young"] == 6.0 * config["material"][body]["young"]
+    scaled["material"]["grain"]["young"] = config["material"]["grain"]["young"]
+    scaled["material"]["wheel"]["young"] = config["material"]["wheel"]["young"]
+    assert scaled == config
+
+
+def test_the_grain_size_axis_keeps_the_vehicle_and_a_slab_its_grains_across():
+    config = config_module.validate(_slab(TINY_CONFIG))
+    finer = AXES["grain_size"].apply(
+        config, 2 * config["vehicle"]["diameter"] / mean_grain_size(config["material"]["clumps"])
+    )
+    assert mean_grain_size(finer["material"]["clumps"]) == pytest.approx(
+        mean_grain_size(config["material"]["clumps"]) / 2
+    )
+    assert finer["vehicle"]["diameter"] == config["vehicle"]["diameter"]
+    assert finer["bed"]["width"] == pytest.approx(config["bed"]["width"] / 2)
+    assert finer["vehicle"]["mass"] / finer["vehicle"]["width"] == pytest.approx(
+        config["vehicle"]["mass"] / config["vehicle"]["width"]
+    )
+    same = AXES["grain_size"].apply(
+        config, config["vehicle"]["diameter"] / mean_grain_size(config["material"]["clumps"])
+    )
+    assert same == config  # the base's own rung is the base, to the bit
+
+
+def test_the_slab_width_axis_widens_the_slab_and_wheel_with_m_over_w_kept():
+    config = config_module.validate(_slab(TINY_CONFIG))
+    grain = mean_grain_size(config["material"]["clumps"])
+    wider = AXES["slab_width"].apply(config, 6)
+    assert (
+        wider["bed"]["width"] == pytest.approx(6 * grain)
+        and wider["vehicle"]["width"] == wider["bed"]["width"]
+    )
+    assert wider["vehicle"]["mass"] / wider["vehicle"]["width"] == pytest.approx(
+        config["vehicle"]["mass"] / config["vehicle"]["width"]
+    )
+    with pytest.raises(ConfigError, match="axis.name: slab_width needs a wheel on a periodic slab"):
+        AXES["slab_width"].apply(config_module.validate(TINY_CONFIG), 6)
+
+
+def test_a_study_names_the_offending_key_before_anything_runs(tmp_path):
+    with pytest.raises(ConfigError, match=r"study key axis.name"):
+        load_study(_write_study(tmp_path, TINY_CONFIG, axis={"name": "colour", "rungs": [1, 2]}))
+    with pytest.raises(ConfigError, match=r"study key axis.rungs"):
+        load_study(_write_study(tmp_path, TINY_CONFIG, axis={"name": "stiffness", "rungs": [1]}))
+    with pytest.raises(ConfigError, match=r"rung 3 of axis slab_width: .*periodic slab"):
+        load_study(_write_study(tmp_path, TINY_CONFIG, axis={"name": "slab_width", "rungs": [3, 6]}))
+    # A rung the campaign checks refuse (a timestep safety above the schema's maximum) names its key.
+    with pytest.raises(
+        ConfigError, match=r"rung 5 of axis timestep_safety: config key simulation.timestep_safety"
+    ):
+        load_study(_write_study(tmp_path, TINY_CONFIG, axis={"name": "timestep_safety", "rungs": [1, 5]}))
+
+
+def test_every_rung_draws_its_packing_by_replicate(tmp_path):
+    study = load_study(_write_study(tmp_path, TINY_CONFIG, axis={"name": "stiffness", "rungs": [1, 4]}))
+    seeds = [{bed["replicate"]: bed["seed"] for bed in rung.campaign.beds.values()} for rung in study.rungs]
+    assert seeds[0] == seeds[1]
+    assert [rung.name for rung in study.rungs] == ["tiny-stiffness1", "tiny-stiffness4"]
+
+
+def _step(error: float, u: float, seeds: int = 3) -> PairedError:
+    return PairedError(error, u, student_t_quantile(0.975, seeds - 1) * u, u, seeds, ())
+
+
+def test_the_verdict_says_converged_only_when_every_later_interval_is_inside_the_tolerance():
+    t = 0.05
+    # 4.303 * 0.005 = 0.0215: inside +-5 % with a change of 2 %, outside with 3 %.
+    assert convergence.verdict([_step(0.20, 0.01), _step(0.02, 0.005)], t) == convergence.Verdict(
+        "converged", 1
+    )
+    assert convergence.verdict([_step(0.01, 0.001), _step(0.02, 0.005)], t) == convergence.Verdict(
+        "converged", 0
+    )
+    assert convergence.verdict([_step(0.01, 0.001), _step(0.03, 0.005)], t).state == "not converged"
+    assert convergence.verdict([_step(0.02, 0.05)], t).state == "unresolved"  # noisy seeds tell nothing
+
+
+def test_the_fit_to_the_limit_recovers_a_line_and_needs_three_rungs():
+    x = np.array([0.02, 0.01, 0.005])
+    fit = convergence.fit_to_limit(x, 3.0 - 10.0 * x, np.full(3, 0.01))
+    assert fit is not None and fit.limit == pytest.approx(3.0) and fit.slope == pytest.approx(-10.0)
+    assert fit.reduced_chi2 == pytest.approx(0.0, abs=1e-12) and 0 < fit.limit_u < 0.05
+    assert convergence.fit_to_limit(x[:2], 3.0 - 10.0 * x[:2], np.full(2, 0.01)) is None
+
+
+pytestmark_yade = pytest.mark.skipif(not yade_available(), reason="YADE not installed")
+
+
+@pytest.mark.yade
+@pytestmark_yade
+def test_a_tiny_study_runs_end_to_end_records_its_runs_and_runs_nothing_twice(tmp_path):
+    base = copy.deepcopy(TINY_CONFIG)
+    base["seeds"] = 2
+    base["vehicle"]["sets"] = [{"name": "1", "r": 1, "s": 1}, {"name": "heavy", "r": 1, "s": 1.4}]
+    base["simulation"].update(drive={"tau": 1.2}, steady_start={"tau": 0.4}, threads=1)
+    base["simulation"]["early_stop"]["enabled"] = False
+    base["fields"] = {"enabled": False}
+    path = _write_study(
+        tmp_path, base, axis={"name": "stiffness", "rungs": [1, 4]}, description="A tiny study."
+    )
+    records = tmp_path / "records"
+    command = [sys.executable, "-m", "workflows.study", "run", str(path), "--cores", "2"]
+    command += ["--workdir", str(tmp_path), "--records", str(records)]
+    first = subprocess.run(command, cwd=ROOT, capture_output=True, text=True, check=False)
+    assert first.returncode == 0, first.stderr[-3000:]
+    recorded = sorted(p.parent.relative_to(records).as_posix() for p in records.glob("tiny/*/*/summary.json"))
+    assert len(recorded) == 8 and "tiny/stiffness4/setheavy_speed1_seed2" in recorded
+    out = tmp_path / "results" / "studies" / "tiny"
+    assert checker_failures(out / "study.nc") == []
+    with xr.open_dataset(out / "study.nc") as ds:
+        ds = ds.load()
+    assert list(ds["rung"].values) == [1.0, 4.0] and ds.attrs["axis"] == "stiffness"
+    reference = ds.sel(set="1", speed=1)
+    # kappa is the rung's factor times the base's; stiffer grains overlap less.
+    assert float(reference["kappa"].sel(rung=4.0).mean()) == pytest.approx(
+        4 * float(reference["kappa"].sel(rung=1.0).mean())
+    )
+    overlap = reference["limit_variable"].mean("seed")
+    assert float(overlap.sel(rung=4.0)) < float(overlap.sel(rung=1.0))
+    for number in ("power_number", "velocity_number", "sinkage_number"):
+        runs = reference[f"{number}_mean"].values
+        assert np.isfinite(runs).all()
+        # The change is the paired ratio of the two rungs' seed means, less one.
+        expected = runs[1].mean() / runs[0].mean() - 1
+        assert float(reference[f"{number}_change"].isel(step=0)) == pytest.approx(expected, rel=1e-12)
+        assert float(reference[f"{number}_change_ci95"].isel(step=0)) > 0
+        assert str(reference[f"{number}_verdict"].values)
+        assert math.isfinite(float(ds[f"{number}_error"].sel(set="heavy", speed=1, rung=4.0)))
+    page = (out / "index.md").read_text()
+    assert (
+        "A tiny study." in page
+        and "stiffness1 → stiffness4" in page
+        and (out / "tiny.png").stat().st_size > 0
+    )
+    # Everything is recorded: a second run runs no rung (and a fresh work folder needs none).
+    again = subprocess.run(
+        [*command[:-4], "--workdir", str(tmp_path / "elsewhere"), "--records", str(records)],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert again.returncode == 0, again.stderr[-3000:]
+    assert again.stdout.count("every run recorded") == 2 and "run(s) to run" not in again.stdout
+    # A record made with other run parameters is refused, naming them.
+    params = records / "tiny" / "stiffness4" / "set1_speed1_seed1" / "run.params.json"
+    changed = json.loads(params.read_text())
+    changed["rpm"] = 31
+    params.write_text(json.dumps(changed))
+    refused = subprocess.run(command, cwd=ROOT, capture_output=True, text=True, check=False)
+    assert refused.returncode != 0 and "recorded with other run parameters (rpm)" in refused.stderr
