@@ -171,6 +171,10 @@ def test_a_tiny_study_runs_end_to_end_records_its_runs_and_runs_nothing_twice(tm
         assert float(reference[f"{number}_change_ci95"].isel(step=0)) > 0
         assert str(reference[f"{number}_verdict"].values)
         assert math.isfinite(float(ds[f"{number}_error"].sel(set="heavy", speed=1, rung=4.0)))
+    # A finished study records the range it found converged (none here: two seeds tell little).
+    converged = json.loads((records / "tiny" / "converged.json").read_text())
+    assert converged["axis"] == "stiffness" and len(converged["rungs"]) == 2
+    assert converged["rungs"][1] == pytest.approx(4 * converged["rungs"][0])
     page = (out / "index.md").read_text()
     assert (
         "A tiny study." in page
@@ -194,3 +198,56 @@ def test_a_tiny_study_runs_end_to_end_records_its_runs_and_runs_nothing_twice(tm
     params.write_text(json.dumps(changed))
     refused = subprocess.run(command, cwd=ROOT, capture_output=True, text=True, check=False)
     assert refused.returncode != 0 and "recorded with other run parameters (rpm)" in refused.stderr
+
+
+def _converged(records, **fields) -> None:
+    record = {
+        "study": "stiffness",
+        "axis": "stiffness",
+        "rungs": [1.5e4, 9.1e4, 5.5e5],
+        "converged_from": 9.0e4,
+        "tolerance": 0.05,
+        "verdicts": ["power_number: converged within ±5% from stiffness6"],
+        "date": "2026-12-25",
+        "git_revision": "abc",
+        **fields,
+    }
+    (records / record["study"]).mkdir(parents=True, exist_ok=True)
+    (records / record["study"] / "converged.json").write_text(json.dumps(record))
+
+
+def test_a_campaign_softer_than_a_studys_converged_range_is_flagged_and_a_stiffer_one_is_not(
+    tmp_path, monkeypatch, capsys
+):
+    from analysis.campaign import converged_ranges
+    from analysis.campaign.expand import load
+    from workflows import describe
+
+    _converged(tmp_path)
+    campaign = load(
+        ROOT / "config" / "config.yaml"
+    )  # kappa 1.5e4 on Earth and its control, 9.1e4 on the Moon
+    notes = converged_ranges.convergence_notes(campaign.config, campaign.sets, tmp_path)
+    assert len(notes) == 1
+    assert "1 1.52e+04" in notes[0] and "moon-similar 1.52e+04" in notes[0] and "moon 9" not in notes[0]
+    assert (
+        "study stiffness (2026-12-25, docs/studies/stiffness.md)" in notes[0] and "at least 9e+04" in notes[0]
+    )
+    stiff = copy.deepcopy(campaign.config)
+    for body in ("grain", "wheel"):
+        stiff["material"][body]["young"] *= 6
+    stiffer = load_config_dict(stiff)
+    assert converged_ranges.convergence_notes(stiffer.config, stiffer.sets, tmp_path) == []
+    _converged(tmp_path, converged_from=None, verdicts=["power_number: not converged"])
+    (note,) = converged_ranges.convergence_notes(stiffer.config, stiffer.sets, tmp_path)
+    assert "found no converged rung up to 5.5e+05" in note
+    # describe check says the same, before anything runs.
+    monkeypatch.setattr(converged_ranges, "RECORDS", tmp_path)
+    assert describe.main(["check", str(ROOT / "config" / "config.yaml")]) == 0
+    assert "note: kappa = E / (rho g d)" in capsys.readouterr().out
+
+
+def load_config_dict(config: dict):
+    from analysis.campaign.expand import expand
+
+    return expand(config_module.validate(config))

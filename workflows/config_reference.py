@@ -1,4 +1,4 @@
-"""``python -m workflows.config_reference [--check]``: docs/config.md, the campaign config reference.
+"""``python -m workflows.config_reference [--check]``: docs/config.md, the campaign and study configs.
 
 Every key a campaign config can set, with its type, default and meaning, is rendered
 from the config schema (``workflows/schemas/config.schema.yaml``), whose descriptions
@@ -18,6 +18,8 @@ import sys
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
 from pathlib import Path
+
+import yaml
 
 from analysis.campaign import config as config_module
 
@@ -264,6 +266,26 @@ def render(schema: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
+STUDY_SCHEMA_FILE = Path("workflows") / "schemas" / "study.schema.yaml"
+
+
+def render_study(schema: dict) -> str:
+    """The Markdown reference of the study config ``schema``: one table of its keys."""
+    lines = [
+        "",
+        "# Study config reference",
+        "",
+        f"A study config (`make study STUDY=...`, `workflows/study.py`) is validated against "
+        f"`{STUDY_SCHEMA_FILE}`, and each rung's campaign against the campaign schema above, before "
+        "anything runs; a bad key stops it with a message naming the key (or the rung and the key).",
+        "",
+        "| key | type | default | meaning |",
+        "| --- | --- | --- | --- |",
+    ]
+    lines += [_row(prop, schema) for prop in iter_properties(schema)]
+    return "\n".join(lines) + "\n"
+
+
 def main(argv: list[str] | None = None) -> int:
     """Write docs/config.md, or with ``--check`` exit 1 when it is not what the schema gives."""
     parser = argparse.ArgumentParser(prog=COMMAND, description=__doc__.splitlines()[0])
@@ -272,6 +294,7 @@ def main(argv: list[str] | None = None) -> int:
     )
     args = parser.parse_args(argv)
     text = render(config_module.load_schema())
+    text += render_study(yaml.safe_load((ROOT / STUDY_SCHEMA_FILE).read_text()))
     shown = OUTPUT.relative_to(ROOT) if OUTPUT.is_relative_to(ROOT) else OUTPUT
     if args.check:
         current = OUTPUT.read_text() if OUTPUT.exists() else None

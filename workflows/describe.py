@@ -1,7 +1,8 @@
 """``python -m workflows.describe name|check|runs|cost CONFIG``: a campaign or study config, before it runs.
 
 ``name`` prints the campaign name (its results go to ``results/<name>/``),
-``check`` validates and expands it and prints how many beds and runs it has,
+``check`` validates and expands it and prints how many beds and runs it has (and a note
+where it falls outside a range a convergence study found converged),
 ``runs`` lists its run ids, ``cost`` what it would cost (the cost model's upper
 bounds, :mod:`analysis.campaign.cost`): the same config reading and expansion as the
 workflow's, so the two always agree. A study config (one naming a ``study``,
@@ -14,6 +15,7 @@ import sys
 
 from analysis.campaign import cost
 from analysis.campaign.config import ConfigError, read_config_file
+from analysis.campaign.converged_ranges import convergence_notes
 from analysis.campaign.expand import Campaign, load
 from analysis.studies.config import Study, is_study, load_study
 
@@ -78,6 +80,8 @@ def main(argv: list[str] | None = None) -> int:
         print(campaign.name)
     elif argv[0] == "check":
         print(f"{argv[1]}: campaign {campaign.name}: {len(campaign.beds)} beds, {len(campaign.runs)} runs")
+        for note in convergence_notes(campaign.config, campaign.sets):
+            print(f"note: {note}")
     elif argv[0] == "cost":
         print("\n".join(cost_lines(campaign)))
     else:

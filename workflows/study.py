@@ -20,14 +20,14 @@ import subprocess
 import sys
 from pathlib import Path
 
-from analysis.campaign import failures
+from analysis.campaign import converged_ranges, failures
 from analysis.campaign.config import ConfigError
 from analysis.campaign.expand import Campaign
 from analysis.datasets.cf import checker_failures
 from analysis.datasets.summary import write_netcdf
 from analysis.studies import page
 from analysis.studies.config import Study, load_study, write_rung_configs
-from analysis.studies.dataset import study_dataset
+from analysis.studies.dataset import converged_record, finished, study_dataset
 from studies import records
 from workflows.describe import study_lines
 
@@ -161,6 +161,9 @@ def collect(
     problems = checker_failures(out / "study.nc")
     if problems:
         raise RuntimeError(f"{out / 'study.nc'} fails the CF check: {problems}")
+    if finished(ds):
+        record = converged_record(study, ds)
+        (records_root / study.name / converged_ranges.FILE).write_text(json.dumps(record, indent=1) + "\n")
     figure = f"{study.name}.png"
     page.figure(ds, out / figure)
     command = command or f"make study STUDY={study.path}"

@@ -5,8 +5,9 @@ shallow sinkage (spec section 4), windows that are not steady, errors resting on
 one seed or on runs short of their tolerance, bihelix treads whose helix angle
 the scaling changes, vehicles that drove before carrying their weight, grousers
 spaced wider than the spec's criterion, the windows' own notes
-(:func:`analysis.comparisons.averaging_windows.window_notes`),
-and failed runs.
+(:func:`analysis.comparisons.averaging_windows.window_notes`), a stiffness, grain size,
+slab width, window or time step outside what a convergence study found converged
+(:mod:`analysis.campaign.converged_ranges`), and failed runs.
 """
 
 from __future__ import annotations
@@ -16,6 +17,8 @@ import math
 
 import xarray as xr
 
+from analysis.campaign.converged_ranges import convergence_notes
+from analysis.campaign.expand import derive_sets
 from analysis.comparisons.averaging_windows import window_notes
 from analysis.core.law_assumptions import helix_tangent_factor
 
@@ -101,6 +104,9 @@ def validity_notes(
                 "measured slip and sinkage: the rim meets soil before the next grouser."
             )
     notes.extend(window_notes(summary))
+    config = json.loads(summary.attrs.get("campaign_config") or "{}")
+    if config:
+        notes.extend(convergence_notes(config, derive_sets(config)))
     failed = failed_runs(summary)
     if failed:
         notes.append(

@@ -240,3 +240,30 @@ def finished(ds: xr.Dataset) -> bool:
     """Whether every run of the study is recorded."""
     first = next(iter(name for name in ds.data_vars if name.endswith("_number_mean")))
     return bool(np.isfinite(ds[first].values).all())
+
+
+def converged_record(study: Study, ds: xr.Dataset) -> dict:
+    """What a campaign is judged by (``analysis.campaign.converged_ranges``): the study's
+    measure at each rung and the value from which every followed quantity of every set and
+    speed converged (None when one did not)."""
+    if study.axis.name == "stiffness":
+        measures = [float(v) for v in ds["kappa"].isel(set=0).mean(("speed", "seed")).values]
+    else:
+        measures = [float(v) for v in ds["rung"].values]
+    numbers = [NUMBERS[q][0] for q in study.config["quantities"]]
+    froms = np.concatenate([ds[f"{n}_converged_from"].values.ravel() for n in numbers])
+    verdicts = sorted({f"{n}: {v}" for n in numbers for v in np.ravel(ds[f"{n}_verdict"].values)})
+    converged_from = None
+    if np.isfinite(froms).all():
+        latest = max(list(ds["rung"].values).index(v) for v in froms)
+        converged_from = measures[latest]
+    return {
+        "study": study.name,
+        "axis": study.axis.name,
+        "rungs": measures,
+        "converged_from": converged_from,
+        "tolerance": study.config["tolerance"],
+        "verdicts": verdicts,
+        "date": ds.attrs["date_created"][:10],
+        "git_revision": ds.attrs["git_revision"],
+    }
