@@ -10,6 +10,10 @@
 # q (moon-similar: the reference's own dimensionless problem, whose error must be
 # consistent with zero). With one seed the seed-to-seed spread is unknown: the
 # report says so beside every error.
+# Where it stands numerically: kappa = E / (rho g d) about 1.5e4 on Earth and 9.1e4 on the
+# Moon, the wheel 8 grains across, the slab 3 grains wide; the convergence studies of
+# config/studies/ measure whether its answer has stopped moving with each
+# (docs/convergence.md), and `describe check` notes where it falls outside a converged range.
 campaign: default
 gravity: 9.81
 rpm: [80]

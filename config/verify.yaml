@@ -13,6 +13,10 @@
 # (s != 1 at r = 1) is left out: on a slab it is, per unit width, the reference
 # itself (the law holds trivially). Each run: 1 turn of transient, then a window of
 # exactly 2 turns (early stop off: every set is averaged over the same turns).
+# Where it stands numerically: kappa = E / (rho g d) about 1.5e4 on Earth and 9.1e4 on the
+# Moon, the wheel 8 grains across, the slab 3 grains wide; the convergence studies of
+# config/studies/ measure whether its answer has stopped moving with each
+# (docs/convergence.md), and `describe check` notes where it falls outside a converged range.
 campaign: verify
 gravity: 9.81
 rpm: [40, 80]

@@ -19,6 +19,8 @@ import json
 import shutil
 from pathlib import Path
 
+from analysis.campaign import failures
+
 ROOT = Path(__file__).resolve().parents[1]
 RECORDS = ROOT / "studies" / "records"
 # The files a study's tables read of a finished run, and what it derived from the series.
@@ -73,9 +75,20 @@ WHERE_KEYS = frozenset(
 )
 
 
-def stale_keys(record: Path, run: dict) -> list[str]:
-    """The parameters in which ``record``'s run differs from ``run`` (where each ran aside)."""
-    recorded = json.loads((record / "run.params.json").read_text())
+def whole(record: Path) -> bool:
+    """Whether ``record`` holds a finished, successful run: every kept file, and a summary that
+    is not a failure record."""
+    if not all((record / name).exists() for name in KEPT):
+        return False
+    return not failures.is_failed(json.loads((record / "summary.json").read_text()))
+
+
+def stale_keys(record: Path, run: dict, params_file: str = "run.params.json") -> list[str]:
+    """The parameters in which ``record``'s run differs from ``run`` (where each ran aside).
+
+    ``params_file``: the name its parameters have there (a campaign's run folder: ``params.json``).
+    """
+    recorded = json.loads((record / params_file).read_text())
     wanted = json.loads(json.dumps(run))
     keys = (set(recorded) | set(wanted)) - WHERE_KEYS
     return sorted(key for key in keys if recorded.get(key) != wanted.get(key))

@@ -88,7 +88,7 @@ TINY_ROWS = [
 
 
 def test_docs_config_md_is_what_the_schema_renders():
-    expected = config_reference.render(config_module.load_schema())
+    expected = config_reference.reference_text()
     output = config_reference.OUTPUT
     current = output.read_text() if output.exists() else ""
     assert current == expected, (
@@ -165,5 +165,5 @@ def test_check_names_the_stale_file_and_the_command(tmp_path, monkeypatch, capsy
     assert config_reference.main(["--check"]) == 1
     assert config_reference.COMMAND in capsys.readouterr().err
     assert config_reference.main([]) == 0
-    assert output.read_text() == config_reference.render(config_module.load_schema())
+    assert output.read_text() == config_reference.reference_text()
     assert config_reference.main(["--check"]) == 0

@@ -25,6 +25,8 @@ from tests.helpers import ROOT, TINY_CONFIG, yade_available
 
 
 def _write_study(tmp_path, base: dict, **study) -> object:
+    base = copy.deepcopy(base)
+    base["simulation"].setdefault("early_stop", {}).setdefault("enabled", False)
     (tmp_path / "base.yaml").write_text(yaml.safe_dump(base))
     path = tmp_path / "study.yaml"
     path.write_text(yaml.safe_dump({"study": "tiny", "base": "base.yaml", **study}))
@@ -93,7 +95,18 @@ def test_a_study_names_the_offending_key_before_anything_runs(tmp_path):
     with pytest.raises(
         ConfigError, match=r"rung 5 of axis timestep_safety: config key simulation.timestep_safety"
     ):
-        load_study(_write_study(tmp_path, TINY_CONFIG, axis={"name": "timestep_safety", "rungs": [1, 5]}))
+        load_study(_write_study(tmp_path, TINY_CONFIG, axis={"name": "timestep_safety", "rungs": [5, 1]}))
+
+
+def test_a_study_refuses_rungs_out_of_order_and_runs_that_stop_early(tmp_path):
+    with pytest.raises(ConfigError, match=r"study key axis.rungs: stiffness rungs .* must increase"):
+        load_study(_write_study(tmp_path, TINY_CONFIG, axis={"name": "stiffness", "rungs": [6, 1]}))
+    with pytest.raises(ConfigError, match=r"timestep_safety rungs .* must decrease"):
+        load_study(_write_study(tmp_path, TINY_CONFIG, axis={"name": "timestep_safety", "rungs": [0.5, 1]}))
+    stopping = copy.deepcopy(TINY_CONFIG)
+    stopping["simulation"]["early_stop"]["enabled"] = True
+    with pytest.raises(ConfigError, match=r"simulation.early_stop.enabled must be false in a study"):
+        load_study(_write_study(tmp_path, stopping, axis={"name": "stiffness", "rungs": [1, 6]}))
 
 
 def test_every_rung_draws_its_packing_by_replicate(tmp_path):
@@ -110,22 +123,40 @@ def _step(error: float, u: float, seeds: int = 3) -> PairedError:
 def test_the_verdict_says_converged_only_when_every_later_interval_is_inside_the_tolerance():
     t = 0.05
     # 4.303 * 0.005 = 0.0215: inside +-5 % with a change of 2 %, outside with 3 %.
-    assert convergence.verdict([_step(0.20, 0.01), _step(0.02, 0.005)], t) == convergence.Verdict(
+    small, big, tiny = _step(0.02, 0.005), _step(0.20, 0.01), _step(0.01, 0.001)
+    assert convergence.verdict([big, small], [_step(0.22, 0.01), small], t) == convergence.Verdict(
         "converged", 1
     )
-    assert convergence.verdict([_step(0.01, 0.001), _step(0.02, 0.005)], t) == convergence.Verdict(
+    assert convergence.verdict([tiny, small], [_step(0.03, 0.004), small], t) == convergence.Verdict(
         "converged", 0
     )
-    assert convergence.verdict([_step(0.01, 0.001), _step(0.03, 0.005)], t).state == "not converged"
-    assert convergence.verdict([_step(0.02, 0.05)], t).state == "unresolved"  # noisy seeds tell nothing
+    late = _step(0.03, 0.005)
+    assert convergence.verdict([tiny, late], [_step(0.04, 0.005), late], t).state == "not converged"
+    assert (
+        convergence.verdict([_step(0.02, 0.05)], [_step(0.02, 0.05)], t).state == "unresolved"
+    )  # noisy seeds
 
 
-def test_the_fit_to_the_limit_recovers_a_line_and_needs_three_rungs():
-    x = np.array([0.02, 0.01, 0.005])
-    fit = convergence.fit_to_limit(x, 3.0 - 10.0 * x, np.full(3, 0.01))
-    assert fit is not None and fit.limit == pytest.approx(3.0) and fit.slope == pytest.approx(-10.0)
-    assert fit.reduced_chi2 == pytest.approx(0.0, abs=1e-12) and 0 < fit.limit_u < 0.05
-    assert convergence.fit_to_limit(x[:2], 3.0 - 10.0 * x[:2], np.full(2, 0.01)) is None
+def test_small_steps_the_same_way_do_not_add_up_to_a_converged_verdict():
+    step = _step(0.02, 0.002)  # each step inside +-5 %, but 2 % four times over is 8 %
+    whole = [_step(0.082, 0.004), _step(0.061, 0.003), _step(0.04, 0.002), step]
+    assert convergence.verdict([step] * 4, whole, 0.05) == convergence.Verdict("converged", 2)
+
+
+def test_one_seed_is_never_converged_nor_resolved():
+    for change in (0.035, 0.5):
+        one = PairedError(change, 0.0029, math.nan, 0.0029, 1, (change,))
+        assert convergence.verdict([one], [one], 0.05).state == "unresolved"
+
+
+def test_the_fit_to_the_limit_averages_each_seeds_intercept_and_needs_three_rungs():
+    x = np.array([[0.02, 0.021], [0.01, 0.011], [0.005, 0.0052]])
+    values = np.column_stack([3.0 - 10.0 * x[:, 0], 3.2 - 10.0 * x[:, 1]])
+    fit = convergence.fit_to_limit(x, values)
+    assert fit is not None and fit.limit == pytest.approx(3.1) and fit.slope == pytest.approx(-10.0)
+    assert fit.seeds == 2 and fit.limit_u == pytest.approx(0.1)
+    assert fit.limit_ci95 == pytest.approx(student_t_quantile(0.975, 1) * 0.1)
+    assert convergence.fit_to_limit(x[:2], values[:2]) is None
 
 
 pytestmark_yade = pytest.mark.skipif(not yade_available(), reason="YADE not installed")
@@ -137,7 +168,7 @@ def test_a_tiny_study_runs_end_to_end_records_its_runs_and_runs_nothing_twice(tm
     base = copy.deepcopy(TINY_CONFIG)
     base["seeds"] = 2
     base["vehicle"]["sets"] = [{"name": "1", "r": 1, "s": 1}, {"name": "heavy", "r": 1, "s": 1.4}]
-    base["simulation"].update(drive={"tau": 1.2}, steady_start={"tau": 0.4}, threads=1)
+    base["simulation"].update(drive={"tau": 1.0}, steady_start={"tau": 0.3}, threads=1)
     base["simulation"]["early_stop"]["enabled"] = False
     base["fields"] = {"enabled": False}
     path = _write_study(
@@ -204,8 +235,8 @@ def _converged(records, **fields) -> None:
     record = {
         "study": "stiffness",
         "axis": "stiffness",
-        "rungs": [1.5e4, 9.1e4, 5.5e5],
-        "converged_from": 9.0e4,
+        "rungs": [1.9e3, 1.14e4, 6.86e4],
+        "converged_from": 1.1e4,
         "tolerance": 0.05,
         "verdicts": ["power_number: converged within ±5% from stiffness6"],
         "date": "2026-12-25",
@@ -224,15 +255,13 @@ def test_a_campaign_softer_than_a_studys_converged_range_is_flagged_and_a_stiffe
     from workflows import describe
 
     _converged(tmp_path)
-    campaign = load(
-        ROOT / "config" / "config.yaml"
-    )  # kappa 1.5e4 on Earth and its control, 9.1e4 on the Moon
+    # E / (rho g l) 1.9e3 on Earth and in its control, 1.14e4 on the Moon.
+    campaign = load(ROOT / "config" / "config.yaml")
     notes = converged_ranges.convergence_notes(campaign.config, campaign.sets, tmp_path)
     assert len(notes) == 1
-    assert "1 1.52e+04" in notes[0] and "moon-similar 1.52e+04" in notes[0] and "moon 9" not in notes[0]
-    assert (
-        "study stiffness (2026-12-25, docs/studies/stiffness.md)" in notes[0] and "at least 9e+04" in notes[0]
-    )
+    assert "1 1.91e+03" in notes[0] and "moon-similar 1.91e+03" in notes[0] and "moon 1" not in notes[0]
+    assert "study stiffness (2026-12-25, docs/studies/stiffness.md)" in notes[0]
+    assert "at least 1.1e+04" in notes[0]
     stiff = copy.deepcopy(campaign.config)
     for body in ("grain", "wheel"):
         stiff["material"][body]["young"] *= 6
@@ -240,11 +269,11 @@ def test_a_campaign_softer_than_a_studys_converged_range_is_flagged_and_a_stiffe
     assert converged_ranges.convergence_notes(stiffer.config, stiffer.sets, tmp_path) == []
     _converged(tmp_path, converged_from=None, verdicts=["power_number: not converged"])
     (note,) = converged_ranges.convergence_notes(stiffer.config, stiffer.sets, tmp_path)
-    assert "found no converged rung up to 5.5e+05" in note
+    assert "found no converged rung up to 6.86e+04" in note
     # describe check says the same, before anything runs.
     monkeypatch.setattr(converged_ranges, "RECORDS", tmp_path)
     assert describe.main(["check", str(ROOT / "config" / "config.yaml")]) == 0
-    assert "note: kappa = E / (rho g d)" in capsys.readouterr().out
+    assert "note: grain stiffness at the vehicle's scale E / (rho g l)" in capsys.readouterr().out
 
 
 def load_config_dict(config: dict):

@@ -286,6 +286,12 @@ def render_study(schema: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
+def reference_text() -> str:
+    """docs/config.md as the schemas give it now: the campaign config's keys, then the study config's."""
+    study = yaml.safe_load((ROOT / STUDY_SCHEMA_FILE).read_text())
+    return render(config_module.load_schema()) + render_study(study)
+
+
 def main(argv: list[str] | None = None) -> int:
     """Write docs/config.md, or with ``--check`` exit 1 when it is not what the schema gives."""
     parser = argparse.ArgumentParser(prog=COMMAND, description=__doc__.splitlines()[0])
@@ -293,8 +299,7 @@ def main(argv: list[str] | None = None) -> int:
         "--check", action="store_true", help="exit 1 if docs/config.md differs from the schema's rendering"
     )
     args = parser.parse_args(argv)
-    text = render(config_module.load_schema())
-    text += render_study(yaml.safe_load((ROOT / STUDY_SCHEMA_FILE).read_text()))
+    text = reference_text()
     shown = OUTPUT.relative_to(ROOT) if OUTPUT.is_relative_to(ROOT) else OUTPUT
     if args.check:
         current = OUTPUT.read_text() if OUTPUT.exists() else None

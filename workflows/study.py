@@ -46,13 +46,15 @@ def _run_folder(workdir: Path, campaign: Campaign, run_id: str) -> Path:
 
 
 def pending_runs(study: Study, records_root: Path) -> dict[str, list[str]]:
-    """Each rung's runs with no record yet; refuses (naming the keys) a record of other parameters."""
+    """Each rung's runs with no whole record (a partial one is removed); refuses, naming the
+    keys, a record made with other parameters."""
     pending = {}
     for rung in study.rungs:
         missing = []
         for run_id, run in rung.campaign.runs.items():
             record = record_folder(records_root, study, rung.label, run_id)
-            if not (record / "summary.json").exists():
+            if not records.whole(record):
+                shutil.rmtree(record, ignore_errors=True)
                 missing.append(run_id)
                 continue
             stale = records.stale_keys(record, run)
@@ -65,35 +67,41 @@ def pending_runs(study: Study, records_root: Path) -> dict[str, list[str]]:
 
 
 def reuse_recorded(study: Study, records_root: Path) -> list[str]:
-    """Copy into an unrecorded rung run the record of the same run from another rung or study.
+    """Copy into an unrecorded rung run the whole record of the same run from another rung or study.
 
     Two runs are the same when every run parameter is (:func:`studies.records.stale_keys`,
     where and by which revision each ran aside): a rung that is the base itself, or a rung
     another study shares, is run once.
     """
-    recorded = [path.parent for path in records_root.glob("*/*/*/summary.json")]
+    recorded = [path.parent for path in records_root.glob("*/*/*/summary.json") if records.whole(path.parent)]
     reused = []
     for rung in study.rungs:
         for run_id, run in rung.campaign.runs.items():
             record = record_folder(records_root, study, rung.label, run_id)
-            if (record / "summary.json").exists():
+            if records.whole(record):
                 continue
             same = next((other for other in recorded if not records.stale_keys(other, run)), None)
             if same is not None:
+                shutil.rmtree(record, ignore_errors=True)
                 shutil.copytree(same, record)
                 reused.append(f"{rung.label}/{run_id} from {same.relative_to(records_root)}")
     return reused
 
 
 def keep_finished(study: Study, workdir: Path, records_root: Path) -> list[str]:
-    """Record every finished, successful rung run that has no record yet; returns what it recorded."""
+    """Record every finished, successful rung run of this study's parameters that has no record yet."""
     kept = []
     for rung in study.rungs:
         for run_id, run in rung.campaign.runs.items():
             record = record_folder(records_root, study, rung.label, run_id)
             folder = _run_folder(workdir, rung.campaign, run_id)
             summary = folder / "summary.json"
-            if (record / "summary.json").exists() or not summary.exists() or summary.stat().st_size == 0:
+            if records.whole(record) or not summary.exists() or summary.stat().st_size == 0:
+                continue
+            # A run left in the rung's folder by another version of the study is not this one.
+            if failures.is_failed(json.loads(summary.read_text())) or records.stale_keys(
+                folder, run, "params.json"
+            ):
                 continue
             files = {
                 "summary.json": summary,
@@ -101,8 +109,6 @@ def keep_finished(study: Study, workdir: Path, records_root: Path) -> list[str]:
                 "bed.json": workdir / Path(rung.campaign.results) / "beds" / run["bed_id"] / "bed.json",
                 records.SERIES: folder / records.SERIES,
             }
-            if failures.is_failed(json.loads(summary.read_text())):
-                continue
             records.keep_files(files, record)
             kept.append(f"{rung.label}/{run_id}")
     return kept
@@ -130,6 +136,7 @@ def _snakemake(workdir: Path, config: Path, targets: list[str], cores: str, prof
 def run(study: Study, *, workdir: Path, records_root: Path, cores: str, profile: str | None) -> int:
     """Run every rung's unrecorded runs, record them, then collect; non-zero if a rung failed."""
     configs = write_rung_configs(study, workdir)
+    print(study_lines("cost", study)[-1], flush=True)
     for reused in reuse_recorded(study, records_root):
         print(f"reused the record of {reused}")
     failed = []
@@ -161,9 +168,13 @@ def collect(
     problems = checker_failures(out / "study.nc")
     if problems:
         raise RuntimeError(f"{out / 'study.nc'} fails the CF check: {problems}")
+    # Only a finished study says what converged; a study that is not (rungs added, runs
+    # failed) withdraws what it said before.
+    converged = records_root / study.name / converged_ranges.FILE
     if finished(ds):
-        record = converged_record(study, ds)
-        (records_root / study.name / converged_ranges.FILE).write_text(json.dumps(record, indent=1) + "\n")
+        converged.write_text(json.dumps(converged_record(study, ds), indent=1) + "\n")
+    else:
+        converged.unlink(missing_ok=True)
     figure = f"{study.name}.png"
     page.figure(ds, out / figure)
     command = command or f"make study STUDY={study.path}"

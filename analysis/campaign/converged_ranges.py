@@ -1,10 +1,12 @@
 """Where a campaign stands against the ranges the convergence studies measured.
 
 A finished study (``make study``) leaves ``studies/records/<study>/converged.json``: its
-axis, the measure a campaign is judged by (the grains' stiffness number kappa =
-E / (rho g d), the vehicle's length in grains, a slab's width in grains, the window in
-turns, the time-step safety), each rung's value of it, and the value from which every
-followed quantity converged within the study's tolerance (none when one did not). A
+axis, the measure a campaign is judged by (the grains' stiffness at the vehicle's scale
+E / (rho g l), which under Hertz contacts sets the relative contact overlap whatever the grain
+size, so that a larger wheel is judged by its own load; the vehicle's length in grains; a
+slab's width in grains; the window in turns; the time-step safety), each rung's value of it,
+and the value from which every followed quantity converged within the study's tolerance
+(none when one did not). A
 campaign whose sets fall short of that value, or any campaign when no rung converged, gets
 a note naming the study, in ``describe check`` and the report's validity notes alike.
 """
@@ -24,12 +26,12 @@ RECORDS = ROOT / "studies" / "records"
 FILE = "converged.json"
 
 
-def _kappas(config: dict, sets: list[dict]) -> list[tuple[str, float]]:
-    grain_size = mean_grain_size(config["material"]["clumps"])
+def _stiffness_numbers(config: dict, sets: list[dict]) -> list[tuple[str, float]]:
+    key = kind_of(config["vehicle"]["kind"]).law.length_key
     return [
         (
             s["name"],
-            s["material"]["grain"]["young"] / (s["material"]["grain"]["density"] * s["gravity"] * grain_size),
+            s["material"]["grain"]["young"] / (s["material"]["grain"]["density"] * s["gravity"] * s[key]),
         )
         for s in sets
     ]
@@ -60,7 +62,7 @@ def _timestep(config: dict, sets: list[dict]) -> list[tuple[str, float]]:
 
 # Each axis' measure of a campaign (what it is called, its values per set) and which way its limit lies.
 MEASURES: dict[str, tuple[str, Callable[[dict, list[dict]], list[tuple[str, float]]], bool]] = {
-    "stiffness": ("kappa = E / (rho g d)", _kappas, True),
+    "stiffness": ("grain stiffness at the vehicle's scale E / (rho g l)", _stiffness_numbers, True),
     "grain_size": ("vehicle length in mean grain sizes", _length_in_grains, True),
     "slab_width": ("slab width in mean grain sizes", _slab_in_grains, True),
     "window_turns": ("averaging window in turns", _window_turns, True),

@@ -21,17 +21,20 @@ from analysis.core.vehicle_kinds import kind_of
 class Axis:
     """One axis: how a rung's value changes a config, and the limit variable of the fit.
 
-    ``limit_variable``: its name and units as a study dataset stores it; the value comes
-    from the rung's runs (``limit_of_run``), since some (a contact overlap) are measured.
+    ``limit_long_name``: what the limit variable is; its value comes from each run
+    (``limit_of_run(rung value, run)``, ``run`` holding the run's ``grain_size``, vehicle
+    ``length``, ``bed_width`` and its bed's ``bed_mean_overlap``), since some (a contact
+    overlap) are measured. ``increasing``: whether the rungs step toward the limit upward
+    (stiffer, finer, wider, longer) or downward (a smaller time step).
     """
 
     name: str
     long_name: str
     units: str
     apply: Callable[[dict, float], dict]
-    limit_name: str
     limit_long_name: str
     limit_of_run: Callable[[float, dict], float]
+    increasing: bool = True
 
 
 def _young_scaled(config: dict, factor: float) -> dict:
@@ -75,6 +78,8 @@ def _require_slab(config: dict, axis: str) -> None:
 
 
 def _grain_size(config: dict, length_in_grains: float) -> dict:
+    if config["bed"]["lateral"] == "periodic":
+        _require_slab(config, "grain_size")
     grain = mean_grain_size(config["material"]["clumps"])
     factor = config["vehicle"][_length_key(config)] / length_in_grains / grain
     out = copy.deepcopy(config)
@@ -121,7 +126,6 @@ AXES = {
             "factor on every Young's modulus",
             "1",
             _young_scaled,
-            "mean_overlap_number",
             "mean grain contact overlap of the settled bed over the mean grain size",
             _overlap_over_grain,
         ),
@@ -130,25 +134,22 @@ AXES = {
             "vehicle length over the mean grain size",
             "1",
             _grain_size,
-            "grain_over_length",
             "mean grain size over the vehicle length",
-            lambda value, run: 1 / value,
+            lambda value, run: run["grain_size"] / run["length"],
         ),
         Axis(
             "slab_width",
             "slab width over the mean grain size",
             "1",
             _slab_width,
-            "grain_over_slab_width",
             "mean grain size over the slab width",
-            lambda value, run: 1 / value,
+            lambda value, run: run["grain_size"] / run["bed_width"],
         ),
         Axis(
             "window_turns",
             "averaging window",
             "turns",
             _window_turns,
-            "inverse_window_turns",
             "one over the averaging window in turns",
             lambda value, run: 1 / value,
         ),
@@ -157,9 +158,9 @@ AXES = {
             "time step over the P-wave time step",
             "1",
             _timestep_safety,
-            "timestep_safety",
             "time step over the P-wave time step",
             lambda value, run: value,
+            increasing=False,
         ),
     )
 }

@@ -58,7 +58,7 @@ class Study:
 
 def rung_label(axis: str, value: float) -> str:
     """``stiffness6``, ``timestep_safety0p5``: a campaign-name-safe label of a rung."""
-    return f"{axis}{value:g}".replace(".", "p").replace("+", "")
+    return f"{axis}{value:.12g}".replace(".", "p").replace("+", "")
 
 
 def is_study(raw: dict) -> bool:
@@ -86,6 +86,19 @@ def load_study(path: str | Path) -> Study:
             f"study file {path}: base {study['base']} with the study's changes: {exc}"
         ) from None
     axis = AXES[study["axis"]["name"]]
+    values = study["axis"]["rungs"]
+    if values != sorted(values, reverse=not axis.increasing):
+        way = "increase" if axis.increasing else "decrease"
+        raise ConfigError(
+            f"study file {path}: study key axis.rungs: {axis.name} rungs step toward the limit, "
+            f"so they must {way}: {values}"
+        )
+    if changed["simulation"]["early_stop"]["enabled"]:
+        raise ConfigError(
+            f"study file {path}: base {study['base']} with the study's changes: config key "
+            "simulation.early_stop.enabled must be false in a study (every rung is averaged over "
+            "the same window)"
+        )
     rungs = []
     for value in study["axis"]["rungs"]:
         label = rung_label(axis.name, value)

@@ -2,21 +2,22 @@
 limit, and a verdict, each with its uncertainty over the seeds the rungs share.
 
 The rungs run on the same replicates (common random numbers), so the change from one rung
-to the next is a paired ratio over seeds (:func:`analysis.stats.uncertainty.paired_error`
-with a factor of one): what a packing does to both rungs cancels. A quantity has
-*converged within* a tolerance ``t`` from a rung once every later change's 95 % interval
-lies inside ``[-t, t]``; it has *not converged* while the last change's interval leaves
-out zero; otherwise the seeds cannot tell (*unresolved*): no change is seen, but one as
-large as the tolerance is not ruled out.
+to another is a paired ratio over seeds (:func:`analysis.stats.uncertainty.paired_error`
+with a factor of one): what a packing does to both rungs cancels, as far as the rungs settle
+it alike. A quantity has *converged within* a tolerance ``t`` from rung X once every
+rung-to-rung change from X on, and the whole change from X to the finest rung (small steps
+the same way add up), has its 95 % interval inside ``[-t, t]``; it has *not converged* while
+the last change's interval leaves out zero; otherwise the seeds cannot tell (*unresolved*).
+A change paired over fewer than two seeds has no interval over seeds (the packing spread,
+which the rungs need not share, is unknown): it is never inside the tolerance nor resolved,
+so a single-seed study is always unresolved.
 
-With three rungs or more, the rung means are fitted by weighted least squares as
-``Q = Q_lim + b x`` against the axis' limit variable ``x`` (zero in the limit: a contact
-overlap over the grain size, d / l), each weighted by its standard uncertainty over seeds;
-``Q_lim`` and its standard uncertainty come from the fit's covariance with those
-uncertainties as known (the rung means share seeds, so they are not independent: the
-interval is an approximation, said so on the study page). A first-order fit is the
-simplest extrapolation the data can test; its reduced chi-square says whether the line
-holds.
+With three rungs or more, the quantity is extrapolated to the axis' limit (its limit
+variable ``x`` at zero: a contact overlap over the grain size, d / l) seed by seed: each
+seed's rungs are fitted by least squares as ``Q = Q_lim + b x``, and the limit is the mean of
+the seeds' intercepts, with the standard error of that mean and Student's t over the seeds
+(the seeds' own spread holds both the packings' and the runs' noise, and the pairing of the
+rungs within a seed is kept). With two rungs only the change and its interval are given.
 """
 
 from __future__ import annotations
@@ -26,7 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from analysis.stats.uncertainty import PairedError, interval95, paired_error
+from analysis.stats.uncertainty import PairedError, paired_error, student_t_quantile
 
 CONVERGED, NOT_CONVERGED, UNRESOLVED = "converged", "not converged", "unresolved"
 
@@ -38,9 +39,20 @@ def changes(values: np.ndarray, ses: np.ndarray) -> list[PairedError]:
     ]
 
 
+def changes_to_finest(values: np.ndarray, ses: np.ndarray) -> list[PairedError]:
+    """The paired relative change from each rung but the last to the finest rung."""
+    last = values.shape[0] - 1
+    return [paired_error(values[last], ses[last], values[k], ses[k], 1.0) for k in range(last)]
+
+
 def change_interval(change: PairedError) -> float:
-    """Half-width of a change's 95 % interval (over seeds; the within-run one with a single seed)."""
-    return interval95(change.u, change.ci95, change.seeds)
+    """Half-width of a change's 95 % interval over seeds (NaN under two seeds: the spread is unknown)."""
+    return change.ci95 if change.spread_known else math.nan
+
+
+def _inside(change: PairedError, tolerance: float) -> bool:
+    half = change_interval(change)
+    return math.isfinite(change.error) and math.isfinite(half) and abs(change.error) + half <= tolerance
 
 
 @dataclass(frozen=True)
@@ -52,57 +64,60 @@ class Verdict:
 
     def describe(self, rungs: list[str], tolerance: float) -> str:
         """The verdict in words, with the rungs' labels."""
+        within = f"±{100 * tolerance:g} %"
         if self.state == CONVERGED:
-            return f"converged within ±{tolerance:.0%} from {rungs[self.from_rung]}"
+            return f"converged within {within} from {rungs[self.from_rung]}"
         if self.state == NOT_CONVERGED:
             return f"not converged: the change from {rungs[-2]} to {rungs[-1]} is resolved"
-        return f"unresolved: no change resolved, but one of ±{tolerance:.0%} not ruled out"
+        return f"unresolved: no change resolved over two seeds or more, but one of {within} not ruled out"
 
 
-def verdict(steps: list[PairedError], tolerance: float) -> Verdict:
-    """The verdict of a quantity from its rung-to-rung changes (see the module's docstring)."""
-    inside = [
-        math.isfinite(step.error) and abs(step.error) + change_interval(step) <= tolerance for step in steps
-    ]
-    first = len(inside)
-    while first > 0 and inside[first - 1]:
+def verdict(steps: list[PairedError], to_finest: list[PairedError], tolerance: float) -> Verdict:
+    """The verdict of a quantity from its rung-to-rung changes and its changes to the finest rung."""
+    first = len(steps)
+    while first > 0 and _inside(steps[first - 1], tolerance) and _inside(to_finest[first - 1], tolerance):
         first -= 1
-    if first < len(inside):
+    if first < len(steps):
         return Verdict(CONVERGED, first)
     last = steps[-1]
-    if math.isfinite(last.error) and abs(last.error) > change_interval(last):
+    half = change_interval(last)
+    if math.isfinite(last.error) and math.isfinite(half) and abs(last.error) > half:
         return Verdict(NOT_CONVERGED)
     return Verdict(UNRESOLVED)
 
 
 @dataclass(frozen=True)
 class LimitFit:
-    """``Q = limit + slope x`` over the rungs: the limit, its standard uncertainty, the reduced chi-square."""
+    """The limit of ``Q = Q_lim + b x`` over seeds: mean, standard error, 95 % half-width, mean slope."""
 
     limit: float
     limit_u: float
+    limit_ci95: float
     slope: float
-    reduced_chi2: float
-    rungs: int
+    seeds: int
 
 
-def fit_to_limit(x: np.ndarray, means: np.ndarray, us: np.ndarray) -> LimitFit | None:
-    """The weighted first-order fit of the rung means against the limit variable; None under 3 rungs."""
-    keep = np.isfinite(x) & np.isfinite(means) & np.isfinite(us) & (us > 0)
-    x, means, us = x[keep], means[keep], us[keep]
-    if x.size < 3 or np.ptp(x) == 0:
+def fit_to_limit(x: np.ndarray, values: np.ndarray) -> LimitFit | None:
+    """Each seed's first-order fit against the limit variable, its intercepts averaged over seeds.
+
+    ``x``, ``values``: (rung, seed). A seed counts with three finite rungs or more at two or more
+    distinct ``x``; None when no seed does. With one seed, no interval (NaN).
+    """
+    intercepts, slopes = [], []
+    for seed in range(values.shape[1]):
+        xs, ys = x[:, seed], values[:, seed]
+        keep = np.isfinite(xs) & np.isfinite(ys)
+        if keep.sum() < 3 or np.ptp(xs[keep]) == 0:
+            continue
+        slope, intercept = np.polyfit(xs[keep], ys[keep], 1)
+        intercepts.append(float(intercept))
+        slopes.append(float(slope))
+    n = len(intercepts)
+    if n == 0:
         return None
-    design = np.column_stack([np.ones_like(x), x])
-    weights = 1 / us**2
-    normal = design.T @ (design * weights[:, None])
-    covariance = np.linalg.inv(normal)
-    limit, slope = covariance @ (design.T @ (weights * means))
-    residuals = means - (limit + slope * x)
-    chi2 = float(np.sum(weights * residuals**2))
+    if n < 2:
+        return LimitFit(intercepts[0], math.nan, math.nan, slopes[0], 1)
+    u = float(np.std(intercepts, ddof=1) / math.sqrt(n))
     return LimitFit(
-        limit=float(limit),
-        limit_u=float(math.sqrt(covariance[0, 0])),
-        slope=float(slope),
-        reduced_chi2=chi2 / (x.size - 2),
-        rungs=int(x.size),
+        float(np.mean(intercepts)), u, student_t_quantile(0.975, n - 1) * u, float(np.mean(slopes)), n
     )

@@ -21,7 +21,7 @@ from analysis.core.vehicle_kinds import kind_of
 from analysis.datasets import cf
 from analysis.datasets.provenance import git_revision, utc_now
 from analysis.stats.seeds import over_seeds, seed_mean_se
-from analysis.stats.uncertainty import paired_error
+from analysis.stats.uncertainty import interval95, paired_error
 from analysis.studies import convergence
 from analysis.studies.config import Study
 
@@ -61,7 +61,7 @@ def runs_dataset(study: Study, records: Path) -> xr.Dataset:
     seeds = sorted({run["seed"] for run in first.runs.values()})
     shape = (len(study.rungs), len(sets), len(speeds), len(seeds))
     names = [f"{NUMBERS[q][0]}_{part}" for q in study.config["quantities"] for part in ("mean", "se")]
-    extra = ("limit_variable", "kappa", "bed_porosity", "cpu_hours", "steady")
+    extra = ("limit_variable", "kappa", "stiffness_number", "bed_porosity", "cpu_hours", "steady")
     data = {name: np.full(shape, np.nan) for name in (*names, *extra)}
     provenance: dict[str, set] = {"yade_version": set(), "git_revision": set(), "host": set()}
     for i, rung in enumerate(study.rungs):
@@ -76,12 +76,17 @@ def runs_dataset(study: Study, records: Path) -> xr.Dataset:
                 data[f"{number}_mean"][at] = _number(q, summary[f"{q}_mean"], params)
                 data[f"{number}_se"][at] = _number(q, summary[f"{q}_se"], params)
             grain = params["material"]["grain"]
+            length = params["vehicle"][kind_of(params["vehicle"]["kind"]).law.length_key]
             run_view = {
                 "bed_mean_overlap": bed["grain_contacts"]["mean_overlap"],
                 "grain_size": params["grain_size"],
+                "length": length,
+                "bed_width": params["bed"]["width"],
             }
             data["limit_variable"][at] = study.axis.limit_of_run(rung.value, run_view)
-            data["kappa"][at] = grain["young"] / (grain["density"] * params["gravity"] * params["grain_size"])
+            weight_stress = grain["density"] * params["gravity"]
+            data["kappa"][at] = grain["young"] / (weight_stress * params["grain_size"])
+            data["stiffness_number"][at] = grain["young"] / (weight_stress * length)
             data["bed_porosity"][at] = bed["porosity"]
             data["cpu_hours"][at] = summary["cpu_time_s"] / 3600
             data["steady"][at] = float(bool(summary["steady"]))
@@ -123,7 +128,7 @@ def study_dataset(study: Study, records: Path) -> xr.Dataset:
         }
         fit = {
             key: np.full(shape_sets, np.nan)
-            for key in ("limit", "limit_u", "limit_slope", "limit_reduced_chi2", "converged_from")
+            for key in ("limit", "limit_u", "limit_ci95", "limit_slope", "converged_from")
         }
         states = np.full(shape_sets, "", dtype=object)
         for j in range(runs.sizes["set"]):
@@ -135,20 +140,16 @@ def study_dataset(study: Study, records: Path) -> xr.Dataset:
                     change["change"][s, j, k] = step.error
                     change["change_u"][s, j, k] = step.u
                     change["change_ci95"][s, j, k] = convergence.change_interval(step)
-                judged = convergence.verdict(rung_steps, tolerance)
+                judged = convergence.verdict(
+                    rung_steps, convergence.changes_to_finest(values, ses), tolerance
+                )
                 states[j, k] = judged.describe(list(runs["rung_label"].values), tolerance)
                 if judged.from_rung is not None:
                     fit["converged_from"][j, k] = runs["rung"].values[judged.from_rung]
-                limit_x = np.nanmean(runs["limit_variable"].values[:, j, k, :], axis=-1)
-                fitted = convergence.fit_to_limit(
-                    limit_x,
-                    out[f"{number}_rung_mean"].values[:, j, k],
-                    out[f"{number}_rung_se"].values[:, j, k],
-                )
+                fitted = convergence.fit_to_limit(runs["limit_variable"].values[:, j, k, :], values)
                 if fitted is not None:
                     fit["limit"][j, k], fit["limit_u"][j, k] = fitted.limit, fitted.limit_u
-                    fit["limit_slope"][j, k] = fitted.slope
-                    fit["limit_reduced_chi2"][j, k] = fitted.reduced_chi2
+                    fit["limit_ci95"][j, k], fit["limit_slope"][j, k] = fitted.limit_ci95, fitted.slope
                 if j == 0:
                     continue
                 reference = runs[f"{number}_mean"].values[:, 0, k, :]
@@ -156,7 +157,7 @@ def study_dataset(study: Study, records: Path) -> xr.Dataset:
                 for i in range(runs.sizes["rung"]):
                     paired = paired_error(values[i], ses[i], reference[i], reference_se[i], 1.0)
                     error["error"][i, j, k], error["error_u"][i, j, k] = paired.error, paired.u
-                    error["error_ci95"][i, j, k] = convergence.change_interval(paired)
+                    error["error_ci95"][i, j, k] = interval95(paired.u, paired.ci95, paired.seeds)
         axis = study.axis.long_name
         for key, values in change.items():
             out[f"{number}_{key}"] = (("step", "set", "speed"), values)
@@ -186,13 +187,13 @@ def study_dataset(study: Study, records: Path) -> xr.Dataset:
                 "1",
             ),
             f"{number}_limit": (f"{long_name} fitted to the limit of the axis ({axis})", "1"),
-            f"{number}_limit_u": (f"standard uncertainty of the fitted limit of {long_name}", "1"),
+            f"{number}_limit_u": (f"standard error over seeds of the fitted limit of {long_name}", "1"),
             f"{number}_limit_slope": (
                 f"slope of the fit to the limit of {long_name} in the limit variable",
                 "1",
             ),
-            f"{number}_limit_reduced_chi2": (
-                f"reduced chi-square of the fit to the limit of {long_name}",
+            f"{number}_limit_ci95": (
+                f"half-width of the 95 % interval of the fitted limit of {long_name} (over seeds)",
                 "1",
             ),
             f"{number}_converged_from": (
@@ -210,6 +211,11 @@ def study_dataset(study: Study, records: Path) -> xr.Dataset:
     for name, text, units in (
         ("limit_variable", study.axis.limit_long_name, "1"),
         ("kappa", "grain stiffness number E / (rho g d)", "1"),
+        (
+            "stiffness_number",
+            "stiffness at the vehicle's scale E / (rho g l), which sets the contact overlap over d",
+            "1",
+        ),
         ("bed_porosity", "porosity of the run's settled bed", "1"),
         ("cpu_hours", "CPU time of the run", "h"),
         ("steady", "whether the run's window passed its steadiness test (1) or not (0)", "1"),
@@ -244,10 +250,12 @@ def finished(ds: xr.Dataset) -> bool:
 
 def converged_record(study: Study, ds: xr.Dataset) -> dict:
     """What a campaign is judged by (``analysis.campaign.converged_ranges``): the study's
-    measure at each rung and the value from which every followed quantity of every set and
-    speed converged (None when one did not)."""
+    measure at each rung (for stiffness the reference's E / (rho g l): under Hertz contacts the
+    relative overlap goes with it, whatever the grain size), the value from which every followed
+    quantity of every set and speed converged (None when one did not), and the study config's
+    hash (a record of another config is not this study's)."""
     if study.axis.name == "stiffness":
-        measures = [float(v) for v in ds["kappa"].isel(set=0).mean(("speed", "seed")).values]
+        measures = [float(v) for v in ds["stiffness_number"].isel(set=0).mean(("speed", "seed")).values]
     else:
         measures = [float(v) for v in ds["rung"].values]
     numbers = [NUMBERS[q][0] for q in study.config["quantities"]]
@@ -264,6 +272,7 @@ def converged_record(study: Study, ds: xr.Dataset) -> dict:
         "converged_from": converged_from,
         "tolerance": study.config["tolerance"],
         "verdicts": verdicts,
+        "config_hash": ds.attrs["config_hash"],
         "date": ds.attrs["date_created"][:10],
         "git_revision": ds.attrs["git_revision"],
     }

@@ -20,40 +20,50 @@ from analysis.report.templating import render  # noqa: E402
 from analysis.stats.uncertainty import NORMAL_95, student_t_quantile  # noqa: E402
 from analysis.studies.dataset import NUMBERS  # noqa: E402
 
-FIGURE = "convergence.png"
-
 
 def _interval(se: float, seeds: int) -> float:
     """95 % half-width of a rung mean from its standard error over ``seeds`` seeds."""
     return se * (student_t_quantile(0.975, seeds - 1) if seeds >= 2 else NORMAL_95)
 
 
-def _quantities(ds: xr.Dataset) -> list[tuple[str, str, str]]:
-    return [(q, number, long_name) for q, (number, long_name) in NUMBERS.items() if f"{number}_mean" in ds]
+def _quantities(ds: xr.Dataset) -> list[tuple[str, str]]:
+    return [(number, long_name) for number, long_name in NUMBERS.values() if f"{number}_mean" in ds]
+
+
+def _rung_bars(at: xr.Dataset, number: str) -> np.ndarray:
+    """Each rung mean's 95 % half-width, with that rung's own count of seeds."""
+    seeds = at[f"{number}_mean"].notnull().sum("seed").values
+    return np.array(
+        [_interval(se, int(n)) for se, n in zip(at[f"{number}_rung_se"].values, seeds, strict=True)]
+    )
 
 
 def figure(ds: xr.Dataset, path: Path) -> None:
     """Each law-unit quantity of the reference set against the limit variable, with 95 % bars and the fit."""
     quantities = _quantities(ds)
     fig, axes = plt.subplots(1, len(quantities), figsize=(4.2 * len(quantities), 3.6), squeeze=False)
-    x = ds["limit_variable"].mean(("set", "seed"), skipna=True)
-    for ax, (_, number, long_name) in zip(axes[0], quantities, strict=True):
+    for ax, (number, long_name) in zip(axes[0], quantities, strict=True):
         for k, speed in enumerate(ds["speed"].values):
             reference = ds.isel(set=0, speed=k)
-            seeds = int(reference[f"{number}_mean"].notnull().sum("seed").max())
             means = reference[f"{number}_rung_mean"].values
-            bars = np.array([_interval(se, seeds) for se in reference[f"{number}_rung_se"].values])
-            xs = x.isel(speed=k).values
-            shown = ax.errorbar(xs, means, yerr=bars, fmt="o", capsize=3, label=f"speed {speed}")
+            xs = reference["limit_variable"].mean("seed", skipna=True).values
+            shown = ax.errorbar(
+                xs, means, yerr=_rung_bars(reference, number), fmt="o", capsize=3, label=f"speed {speed}"
+            )
+            colour = shown[0].get_color()
             limit = float(reference[f"{number}_limit"])
             if math.isfinite(limit):
-                u = float(reference[f"{number}_limit_u"])
+                half = float(reference[f"{number}_limit_ci95"])
                 ax.errorbar(
-                    [0.0], [limit], yerr=[NORMAL_95 * u], fmt="s", mfc="none", color=shown[0].get_color()
+                    [0.0],
+                    [limit],
+                    yerr=[half if math.isfinite(half) else 0.0],
+                    fmt="s",
+                    mfc="none",
+                    color=colour,
                 )
                 line_x = np.array([0.0, np.nanmax(xs)])
-                slope = float(reference[f"{number}_limit_slope"])
-                ax.plot(line_x, limit + slope * line_x, ":", color=shown[0].get_color())
+                ax.plot(line_x, limit + float(reference[f"{number}_limit_slope"]) * line_x, ":", color=colour)
             for value, mean, label in zip(xs, means, ds["rung_label"].values, strict=True):
                 if math.isfinite(value) and math.isfinite(mean):
                     ax.annotate(
@@ -70,86 +80,78 @@ def figure(ds: xr.Dataset, path: Path) -> None:
     plt.close(fig)
 
 
-def _fmt(value: float, u: float | None = None, percent: bool = False) -> str:
+def _value(value: float, half: float) -> str:
     if not math.isfinite(value):
         return "not run"
-    if percent:
-        return (
-            f"{100 * value:+.1f} % ± {100 * u:.1f} %"
-            if u is not None and math.isfinite(u)
-            else f"{100 * value:+.1f} %"
-        )
-    return f"{value:.4g} ± {u:.2g}" if u is not None and math.isfinite(u) else f"{value:.4g}"
+    return f"{value:.4g} ± {half:.2g}" if math.isfinite(half) else f"{value:.4g}"
 
 
-def page(ds: xr.Dataset, *, command: str, figure_path: str) -> str:
-    """The study's Markdown page."""
+def _percent(value: float, half: float) -> str:
+    if not math.isfinite(value):
+        return "not run"
+    if not math.isfinite(half):
+        return f"{100 * value:+.1f} % (one seed: no interval)"
+    return f"{100 * value:+.1f} % ± {100 * half:.1f} %"
+
+
+def _tables(ds: xr.Dataset) -> dict[str, list[list[str]]]:
     labels = [str(label) for label in ds["rung_label"].values]
     quantities = _quantities(ds)
-    rows, changes, errors, verdicts, fits = [], [], [], [], []
+    tables: dict[str, list[list[str]]] = {
+        key: [] for key in ("rows", "changes", "errors", "verdicts", "fits")
+    }
     for k, speed in enumerate(ds["speed"].values):
         for j, name in enumerate(ds["set"].values):
             at = ds.isel(set=j, speed=k)
+            head = [str(name), str(speed)]
+            bars = {number: _rung_bars(at, number) for number, _ in quantities}
             for i, label in enumerate(labels):
                 rung = at.isel(rung=i)
-                seeds = int(rung[f"{quantities[0][1]}_mean"].notnull().sum())
-                cells = [
-                    _fmt(float(rung[f"{n}_rung_mean"]), _interval(float(rung[f"{n}_rung_se"]), seeds))
-                    for _, n, _ in quantities
-                ]
-                rows.append(
+                seeds = int(rung[f"{quantities[0][0]}_mean"].notnull().sum())
+                cells = [_value(float(rung[f"{n}_rung_mean"]), bars[n][i]) for n, _ in quantities]
+                tables["rows"].append(
                     [
-                        str(name),
-                        str(speed),
+                        *head,
                         label,
                         str(seeds),
                         f"{float(rung['kappa'].mean()):.3g}",
                         f"{float(rung['limit_variable'].mean()):.3g}",
                         *cells,
                         f"{float(rung['bed_porosity'].mean()):.4f}",
+                        str(int((rung["steady"] == 0).sum())),
                         f"{float(rung['cpu_hours'].sum()):.2f}",
                     ]
                 )
             for s, step in enumerate(ds["step"].values):
-                changes.append(
-                    [str(name), str(speed), f"{labels[step - 1]} → {labels[step]}"]
+                step_at = at.isel(step=s)
+                tables["changes"].append(
+                    [*head, f"{labels[step - 1]} → {labels[step]}"]
                     + [
-                        _fmt(
-                            float(at[f"{n}_change"].isel(step=s)),
-                            float(at[f"{n}_change_ci95"].isel(step=s)),
-                            True,
-                        )
-                        for _, n, _ in quantities
+                        _percent(float(step_at[f"{n}_change"]), float(step_at[f"{n}_change_ci95"]))
+                        for n, _ in quantities
                     ]
                 )
-            verdicts.append(
-                [str(name), str(speed)] + [str(at[f"{n}_verdict"].values) for _, n, _ in quantities]
-            )
-            fits.append(
-                [str(name), str(speed)]
-                + [
-                    _fmt(float(at[f"{n}_limit"]), NORMAL_95 * float(at[f"{n}_limit_u"]))
-                    + (
-                        f" (χ²/dof {float(at[f'{n}_limit_reduced_chi2']):.2g})"
-                        if math.isfinite(float(at[f"{n}_limit"]))
-                        else ""
-                    )
-                    for _, n, _ in quantities
-                ]
+            tables["verdicts"].append([*head] + [str(at[f"{n}_verdict"].values) for n, _ in quantities])
+            tables["fits"].append(
+                [*head]
+                + [_value(float(at[f"{n}_limit"]), float(at[f"{n}_limit_ci95"])) for n, _ in quantities]
             )
             if j > 0:
                 for i, label in enumerate(labels):
-                    errors.append(
-                        [str(name), str(speed), label]
+                    rung = at.isel(rung=i)
+                    tables["errors"].append(
+                        [*head, label]
                         + [
-                            _fmt(
-                                float(at[f"{n}_error"].isel(rung=i)),
-                                float(at[f"{n}_error_ci95"].isel(rung=i)),
-                                True,
-                            )
-                            for _, n, _ in quantities
+                            _percent(float(rung[f"{n}_error"]), float(rung[f"{n}_error_ci95"]))
+                            for n, _ in quantities
                         ]
                     )
+    return tables
+
+
+def page(ds: xr.Dataset, *, command: str, figure_path: str) -> str:
+    """The study's Markdown page."""
+    quantities = _quantities(ds)
     return render(
         "study.md",
         ds=ds,
@@ -157,12 +159,8 @@ def page(ds: xr.Dataset, *, command: str, figure_path: str) -> str:
         attrs=ds.attrs,
         command=command,
         figure=figure_path,
-        names=[long_name for _, _, long_name in quantities],
-        rows=rows,
-        changes=changes,
-        errors=errors,
-        verdicts=verdicts,
-        fits=fits,
-        has_fit=any(math.isfinite(float(ds[f"{n}_limit"].isel(set=0, speed=0))) for _, n, _ in quantities),
-        complete=bool(np.isfinite(ds[f"{quantities[0][1]}_mean"].values).all()),
+        names=[long_name for _, long_name in quantities],
+        has_fit=bool(np.isfinite(ds[f"{quantities[0][0]}_limit"].values).any()),
+        complete=bool(np.isfinite(ds[f"{quantities[0][0]}_mean"].values).all()),
+        **_tables(ds),
     )
