@@ -133,14 +133,30 @@ def _snakemake(workdir: Path, config: Path, targets: list[str], cores: str, prof
     return subprocess.run([*command, *targets], cwd=ROOT, check=False).returncode
 
 
-def run(study: Study, *, workdir: Path, records_root: Path, cores: str, profile: str | None) -> int:
-    """Run every rung's unrecorded runs, record them, then collect; non-zero if a rung failed."""
+def run(
+    study: Study,
+    *,
+    workdir: Path,
+    records_root: Path,
+    cores: str,
+    profile: str | None,
+    only: list[str] | None = None,
+) -> int:
+    """Run every rung's unrecorded runs (``only``: those of the rungs so labelled), record them,
+    then collect; non-zero if a rung failed."""
     configs = write_rung_configs(study, workdir)
     print(study_lines("cost", study)[-1], flush=True)
     for reused in reuse_recorded(study, records_root):
         print(f"reused the record of {reused}")
     failed = []
+    unknown = sorted(set(only or ()) - {rung.label for rung in study.rungs})
+    if unknown:
+        raise ValueError(
+            f"--only {', '.join(unknown)}: no such rung (rungs: {', '.join(r.label for r in study.rungs)})"
+        )
     for rung, config in zip(study.rungs, configs, strict=True):
+        if only and rung.label not in only:
+            continue
         missing = pending_runs(study, records_root)[rung.label]
         if not missing:
             print(f"{rung.name}: every run recorded")
@@ -200,6 +216,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--workdir", default=str(ROOT), help="Snakemake working directory (default: project)")
     parser.add_argument("--records", default=str(RECORDS), help="records folder (default: studies/records)")
     parser.add_argument("--publish", action="store_true", help="collect: the page into docs/studies/ too")
+    parser.add_argument("--only", action="append", metavar="RUNG", help="run: only this rung (repeatable)")
     args = parser.parse_args(argv)
     try:
         study = load_study(args.study)
@@ -210,7 +227,18 @@ def main(argv: list[str] | None = None) -> int:
     if args.command in ("check", "cost"):
         print("\n".join(study_lines(args.command, study)))
     elif args.command == "run":
-        return run(study, workdir=workdir, records_root=records_root, cores=args.cores, profile=args.profile)
+        try:
+            return run(
+                study,
+                workdir=workdir,
+                records_root=records_root,
+                cores=args.cores,
+                profile=args.profile,
+                only=args.only,
+            )
+        except ValueError as exc:  # a stale record or an unknown rung, named before its rung runs
+            print(f"error: {exc}", file=sys.stderr)
+            return 2
     else:
         collect(study, workdir=workdir, records_root=records_root, publish=args.publish)
     return 0
