@@ -212,6 +212,24 @@ def test_a_tiny_study_runs_end_to_end_records_its_runs_and_runs_nothing_twice(tm
         and "stiffness1 → stiffness4" in page
         and (out / "tiny.png").stat().st_size > 0
     )
+    status = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "workflows.study",
+            "status",
+            str(path),
+            "--workdir",
+            str(tmp_path),
+            "--records",
+            str(records),
+        ],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert status.returncode == 0 and "tiny-stiffness4: 4 of 4 runs recorded" in status.stdout, status.stderr
     # Everything is recorded: a second run runs no rung (and a fresh work folder needs none).
     again = subprocess.run(
         [*command[:-4], "--workdir", str(tmp_path / "elsewhere"), "--records", str(records)],
@@ -280,3 +298,36 @@ def load_config_dict(config: dict):
     from analysis.campaign.expand import expand
 
     return expand(config_module.validate(config))
+
+
+def _record(folder, run: dict, *, summary: dict | None = None, bed: bool = True) -> None:
+    folder.mkdir(parents=True, exist_ok=True)
+    (folder / "run.params.json").write_text(json.dumps({**run, "git_revision": "elsewhere"}))
+    if bed:
+        (folder / "bed.json").write_text("{}")
+    (folder / "summary.json").write_text(json.dumps(summary or {"power_mean": 1.0}))
+
+
+def test_a_rung_run_recorded_by_another_study_is_reused_only_whole_successful_and_the_same(tmp_path):
+    from workflows import study as study_driver
+
+    study = load_study(_write_study(tmp_path, TINY_CONFIG, axis={"name": "stiffness", "rungs": [1, 4]}))
+    records = tmp_path / "records"
+    base, stiffer = study.rungs
+    (run_id, run), *_ = base.campaign.runs.items()
+    _record(records / "other" / "whatever" / run_id, run)  # the same run, recorded by another study
+    partial_id, partial_run = list(stiffer.campaign.runs.items())[0]
+    _record(records / "third" / "x" / partial_id, partial_run, bed=False)  # not whole: never taken
+    failed_id, failed_run = list(stiffer.campaign.runs.items())[1]
+    _record(records / "third" / "y" / failed_id, failed_run, summary={"status": "failed", "reason": "boom"})
+    different = {**run, "rpm": 31}
+    _record(records / "fourth" / "z" / list(base.campaign.runs)[1], different)  # other parameters
+    reused = study_driver.reuse_recorded(study, records)
+    assert reused == [f"stiffness1/{run_id} from other/whatever/{run_id}"]
+    pending = study_driver.pending_runs(study, records)
+    assert run_id not in pending["stiffness1"] and len(pending["stiffness1"]) == len(base.campaign.runs) - 1
+    assert pending["stiffness4"] == list(stiffer.campaign.runs)
+    # A half-written record of the study itself is removed and its run counted as pending.
+    half = study_driver.record_folder(records, study, "stiffness4", partial_id)
+    _record(half, partial_run, bed=False)
+    assert partial_id in study_driver.pending_runs(study, records)["stiffness4"] and not half.exists()

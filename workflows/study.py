@@ -1,4 +1,4 @@
-"""``python -m workflows.study check|cost|run|collect STUDY``: a convergence study, a campaign a rung.
+"""``python -m workflows.study check|cost|run|collect|status STUDY``: a convergence study, a campaign a rung.
 
 ``run`` writes each rung's campaign config (``results/studies/<study>/configs/``), runs by
 Snakemake every rung run not yet recorded (a rung is a campaign like any other: resumable,
@@ -8,7 +8,8 @@ summary, parameters, bed; not the series) and then does ``collect``: ``study.nc`
 study's page (``results/studies/<study>/``; ``--publish`` copies the page and its figure into
 ``docs/studies/``). A run whose record is there and was made with the same run parameters is
 not run again, on this machine or another; one recorded with other parameters is refused,
-naming them. ``check`` and ``cost`` validate every rung and price it before anything runs.
+naming them. ``check`` and ``cost`` validate every rung and price it before anything runs;
+``status`` says how many of each rung's runs are recorded, and follows the others' jobs.
 """
 
 from __future__ import annotations
@@ -29,6 +30,7 @@ from analysis.studies import page
 from analysis.studies.config import Study, load_study, write_rung_configs
 from analysis.studies.dataset import converged_record, finished, study_dataset
 from studies import records
+from workflows import status as workflow_status
 from workflows.describe import study_lines
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -204,10 +206,22 @@ def collect(
     return out
 
 
+def status(study: Study, *, workdir: Path, records_root: Path) -> int:
+    """Each rung's recorded runs, and ``make status`` of every rung not wholly recorded."""
+    pending = pending_runs(study, records_root)
+    for rung in study.rungs:
+        total = len(rung.campaign.runs)
+        print(f"{rung.name}: {total - len(pending[rung.label])} of {total} runs recorded")
+        config = workdir / study.rung_config_path(rung)
+        if pending[rung.label] and config.exists():
+            workflow_status.main(["--configfile", str(config), "--workdir", str(workdir)])
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     """The command-line entry; exit 2 naming the key of a bad study or rung."""
     parser = argparse.ArgumentParser(prog="workflows.study")
-    parser.add_argument("command", choices=("check", "cost", "run", "collect"))
+    parser.add_argument("command", choices=("check", "cost", "run", "collect", "status"))
     parser.add_argument("study", help="the study config file")
     parser.add_argument("--cores", default="all", help="Snakemake --cores of each rung (default all)")
     parser.add_argument(
@@ -239,6 +253,8 @@ def main(argv: list[str] | None = None) -> int:
         except ValueError as exc:  # a stale record or an unknown rung, named before its rung runs
             print(f"error: {exc}", file=sys.stderr)
             return 2
+    elif args.command == "status":
+        return status(study, workdir=workdir, records_root=records_root)
     else:
         collect(study, workdir=workdir, records_root=records_root, publish=args.publish)
     return 0
