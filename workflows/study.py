@@ -148,6 +148,8 @@ def run(
     then collect; non-zero if a rung failed."""
     configs = write_rung_configs(study, workdir)
     print(study_lines("cost", study)[-1], flush=True)
+    for kept in keep_finished(study, workdir, records_root):  # finished before an interruption
+        print(f"recorded {kept}")
     for reused in reuse_recorded(study, records_root):
         print(f"reused the record of {reused}")
     failed = []
@@ -178,7 +180,11 @@ def run(
 def collect(
     study: Study, *, workdir: Path, records_root: Path, publish: bool = False, command: str = ""
 ) -> Path:
-    """``study.nc`` and the study page from the records; with ``publish``, the page into docs/studies/."""
+    """``study.nc`` and the study page from the records (the runs finished in ``workdir`` recorded
+    first, a rung's finished runs included when the rest of it is still to run); with
+    ``publish``, the page into docs/studies/."""
+    for kept in keep_finished(study, workdir, records_root):
+        print(f"recorded {kept}")
     out = workdir / study.results
     out.mkdir(parents=True, exist_ok=True)
     ds = study_dataset(study, records_root / study.name)
