@@ -159,6 +159,88 @@ def test_the_fit_to_the_limit_averages_each_seeds_intercept_and_needs_three_rung
     assert convergence.fit_to_limit(x[:2], values[:2]) is None
 
 
+def _synthetic_records(study, records, numbers) -> None:
+    """A record of each run of ``study``: its law-unit quantities ``numbers(rung, set, seed)``."""
+    from analysis.core import laws
+
+    for i, rung in enumerate(study.rungs):
+        for run_id, run in rung.campaign.runs.items():
+            vehicle, gravity = run["vehicle"], run["gravity"]
+            length, mass = vehicle["diameter"], vehicle["mass"]
+            value = numbers(i, run["set"], run["seed"])
+            scales = {
+                "power": mass * gravity * math.sqrt(gravity * length),
+                "velocity": math.sqrt(gravity * length),
+                "sinkage": length,
+            }
+            summary = {
+                "cpu_time_s": 36.0,
+                "steady": 1,
+                "yade_version": "test",
+                "git_revision": "r",
+                "host": "h",
+            }
+            for quantity, scale in scales.items():
+                summary[f"{quantity}_mean"] = value * scale
+                summary[f"{quantity}_se"] = 1e-4 * value * scale
+            folder = records / study.name / rung.label / run_id
+            folder.mkdir(parents=True)
+            (folder / "summary.json").write_text(json.dumps(summary))
+            (folder / "run.params.json").write_text(json.dumps(run))
+            overlap = 0.01 / rung.value * run["grain_size"]
+            (folder / "bed.json").write_text(
+                json.dumps({"grain_contacts": {"mean_overlap": overlap}, "porosity": 0.6})
+            )
+    assert laws.power_number(
+        power=scales["power"], mass=mass, gravity=gravity, length=length
+    ) == pytest.approx(1.0)
+
+
+def test_a_study_dataset_gives_the_known_changes_errors_limit_and_verdict_of_its_records(tmp_path):
+    from analysis.studies.dataset import converged_record, study_dataset
+    from analysis.studies.page import page
+
+    base = copy.deepcopy(TINY_CONFIG)
+    base["seeds"] = 3
+    base["vehicle"]["sets"] = [{"name": "1", "r": 1, "s": 1}, {"name": "heavy", "r": 1, "s": 1.4}]
+    study = load_study(_write_study(tmp_path, base, axis={"name": "stiffness", "rungs": [1, 4, 16]}))
+    # Each rung's value a line in the limit variable (the overlap over d: 0.01 / rung), times a
+    # packing factor of the seed; the heavy set 20 % above the reference everywhere.
+    packing = {1: 0.97, 2: 1.0, 3: 1.04}
+    x = [0.01, 0.0025, 0.000625]
+
+    def numbers(i, name, seed):
+        return (1.12 - 2.0 * x[i]) * packing[seed] * (1.2 if name == "heavy" else 1.0)
+
+    records = tmp_path / "records"
+    _synthetic_records(study, records, numbers)
+    ds = study_dataset(study, records / study.name)
+    reference = ds.sel(set="1", speed=1)
+    line = [1.12 - 2.0 * v for v in x]
+    for number in ("power_number", "velocity_number", "sinkage_number"):
+        changes = reference[f"{number}_change"].values
+        np.testing.assert_allclose(changes, [line[1] / line[0] - 1, line[2] / line[1] - 1], rtol=1e-9)
+        # The packing factor is shared by the rungs: paired, it cancels, and the interval is the runs' own.
+        assert float(reference[f"{number}_change_ci95"].max()) < 1e-3
+        np.testing.assert_allclose(ds[f"{number}_error"].sel(set="heavy", speed=1).values, 0.2, rtol=1e-9)
+        assert float(reference[f"{number}_converged_from"]) == 1.0
+        assert str(reference[f"{number}_verdict"].values) == "converged within ±5 % from stiffness1"
+        assert float(reference[f"{number}_limit"]) == pytest.approx(1.12 * np.mean(list(packing.values())))
+        assert float(reference[f"{number}_limit_ci95"]) > 0
+    np.testing.assert_allclose(reference["limit_variable"].mean("seed").values, x)
+    kappa = reference["kappa"].mean("seed").values
+    np.testing.assert_allclose(kappa / kappa[0], [1, 4, 16])
+    record = converged_record(study, ds)
+    assert record["converged_from"] == pytest.approx(record["rungs"][0]) and record["axis"] == "stiffness"
+    written = tmp_path / "study.nc"
+    from analysis.datasets.summary import write_netcdf
+
+    write_netcdf(ds, written)
+    assert checker_failures(written) == []
+    text = page(ds, command="make study STUDY=x.yaml", figure_path="x.png")
+    assert "stiffness4 → stiffness16" in text and "+20.0 % ±" in text
+
+
 pytestmark_yade = pytest.mark.skipif(not yade_available(), reason="YADE not installed")
 
 
@@ -166,8 +248,10 @@ pytestmark_yade = pytest.mark.skipif(not yade_available(), reason="YADE not inst
 @pytestmark_yade
 def test_a_tiny_study_runs_end_to_end_records_its_runs_and_runs_nothing_twice(tmp_path):
     base = copy.deepcopy(TINY_CONFIG)
-    base["seeds"] = 2
-    base["vehicle"]["sets"] = [{"name": "1", "r": 1, "s": 1}, {"name": "heavy", "r": 1, "s": 1.4}]
+    # One seed and the reference alone: the statistics of seeds and scaled sets are checked on
+    # synthetic records above; this checks the machinery on real runs.
+    base["seeds"] = 1
+    base["vehicle"]["sets"] = [{"name": "1", "r": 1, "s": 1}]
     base["simulation"].update(drive={"tau": 1.0}, steady_start={"tau": 0.3}, threads=1)
     base["simulation"]["early_stop"]["enabled"] = False
     base["fields"] = {"enabled": False}
@@ -180,7 +264,7 @@ def test_a_tiny_study_runs_end_to_end_records_its_runs_and_runs_nothing_twice(tm
     first = subprocess.run(command, cwd=ROOT, capture_output=True, text=True, check=False)
     assert first.returncode == 0, first.stderr[-3000:]
     recorded = sorted(p.parent.relative_to(records).as_posix() for p in records.glob("tiny/*/*/summary.json"))
-    assert len(recorded) == 8 and "tiny/stiffness4/setheavy_speed1_seed2" in recorded
+    assert recorded == ["tiny/stiffness1/set1_speed1_seed1", "tiny/stiffness4/set1_speed1_seed1"]
     out = tmp_path / "results" / "studies" / "tiny"
     assert checker_failures(out / "study.nc") == []
     with xr.open_dataset(out / "study.nc") as ds:
@@ -199,10 +283,10 @@ def test_a_tiny_study_runs_end_to_end_records_its_runs_and_runs_nothing_twice(tm
         # The change is the paired ratio of the two rungs' seed means, less one.
         expected = runs[1].mean() / runs[0].mean() - 1
         assert float(reference[f"{number}_change"].isel(step=0)) == pytest.approx(expected, rel=1e-12)
-        assert float(reference[f"{number}_change_ci95"].isel(step=0)) > 0
-        assert str(reference[f"{number}_verdict"].values)
-        assert math.isfinite(float(ds[f"{number}_error"].sel(set="heavy", speed=1, rung=4.0)))
-    # A finished study records the range it found converged (none here: two seeds tell little).
+        # One seed leaves the packing spread unknown: no interval, and never a verdict but unresolved.
+        assert math.isnan(float(reference[f"{number}_change_ci95"].isel(step=0)))
+        assert str(reference[f"{number}_verdict"].values).startswith("unresolved")
+    # A finished study records the range it found converged (none here: one seed tells nothing).
     converged = json.loads((records / "tiny" / "converged.json").read_text())
     assert converged["axis"] == "stiffness" and len(converged["rungs"]) == 2
     assert converged["rungs"][1] == pytest.approx(4 * converged["rungs"][0])
@@ -229,7 +313,7 @@ def test_a_tiny_study_runs_end_to_end_records_its_runs_and_runs_nothing_twice(tm
         text=True,
         check=False,
     )
-    assert status.returncode == 0 and "tiny-stiffness4: 4 of 4 runs recorded" in status.stdout, status.stderr
+    assert status.returncode == 0 and "tiny-stiffness4: 1 of 1 runs recorded" in status.stdout, status.stderr
     # Everything is recorded: a second run runs no rung (and a fresh work folder needs none).
     again = subprocess.run(
         [*command[:-4], "--workdir", str(tmp_path / "elsewhere"), "--records", str(records)],
