@@ -80,6 +80,11 @@ def figure(ds: xr.Dataset, path: Path) -> None:
     plt.close(fig)
 
 
+def _plain(value: float, spec: str) -> str:
+    """A table cell of a mean over runs: blank (–) where no run is recorded."""
+    return format(value, spec) if math.isfinite(value) else "–"
+
+
 def _value(value: float, half: float) -> str:
     if not math.isfinite(value):
         return "not run"
@@ -114,10 +119,10 @@ def _tables(ds: xr.Dataset) -> dict[str, list[list[str]]]:
                         *head,
                         label,
                         str(seeds),
-                        f"{float(rung['kappa'].mean()):.3g}",
-                        f"{float(rung['limit_variable'].mean()):.3g}",
+                        _plain(float(rung["kappa"].mean()), ".3g"),
+                        _plain(float(rung["limit_variable"].mean()), ".3g"),
                         *cells,
-                        f"{float(rung['bed_porosity'].mean()):.4f}",
+                        _plain(float(rung["bed_porosity"].mean()), ".4f"),
                         str(int((rung["steady"] == 0).sum())),
                         f"{float(rung['cpu_hours'].sum()):.2f}",
                     ]
