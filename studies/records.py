@@ -19,10 +19,10 @@ import json
 import shutil
 from pathlib import Path
 
-from analysis.campaign import failures
+from analysis.campaign import converged_ranges, failures
 
 ROOT = Path(__file__).resolve().parents[1]
-RECORDS = ROOT / "studies" / "records"
+RECORDS = converged_ranges.RECORDS  # one place: the analysis reads the studies' ranges there
 # The files a study's tables read of a finished run, and what it derived from the series.
 KEPT = ("bed.json", "run.params.json", "summary.json")
 SERIES = "timeseries.csv"
