@@ -16,12 +16,11 @@ import numpy as np
 from yade import O, Sphere, utils
 from yade.minieigenHP import Quaternion, Vector3
 
-from analysis.core import lateral
+from analysis.core import grading, lateral
 from analysis.core import laws as gsl
 from analysis.core.atomic_files import write_json_atomic
 from analysis.core.clumps import (
     clump_members,
-    generated_clump_counts,
     gibbs_surface,
     mean_grain_size,
     reference_levels,
@@ -59,17 +58,55 @@ def random_rotation(rng: np.random.Generator) -> Quaternion:
 
 
 def generate(params: dict, material_id: int) -> dict:
-    """Append loose clumps on a lattice, enough to overfill the nominal depth; returns counts."""
-    counts = generated_clump_counts(params["bed"], params["material"]["clumps"])
-    drop_clumps(params, counts, material_id, floor=0.0, rng=np.random.default_rng(params["seed"]))
-    return counts
+    """Append the loose clumps of the bed's deepest layer (a uniform bed's only one) on a lattice;
+    returns their counts (and, on a graded bed, the layer's)."""
+    bed = params["bed"]
+    layer, recipe, counts = grading.generated_counts(bed, params["material"]["clumps"])[0]
+    drop_clumps(bed, recipe, counts, material_id, floor=0.0, rng=np.random.default_rng(params["seed"]))
+    if not grading.is_graded(bed):
+        return dict(counts)
+    return {**counts, "layers": [{"size_factor": layer.size_factor, **counts}]}
+
+
+def drop_next_layer(params: dict, state: dict) -> bool:
+    """On a graded bed whose layers are not all in, drop the next one onto the settled bed; whether it did.
+
+    Layer by layer, each settled before the next falls: dropped together, the loose
+    lattices mix while they fall (finer grains percolate the coarser lattice's gaps down
+    to the floor). Each layer draws from a random stream of its own (the bed's seed and
+    the layer's number); the time step is the scene's new critical one (finer spheres).
+    """
+    bed, clumps = params["bed"], params["material"]["clumps"]
+    stack = grading.generated_counts(bed, clumps)
+    done = len(state["counts"].get("layers", [None]))
+    if done >= len(stack):
+        return False
+    layer, recipe, counts = stack[done]
+    _, tops = grain_tops()
+    floor = float(tops.max())
+    if O.periodic and floor + lattice_height(bed, recipe, counts["clumps"]) > O.cell.size[2]:
+        raise SystemExit(
+            f"bed: layer {done} of {counts['clumps']} clumps does not fit under the periodic cell's top "
+            f"({O.cell.size[2]:.4g} m)"
+        )
+    rng = np.random.default_rng([params["seed"], 0, done])
+    drop_clumps(bed, recipe, counts, material_ids()["grain"], floor=floor, rng=rng)
+    for key in ("clumps", "bispheres", "tetraspheres"):
+        state["counts"][key] += counts[key]
+    state["counts"]["layers"].append({"size_factor": layer.size_factor, **counts})
+    O.dt = params["timestep_safety"] * critical_timestep()
+    log(
+        f"bed: layer {done} dropped at z = {floor:.4g} m: {counts['clumps']} clumps, "
+        f"{layer.size_factor:g} times the material's size"
+    )
+    return True
 
 
 def drop_clumps(
-    params: dict, counts: dict, material_id: int, *, floor: float, rng: np.random.Generator
+    bed: dict, clumps: dict, counts: dict, material_id: int, *, floor: float, rng: np.random.Generator
 ) -> None:
-    """Stack ``counts``' clumps, shuffled and randomly turned, on a loose lattice from ``floor`` up."""
-    bed, clumps = params["bed"], params["material"]["clumps"]
+    """Stack ``counts``' clumps of recipe ``clumps``, shuffled and randomly turned, on a loose
+    lattice from ``floor`` up."""
     kinds = {"bisphere": clumps["bisphere_size"], "tetrasphere": clumps["tetrasphere_size"]}
     total, n_bi = counts["clumps"], counts["bispheres"]
     order = np.array(["bisphere"] * n_bi + ["tetrasphere"] * (total - n_bi))
@@ -113,12 +150,16 @@ def lattice(bed: dict, clumps: dict) -> tuple[float, int, int]:
     return cell, int(bed["length"] // cell), int(lateral.simulated_width(bed) // cell)
 
 
-def lattice_height(bed: dict, clumps: dict, count: int | None = None) -> float:
-    """Height of the loose lattice of ``count`` clumps (by default the bed's generated ones)."""
+def lattice_height(bed: dict, clumps: dict, count: int) -> float:
+    """Height of the loose lattice of ``count`` clumps of recipe ``clumps``."""
     cell, nx, ny = lattice(bed, clumps)
-    if count is None:
-        count = generated_clump_counts(bed, clumps)["clumps"]
     return -(-count // (nx * ny)) * cell
+
+
+def stack_height(bed: dict, clumps: dict) -> float:
+    """Height of the bed's generated lattices, every layer's stacked."""
+    layers = grading.generated_counts(bed, clumps)
+    return sum(lattice_height(bed, recipe, counts["clumps"]) for _, recipe, counts in layers)
 
 
 def add_periodic_box(bed: dict, clumps: dict, ids: dict[str, int], *, periodic_x: bool) -> None:
@@ -133,7 +174,7 @@ def add_periodic_box(bed: dict, clumps: dict, ids: dict[str, int], *, periodic_x
     stalls this build's collider unless body id redirection is off (checked here: the
     trim above the surface needs it).
     """
-    height = lattice_height(bed, clumps) + bed["depth"]
+    height = stack_height(bed, clumps) + bed["depth"]
     length, width = bed["length"], lateral.simulated_width(bed)
     low, _ = lateral.span(bed)
     across = lateral.is_periodic_across(bed)
@@ -294,15 +335,31 @@ def surface_top(tops: np.ndarray) -> float:
     return float(np.mean(np.sort(tops)[-max(1, tops.size // 10) :]))
 
 
-def packing(bed: dict, grain: float) -> tuple[float, float]:
+def layer_tops(bed: dict, clumps: dict) -> list[float]:
+    """Each layer's top as settled (the deepest first): the mean of its highest tenth of clump tops."""
+    ids_top, tops = grain_tops()
+    layer = np.array([clump_layer(int(c), bed, clumps) for c in ids_top])
+    return [surface_top(tops[layer == k]) for k in range(len(grading.layers(bed)))]
+
+
+def clump_layer(clump_id: int, bed: dict, clumps: dict) -> int:
+    """The layer (0 the deepest) a clump of the scene was generated in, from its members' radius."""
+    first = min(O.bodies[clump_id].shape.members)
+    return grading.layer_of_radius(O.bodies[first].shape.radius, bed, clumps)
+
+
+def packing(bed: dict, clumps: dict) -> tuple[float, float]:
     """The settled bed's bulk porosity under its surface and the height of its mean surface.
 
     The porosity of a band two grains thick, two grains below the bed's top, every
     sphere's part in it summed exactly; the mean surface is the equal-solid (Gibbs)
-    surface at that packing (:func:`analysis.core.clumps.gibbs_surface`).
+    surface at that packing (:func:`analysis.core.clumps.gibbs_surface`). On a graded bed
+    the band lies in the surface layer, above the top of the layer under it.
     """
     _, tops = grain_tops()
-    low, z_ref = reference_levels(surface_top(tops), grain)
+    base = layer_tops(bed, clumps)[-2] if grading.is_graded(bed) else 0.0
+    low, z_ref = reference_levels(surface_top(tops) - base, mean_grain_size(clumps))
+    low, z_ref = low + base, z_ref + base
     spheres = [
         (b.state.pos[2], b.shape.radius) for b in O.bodies if b is not None and isinstance(b.shape, Sphere)
     ]
@@ -325,7 +382,7 @@ def top_up(params: dict, state: dict) -> int:
     top-up's number), and the bed settles again.
     """
     bed, clumps = params["bed"], params["material"]["clumps"]
-    porosity, height = packing(bed, mean_grain_size(clumps))
+    porosity, height = packing(bed, clumps)
     count = top_up_count(bed, clumps, height=height, porosity=porosity)
     if not count:
         return 0
@@ -345,10 +402,12 @@ def top_up(params: dict, state: dict) -> int:
             f"({O.cell.size[2]:.4g} m); lower bed.expected_porosity ({bed['expected_porosity']})"
         )
     rng = np.random.default_rng([params["seed"], len(done) + 1])
-    drop_clumps(params, counts, material_ids()["grain"], floor=floor, rng=rng)
+    drop_clumps(bed, clumps, counts, material_ids()["grain"], floor=floor, rng=rng)
     done.append({"height": height, "porosity": porosity, "clumps": count})
     for key in counts:
         state["counts"][key] += counts[key]
+        if "layers" in state["counts"]:  # a graded bed's top-ups are its surface layer's clumps
+            state["counts"]["layers"][-1][key] += counts[key]
     log(
         f"bed: settled to a mean surface of {height:.4g} m at porosity {porosity:.3f}, short of "
         f"{top_up_level(bed):.4g} m: topped up with {count} clumps"
@@ -370,6 +429,36 @@ def grain_contacts() -> dict:
         "mean_overlap": math.fsum(depths) / len(depths) if depths else math.nan,
         "normal_force_sum": math.fsum(force for _, force in contacts),
         "overlap_power_sum": math.fsum(max(depth, 0.0) ** 1.5 for depth in depths),
+    }
+
+
+def graded_meta(bed: dict, clumps: dict, counts: dict) -> dict:
+    """A graded bed's layers as settled: each one's size factor, nominal and settled top (m above the
+    floor), clumps and spheres, the deepest first; nothing for a uniform bed."""
+    if not grading.is_graded(bed):
+        return {}
+    ids_top, _ = grain_tops()
+    found = [0] * len(grading.layers(bed))
+    spheres = [0] * len(found)
+    for c in ids_top:
+        k = clump_layer(int(c), bed, clumps)
+        found[k] += 1
+        spheres[k] += len(O.bodies[int(c)].shape.members)
+    settled = layer_tops(bed, clumps)
+    return {
+        "layers": [
+            {
+                "size_factor": layer.size_factor,
+                "nominal_top_z": layer.top,
+                "top_z": top,
+                "clumps": n,
+                "spheres": m,
+                "generated": generated,
+            }
+            for layer, top, n, m, generated in zip(
+                grading.layers(bed), settled, found, spheres, counts["layers"], strict=True
+            )
+        ]
     }
 
 
@@ -399,7 +488,7 @@ def main() -> None:
     log(f"bed: {counts['clumps']} clumps, {sphere_count()} spheres, dt = {O.dt:.3e} s, g = {gravity} m/s2")
     if state["phase"] == "settling":
         state["fall"] = run_until_settled(bed, gravity, "settling", state, safe_point)
-        while top_up(params, state):
+        while drop_next_layer(params, state) or top_up(params, state):
             state["earlier_falls"] = state.get("earlier_falls", 0.0) + state["fall"]["time"]
             state["settling"] = {"start": O.time, "iter": O.iter}
             safe_point()
@@ -437,7 +526,7 @@ def main() -> None:
     ids_top, tops = grain_tops()
     solid_volume = clump_mass() / material["grain"]["density"]
     surface = surface_top(tops)
-    packing_porosity, mean_surface = packing(bed, mean_grain_size(material["clumps"]))
+    packing_porosity, mean_surface = packing(bed, material["clumps"])
     porosity = 1.0 - solid_volume / (bed["length"] * lateral.simulated_width(bed) * surface)
     kinetic = float(utils.kineticEnergy())
     meta = {
@@ -457,6 +546,7 @@ def main() -> None:
         "unbalanced_force": relax["unbalanced_force"],
         "settle_time": state["fall"]["time"] + state["refill"]["time"] + relax["time"],
         "grain_contacts": grain_contacts(),
+        **graded_meta(bed, material["clumps"], counts),
         "timestep": O.dt,
         "timestep_ratio": params["timestep_safety"],
         "iterations": O.iter,

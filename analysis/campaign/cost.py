@@ -15,7 +15,8 @@ import math
 
 from analysis.core import laws as gsl
 from analysis.core import vehicle_kinds as kinds
-from analysis.core.clumps import generated_sphere_count, smallest_member_radius
+from analysis.core.clumps import smallest_member_radius
+from analysis.core.grading import generated_sphere_count
 
 # Sphere-steps per second and thread, measured by `make bench` on the development
 # machine (1.46e6 at the last bench); a cluster's own figure goes in the profile

@@ -18,10 +18,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from analysis.campaign import checks as config_checks
-from analysis.campaign import clearance
+from analysis.campaign import clearance, grading_checks
 from analysis.campaign.config import load_config
 from analysis.core import field_sums as fields
-from analysis.core import lateral
+from analysis.core import grading, lateral
 from analysis.core import laws as gsl
 from analysis.core.clumps import mean_grain_size, smallest_member_radius, soil_length
 
@@ -325,14 +325,17 @@ def expand(config: dict) -> Campaign:
     sets = derive_sets(config)
     config_checks.check_design(config, sets)
     config_checks.check_box(config, sets, grain)
+    grading_checks.check_grading(config, vehicle[law.length_key])
     grid = field_grid(config, sets, grain)
     config_checks.check_fields(config, sets, grid)
 
     campaign = Campaign(config=config, name=config["campaign"], sets=sets)
+    # A graded bed's layers in metres, from its grading in the reference vehicle's lengths.
+    bed = grading.resolve(config["bed"], vehicle[law.length_key])
     bed_common = {
         # A treadmill's bed is settled periodic along x at the window's length; its run cuts it
         # into the tiles it moves (yade_scripts/treadmill/).
-        "bed": settled_bed(config["bed"]),
+        "bed": settled_bed(bed),
         **({"periodic_x": True} if config["bed"]["mode"] == "treadmill" else {}),
         "timestep_safety": sim["timestep_safety"],
         "rolling_radius": smallest_member_radius(material["clumps"]),
@@ -370,7 +373,7 @@ def expand(config: dict) -> Campaign:
                     "timestep_safety": sim["timestep_safety"],
                     "material": s["material"],
                     "stiffness": s["stiffness"],
-                    "bed": config["bed"],
+                    "bed": bed,
                     "vehicle": {
                         "kind": vehicle["kind"],
                         **{key: s[key] for key in law.geometry_keys},

@@ -10,7 +10,7 @@ import math
 
 from analysis.campaign import cost
 from analysis.campaign.expand import Campaign
-from analysis.core.clumps import generated_sphere_count
+from analysis.core.grading import generated_sphere_count
 
 
 def _rank(items: dict[str, dict], work) -> dict[str, int]:

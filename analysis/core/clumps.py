@@ -130,12 +130,6 @@ def top_up_count(bed: dict, clumps: dict, *, height: float, porosity: float) -> 
     return int(math.ceil(solid / mean_clump_volume(clumps)))
 
 
-def generated_sphere_count(bed: dict, clumps: dict) -> int:
-    """Spheres (clump members) of a freshly generated bed."""
-    counts = generated_clump_counts(bed, clumps)
-    return 2 * counts["bispheres"] + len(TETRA_DIRECTIONS) * counts["tetraspheres"]
-
-
 def soil_length(bed: dict) -> float:
     """A treadmill's soil: the settled length its window's tiles are cut from (``bed.settled_length``,
     by default the window's ``bed.length``), the travel after which the vehicle meets soil it has met."""

@@ -134,6 +134,17 @@ properties:
         description: "walls: the whole bed between side walls and the whole vehicle; symmetry: the half at y >= 0 of both against a frictionless plane at the vehicle's mid-width (a wheel's half, one screw of the pair), half the spheres; periodic: a plane-strain slab periodic across its width bed.width, spanned by a wheel without side disks (smooth or straight grousers); reported forces, torques and powers are the whole vehicle's"
       tile_length: {$ref: "#/$defs/positive", default: 0.1, description: "treadmill: length of the periodic tiles the window is made of, m, at least three mean grain sizes; bed.length must be a whole number (3 or more) of tiles"}
       settled_length: {$ref: "#/$defs/positive", description: "treadmill: length of the soil settled periodic along x that the window's tiles are cut from, m, a whole number of tiles and at least bed.length (default bed.length); the vehicle meets soil it has driven on before only after travelling this far, so a drive longer than the window should have it at least its travel"}
+      grading:
+        type: array
+        minItems: 1
+        description: "a bed graded in depth (absent: uniform): under a surface layer of material.clumps, the grains the vehicle meets and every count in grains reads, layers of the same clumps scaled up, the shallowest first, each from its top down to the next one's or the floor; the flow under the vehicle should end in the surface layer (the fields' flow depth tells)"
+        items:
+          type: object
+          additionalProperties: false
+          required: [below, size_factor]
+          properties:
+            below: {$ref: "#/$defs/positive", description: "the layer's top under the nominal surface (bed.depth), in the reference vehicle's lengths (a wheel's diameter, a screw's length); deeper than the layer above it, and at least two of its own grains above the floor"}
+            size_factor: {type: number, exclusiveMinimum: 1, description: "every clump size of the layer over material.clumps'; larger than the layer above it's; dimensionless"}
       clearance:
         type: object
         additionalProperties: false
