@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import copy
 import math
+import types
 
 import numpy as np
 import pytest
@@ -180,6 +181,27 @@ def test_a_bed_in_rigid_translation_has_a_uniform_velocity_field_and_no_strain_r
     assert result["largest_rate"] < 1e-9  # round-off of the central differences of a constant
     # Contacts carried along unchanged: the stress map of 5 samples is the first sample's.
     assert result["largest_pressure"] > 0 and result["pressure_change"] < 1e-9 * result["largest_pressure"]
+
+
+def test_the_flow_ends_at_the_lowest_cell_moving_faster_than_the_threshold():
+    # Cells 1 cm tall from 3 cm above to 6 cm under the surface; grains flow at 1 m/s down to
+    # 4 cm under it in one column, creep at 1 mm/s below, rest elsewhere; one cell unsampled.
+    z_edges = np.linspace(0.03, -0.06, 10)[::-1].copy()
+    vx = np.zeros((3, 9))
+    vz = np.zeros((3, 9))
+    centres = 0.5 * (z_edges[1:] + z_edges[:-1])
+    vx[1, centres > -0.04] = 1.0
+    vx[1, centres < -0.04] = 1e-3
+    vz[2, 0] = np.nan
+    maps = types.SimpleNamespace(vx=vx, vz=vz)
+    assert fields.flow_depth(maps, z_edges, threshold=0.05) == pytest.approx(0.04)
+    # The threshold under the creep: the flow reaches the grid's bottom.
+    assert fields.flow_depth(maps, z_edges, threshold=1e-4) == pytest.approx(0.06)
+    # Moving only above the surface, or nowhere: no flow under it; nothing sampled under it: NaN.
+    above = types.SimpleNamespace(vx=np.where(centres > 0, 1.0, 0.0)[None, :].repeat(3, 0), vz=vz * 0)
+    assert fields.flow_depth(above, z_edges, threshold=0.05) == 0.0
+    empty = types.SimpleNamespace(vx=np.where(centres > 0, 1.0, np.nan)[None, :].repeat(3, 0), vz=vx * 0)
+    assert math.isnan(fields.flow_depth(empty, z_edges, threshold=0.05))
 
 
 def test_rim_stresses_of_contacts_at_their_bins_centres_integrate_back_to_the_forces():

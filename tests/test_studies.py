@@ -84,6 +84,16 @@ def test_the_slab_width_axis_widens_the_slab_and_wheel_with_m_over_w_kept():
         AXES["slab_width"].apply(config_module.validate(TINY_CONFIG), 6)
 
 
+def test_the_bed_depth_axis_deepens_the_bed_and_nothing_else():
+    config = config_module.validate(TINY_CONFIG)
+    deeper = AXES["bed_depth"].apply(config, 1.5)
+    assert deeper["bed"]["depth"] == pytest.approx(1.5 * config["vehicle"]["diameter"])
+    assert {**deeper, "bed": {**deeper["bed"], "depth": config["bed"]["depth"]}} == config
+    same = AXES["bed_depth"].apply(config, config["bed"]["depth"] / config["vehicle"]["diameter"])
+    assert same == config  # the base's own rung is the base, to the bit
+    assert AXES["bed_depth"].limit_of_run(1.5, {}) == pytest.approx(1 / 1.5)
+
+
 def test_a_study_names_the_offending_key_before_anything_runs(tmp_path):
     with pytest.raises(ConfigError, match=r"study key axis.name"):
         load_study(_write_study(tmp_path, TINY_CONFIG, axis={"name": "colour", "rungs": [1, 2]}))

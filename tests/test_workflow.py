@@ -107,8 +107,12 @@ def test_the_campaign_bins_its_fields_into_a_cf_dataset_and_a_fields_page(tiny_c
     # The rim's share of the load is checked in tests/test_fields.py (at the calibrated step);
     # here that the dataset carries both.
     assert (ds["measured_load"] > 0).all() and (ds["rim_load"] > 0).all()
+    # The wheel stirs the bed to some depth under its surface, within the grid; the bed is uniform.
+    assert (ds["flow_depth"] > 0).all() and (ds["flow_depth"] < -ds["z"].min()).all()
+    assert ds["surface_layer_depth"].isnull().all()
     page = (results / "report" / "fields.html").read_text()
     assert "Field-level test of the law" in page and "data:image/png;base64" in page
+    assert "Flow depth" in page and "uniform bed" in page
     assert (results / "report" / "figures" / "fields" / "maps_speed1.pdf").exists()
     for run_id in ("set1_speed1_seed1", "setheavy_speed1_seed1"):
         summary = json.loads((results / "runs" / run_id / "summary.json").read_text())

@@ -20,6 +20,7 @@ The formulas of ``shared/spec/fields.md``, numpy only (they run inside YADE too)
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -435,6 +436,23 @@ class FieldMaps:
     rates: StrainRates
     axle_velocity: np.ndarray
     axle_height: float
+
+
+def flow_depth(maps: FieldMaps, z_edges: np.ndarray, threshold: float) -> float:
+    """How deep under the undisturbed mean surface (``z = 0``) the grains flow, m.
+
+    The lowest bottom edge of the cells below the surface whose mean grain speed in the
+    ground frame exceeds ``threshold`` (m/s): where the bed is at rest the mean speed is
+    zero up to noise. 0 where no cell flows; NaN where no cell under the surface was
+    sampled. A value at the grid's bottom means the flow reaches at least there.
+    """
+    speed = np.hypot(maps.vx, maps.vz)
+    bottoms = np.broadcast_to(np.asarray(z_edges)[:-1], speed.shape)
+    under = bottoms < 0
+    if not np.isfinite(speed[under]).any():
+        return math.nan
+    flowing = under & (np.nan_to_num(speed, nan=0.0) > threshold)
+    return float(-bottoms[flowing].min()) if flowing.any() else 0.0
 
 
 def mean_fields(fields: SteadyFields, *, min_shear_rate: float = 0.0) -> FieldMaps:

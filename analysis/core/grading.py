@@ -140,3 +140,8 @@ def layer_of_radius(radius: float, bed: dict, clumps: dict) -> int:
     if len(found) != 1:
         raise ValueError(f"a sphere of radius {radius:.6g} m is a member of {len(found)} of the bed's layers")
     return found[0]
+
+
+def surface_layer_depth(bed: dict) -> float:
+    """How deep the surface layer reaches under the nominal surface (m, as generated); NaN if uniform."""
+    return bed["depth"] - layers(bed)[-1].bottom if is_graded(bed) else math.nan

@@ -20,6 +20,7 @@ import xarray as xr
 
 from analysis.campaign import failures
 from analysis.core import field_sums as fields
+from analysis.core import grading
 from analysis.core.field_sums import contact_arc
 from analysis.datasets import summary as dataset
 from analysis.stats.uncertainty import student_t_quantile
@@ -71,7 +72,27 @@ RUN_VARIABLES = {
     "rim_entry_angle": ("rad", "entry angle theta_1: where the rim's normal stress rises from zero in front"),
     "rim_exit_angle": ("rad", "exit angle theta_2: where the rim's normal stress falls to zero behind"),
     "rim_peak_angle": ("rad", "angle of the peak normal stress theta_m"),
+    "flow_depth": (
+        "1",
+        "depth under the undisturbed mean surface over l to which the grains flow: the lowest cell "
+        "whose mean grain speed exceeds 5 % of the rim speed",
+    ),
+    "surface_layer_depth": (
+        "1",
+        "depth of a graded bed's surface layer (the material's clumps) under its nominal surface over l, "
+        "as generated; NaN on a uniform bed",
+    ),
 }
+
+# A cell flows where its mean grain speed (ground frame) exceeds this fraction of the rim speed,
+# omega times the wheel's radius (a screw's outer radius).
+FLOW_SPEED_FRACTION = 0.05
+
+
+def rim_speed(vehicle: dict) -> float:
+    """The vehicle's rim speed (m/s): its spin times a wheel's radius or a screw's outer radius."""
+    radius = vehicle["diameter"] / 2 if "diameter" in vehicle else vehicle["r_outer"]
+    return vehicle["omega"] * radius
 
 
 def _layout_and_sums(spec: dict, arrays: Mapping[str, np.ndarray]) -> fields.SteadyFields | None:
@@ -161,6 +182,10 @@ def build_fields(
         run["axle_velocity_x"][at], run["axle_velocity_z"][at] = axle
         run["axle_height"][at] = maps.axle_height / length
         run["bulk_density"][at] = bulk
+        if "vehicle" in spec:
+            threshold = FLOW_SPEED_FRACTION * rim_speed(spec["vehicle"])
+            run["flow_depth"][at] = fields.flow_depth(maps, sums.layout.grid.z_edges, threshold) / length
+            run["surface_layer_depth"][at] = grading.surface_layer_depth(spec["bed"]) / length
         run["measured_drawbar_pull"][at], run["measured_load"][at], run["measured_drive_torque"][at] = (
             measured
         )

@@ -198,6 +198,41 @@ def difference_rows(rows: list[dict]) -> list[dict]:
     return table
 
 
+FLOW_COLUMNS = [
+    ("set", "set"),
+    ("speed", "speed"),
+    ("flow_depth", "flow depth / l (seeds' range)"),
+    ("surface_layer", "surface layer / l"),
+    ("inside", "flow inside it"),
+]
+
+
+def flow_rows(ds: xr.Dataset) -> list[dict]:
+    """How deep the grains flow, per set and speed, against a graded bed's surface layer."""
+    if "flow_depth" not in ds:
+        return []
+    rows = []
+    for name in ds["set"].values:
+        for speed in ds["speed"].values:
+            depth = ds["flow_depth"].sel(set=name, speed=speed).values
+            layer = ds["surface_layer_depth"].sel(set=name, speed=speed).values
+            if not np.isfinite(depth).any():
+                continue
+            low, high = float(np.nanmin(depth)), float(np.nanmax(depth))
+            surface = float(np.nanmax(layer)) if np.isfinite(layer).any() else math.nan
+            inside = "–" if not math.isfinite(surface) else ("yes" if high <= surface else "NO")
+            rows.append(
+                {
+                    "set": str(name),
+                    "speed": str(int(speed)),
+                    "flow_depth": f"{float(np.nanmean(depth)):.3f} ({low:.3f}-{high:.3f})",
+                    "surface_layer": f"{surface:.3f}" if math.isfinite(surface) else "uniform bed",
+                    "inside": inside,
+                }
+            )
+    return rows
+
+
 REDUCED_ORDER_COLUMNS = [
     ("set", "set"),
     ("speed", "speed"),
@@ -273,6 +308,9 @@ def write_fields_page(
         difference_columns=DIFFERENCE_COLUMNS,
         reduced_rows=reduced_order_rows(reduced_order.compare(summary, ds, reference)) if wheel else None,
         reduced_columns=REDUCED_ORDER_COLUMNS,
+        flow_rows=flow_rows(ds) if sampled else [],
+        flow_columns=FLOW_COLUMNS,
+        flow_fraction=fields_dataset.FLOW_SPEED_FRACTION,
     )
     path = out / "fields.html"
     path.write_text(page)

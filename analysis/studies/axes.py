@@ -108,6 +108,17 @@ def _window_turns(config: dict, turns: float) -> dict:
     return out
 
 
+def _bed_depth(config: dict, depth_in_lengths: float) -> dict:
+    """The bed ``depth_in_lengths`` vehicle lengths deep; a graded bed's layers keep their depths
+    under the surface (the deepest layer takes what is added)."""
+    depth = depth_in_lengths * config["vehicle"][_length_key(config)]
+    out = copy.deepcopy(config)
+    if _unchanged(depth / config["bed"]["depth"]):
+        return out
+    out["bed"]["depth"] = depth
+    return out
+
+
 def _timestep_safety(config: dict, safety: float) -> dict:
     out = copy.deepcopy(config)
     out["simulation"]["timestep_safety"] = safety
@@ -144,6 +155,14 @@ AXES = {
             _slab_width,
             "mean grain size over the slab width",
             lambda value, run: run["grain_size"] / run["bed_width"],
+        ),
+        Axis(
+            "bed_depth",
+            "bed depth over the vehicle length",
+            "1",
+            _bed_depth,
+            "vehicle length over the bed depth",
+            lambda value, run: 1 / value,
         ),
         Axis(
             "window_turns",

@@ -105,12 +105,15 @@ def report_options(wildcards):
 
 
 def run_field_specs(wildcards):
-    # What fields.nc needs of each run's parameters: its grid, gravity and grain density.
+    # What fields.nc needs of each run's parameters: its grid, gravity, grain density, the
+    # vehicle's spin and radius (the flow's speed scale) and the bed's layers.
     return {
         run_id: {
             "fields": run["fields"],
             "gravity": run["gravity"],
             "material": {"grain": {"density": run["material"]["grain"]["density"]}},
+            "vehicle": {k: v for k, v in run["vehicle"].items() if k in ("omega", "diameter", "r_outer")},
+            "bed": run["bed"],
         }
         for run_id, run in CAMPAIGN.runs.items()
     }
