@@ -94,6 +94,23 @@ def test_the_bed_depth_axis_deepens_the_bed_and_nothing_else():
     assert AXES["bed_depth"].limit_of_run(1.5, {}) == pytest.approx(1 / 1.5)
 
 
+def test_the_coarse_size_factor_axis_regrades_the_bed_and_at_one_makes_it_uniform():
+    graded = copy.deepcopy(TINY_CONFIG)
+    graded["bed"].update(
+        depth=0.12, grading=[{"below": 0.5, "size_factor": 1.5}, {"below": 1.0, "size_factor": 3.0}]
+    )
+    config = config_module.validate(graded)
+    coarser = AXES["coarse_size_factor"].apply(config, 2.0)
+    assert [layer["size_factor"] for layer in coarser["bed"]["grading"]] == [2.0, 4.0]
+    assert [layer["below"] for layer in coarser["bed"]["grading"]] == [0.5, 1.0]
+    uniform = AXES["coarse_size_factor"].apply(config, 1.0)
+    assert "grading" not in uniform["bed"] and uniform["bed"]["depth"] == 0.12
+    assert {**uniform, "bed": {**uniform["bed"], "grading": config["bed"]["grading"]}} == config
+    assert AXES["coarse_size_factor"].increasing is False
+    with pytest.raises(ConfigError, match="coarse_size_factor needs a graded bed"):
+        AXES["coarse_size_factor"].apply(config_module.validate(TINY_CONFIG), 2.0)
+
+
 def test_a_study_names_the_offending_key_before_anything_runs(tmp_path):
     with pytest.raises(ConfigError, match=r"study key axis.name"):
         load_study(_write_study(tmp_path, TINY_CONFIG, axis={"name": "colour", "rungs": [1, 2]}))

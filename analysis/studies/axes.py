@@ -119,6 +119,24 @@ def _bed_depth(config: dict, depth_in_lengths: float) -> dict:
     return out
 
 
+def _coarse_size_factor(config: dict, factor: float) -> dict:
+    """A graded bed's first coarse layer at ``factor`` times the material's clump size (deeper
+    layers keep their factors' ratios to it); at 1, the uniform bed of the material."""
+    grading = config["bed"].get("grading")
+    if not grading:
+        raise ConfigError(
+            "study key axis.name: coarse_size_factor needs a graded bed (bed.grading) in its base"
+        )
+    out = copy.deepcopy(config)
+    if _unchanged(factor):
+        del out["bed"]["grading"]
+        return out
+    first = grading[0]["size_factor"]
+    for layer in out["bed"]["grading"]:
+        layer["size_factor"] *= factor / first
+    return out
+
+
 def _timestep_safety(config: dict, safety: float) -> dict:
     out = copy.deepcopy(config)
     out["simulation"]["timestep_safety"] = safety
@@ -163,6 +181,15 @@ AXES = {
             _bed_depth,
             "vehicle length over the bed depth",
             lambda value, run: 1 / value,
+        ),
+        Axis(
+            "coarse_size_factor",
+            "a graded bed's first coarse layer's clump size over the material's (1: uniform)",
+            "1",
+            _coarse_size_factor,
+            "the coarse layer's size factor less one",
+            lambda value, run: value - 1,
+            increasing=False,
         ),
         Axis(
             "window_turns",

@@ -28,8 +28,8 @@ properties:
     description: "the one numerical axis the rungs step along"
     properties:
       name:
-        enum: [stiffness, grain_size, slab_width, bed_depth, window_turns, timestep_safety]
-        description: "stiffness: a factor on every Young's modulus (grains' and vehicle's); grain_size: the vehicle's length (a wheel's diameter, a screw's pitch) in mean grain sizes, the vehicle fixed and both clump sizes scaled (a slab's width and the wheel's width and mass scale with the grains, so the slab keeps its grains across and M/w); slab_width: a periodic slab's width in mean grain sizes (the wheel's width and mass with it, M/w kept); bed_depth: the bed's depth (bed.depth) in vehicle lengths, a graded bed's layers kept under the surface; window_turns: the averaging window in turns after the transient (simulation.steady_start.turns); timestep_safety: simulation.timestep_safety"
+        enum: [stiffness, grain_size, slab_width, bed_depth, coarse_size_factor, window_turns, timestep_safety]
+        description: "stiffness: a factor on every Young's modulus (grains' and vehicle's); grain_size: the vehicle's length (a wheel's diameter, a screw's pitch) in mean grain sizes, the vehicle fixed and both clump sizes scaled (a slab's width and the wheel's width and mass scale with the grains, so the slab keeps its grains across and M/w); slab_width: a periodic slab's width in mean grain sizes (the wheel's width and mass with it, M/w kept); bed_depth: the bed's depth (bed.depth) in vehicle lengths, a graded bed's layers kept under the surface; coarse_size_factor: a graded bed's first coarse layer's clump size over the material's, deeper layers keeping their ratios to it, 1 the uniform bed (rungs toward 1); window_turns: the averaging window in turns after the transient (simulation.steady_start.turns); timestep_safety: simulation.timestep_safety"
       rungs:
         type: array
         minItems: 2
