@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from analysis.campaign import config as config_module
+from analysis.campaign import cost
 from analysis.campaign import expand as campaign
 from analysis.campaign.config import ConfigError
 from analysis.core import grading
@@ -49,6 +50,19 @@ def test_a_grading_in_vehicle_lengths_gives_layers_in_metres_the_deepest_first()
     # A uniform bed is one layer, and its bed block is left as it was.
     assert grading.resolve({"depth": 0.1}, 0.1) == {"depth": 0.1}
     assert grading.layers({"depth": 0.1}) == [grading.Layer(0.0, 0.1, 1.0)]
+
+
+def test_a_graded_campaign_counts_in_its_surface_layers_grains_and_prices_every_layer():
+    config = config_module.validate(graded_config())
+    expanded = campaign.expand(config)
+    run = expanded.runs["set1_speed1_seed1"]
+    assert run["grain_size"] == mean_grain_size(config["material"]["clumps"])
+    assert run["bed"]["layers"] == expanded_bed(config)["bed"]["layers"]
+    # The run's spheres: every coarse sphere and the surface layer's up to the depth.
+    (_, _, coarse), (surface, _, fine) = grading.generated_counts(run["bed"], run["material"]["clumps"])
+    kept = (GRADED_DEPTH - surface.bottom) / (GRADED_DEPTH * run["bed"]["overfill"] - surface.bottom)
+    expected = grading.sphere_count(coarse) + grading.sphere_count(fine) * kept
+    assert cost.run_spheres(run) == pytest.approx(expected, abs=1)
 
 
 def test_a_uniform_bed_is_generated_as_before_and_a_graded_one_layer_by_layer():

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 
+from analysis.core import grading
 from analysis.core import laws as gsl
 from analysis.core import vehicle_kinds as kinds
 from analysis.core.clumps import smallest_member_radius
@@ -50,9 +51,16 @@ def bed_sphere_steps(bed_spec: dict) -> float:
 
 
 def run_spheres(run_spec: dict) -> int:
-    """Spheres of a run: the generated bed less what was trimmed above the nominal depth."""
+    """Spheres of a run: the generated bed less what was trimmed above the nominal depth
+    (the surface layer's overfill, on a graded bed)."""
     bed = run_spec["bed"]
-    return int(generated_sphere_count(bed, run_spec["material"]["clumps"]) / bed["overfill"])
+    if not grading.is_graded(bed):
+        return int(generated_sphere_count(bed, run_spec["material"]["clumps"]) / bed["overfill"])
+    stack = grading.generated_counts(bed, run_spec["material"]["clumps"])
+    *deeper, (surface, _, counts) = stack
+    generated_top = bed["depth"] * bed["overfill"]
+    kept = (bed["depth"] - surface.bottom) / (generated_top - surface.bottom)
+    return int(sum(grading.sphere_count(c) for _, _, c in deeper) + grading.sphere_count(counts) * kept)
 
 
 def run_sphere_steps(run_spec: dict) -> float:
