@@ -2,21 +2,21 @@
 # reference wheel in Earth gravity predicting a larger, heavier wheel (r = 1.3, s = 2; the
 # published r about 1.25-1.32, s about 1.8-2.0) in Earth and in lunar gravity, at two speeds
 # spanning the published g / (D omega^2) (the reference's 40 and 1.6; every set at its own
-# speed of the same value), 3 seeds. The lunar sets' grains keep the real material: against
-# the Earth set of the same size, their error holds the lunar stiffness effect, which the
-# stiffness ladder measures at r = 1 (the real Moon at E is the Earth at 6 E).
+# speed of the same value), 3 seeds. The lunar sets' grains keep the real material: the
+# difference of their errors from the Earth set's of the same size is the lunar stiffness
+# effect (E / (rho g l) six times higher on the Moon).
 #
 # The whole wheel, not a slab: half of it and of the bed against a frictionless symmetry
 # plane at the wheel's mid-width, on a treadmill window, the bed graded in depth (clumps twice
-# the size below 0.75 reference diameters; config/studies/grading.yaml measures what that
-# costs in accuracy).
+# the size below 1.0 reference diameters, 0.77 of the larger wheel's; config/studies/grading.yaml
+# measures what grading costs in accuracy under the reference wheel).
 #
 # Where it stands numerically (the convergence studies decide whether it may be trusted;
 # `describe check` notes where it falls outside their converged ranges): the verification
 # campaign's material (BP-1 with the grains' Young's modulus lowered 10x), the reference
 # wheel 12 mean grain sizes across, the bed 1.5 reference diameters deep (1.15 of the larger
-# wheel's), its surface layer 0.75 (on the verification bed, 0.75 D deep, the flow reaches
-# the floor).
+# wheel's), its surface layer 1.0 (on the verification bed, 0.75 D deep, the flow reaches
+# the floor): the fields page says whether each set's flow ends in the surface layer.
 campaign: gsl-3d
 gravity: 9.81
 rpm: [11, 55]
@@ -44,7 +44,7 @@ bed:
   width: 0.34
   depth: 0.279
   grading:
-    - {below: 0.75, size_factor: 2}
+    - {below: 1.0, size_factor: 2}
 vehicle:
   kind: wheel
   diameter: 0.186
@@ -57,6 +57,7 @@ vehicle:
     - {name: "2", r: 1.3, s: 2, q: 1}
     - {name: 1L, r: 1, s: 1, q: 0.16667}
     - {name: 2L, r: 1.3, s: 2, q: 0.16667}
+fields: {z: [-1.5, 0.25]}
 simulation:
   timestep_safety: 1.0
   threads: 1

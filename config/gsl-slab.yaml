@@ -10,11 +10,14 @@
 # may be trusted; `describe check` notes where it falls outside their converged ranges):
 # the verification campaign's material (BP-1 with the grains' Young's modulus lowered 10x,
 # kappa = E / (rho g d) about 1.5e4), the reference wheel 12 grains across, a slab 3 grains
-# wide, a bed 0.75 of the larger wheel's diameter deep. The larger wheel's E / (rho g l)
+# wide, a bed 0.75 of the larger wheel's diameter deep (0.98 of the reference's): on the
+# verification bed, 0.75 D deep, the flow reaches the floor, so the floor may weigh on the
+# larger wheel more than on the reference, an error of the bed and not the law until
+# config/studies/bed-depth.yaml says how deep a bed the answer needs. The larger wheel's E / (rho g l)
 # is 1.3 times lower than the reference's, a stiffness effect inside the law's error
 # unless the stiffness is in the converged range; the lunar set's grains keep the real
-# material, so its error also holds the lunar stiffness effect (the stiffness ladder
-# measures it at r = 1: the real Moon at E is the Earth at 6 E).
+# material, so its error also holds the lunar stiffness effect: against set 2, the
+# same wheel at Earth gravity, it is that effect at r = 1.3.
 campaign: gsl-slab
 gravity: 9.81
 rpm: [30]
@@ -53,6 +56,7 @@ vehicle:
     - {name: "1", r: 1, s: 1, q: 1}
     - {name: "2", r: 1.3, s: 2, q: 1}
     - {name: 2L, r: 1.3, s: 2, q: 0.16667}
+fields: {z: [-1.0, 0.25]}
 simulation:
   timestep_safety: 1.0
   threads: 1

@@ -183,24 +183,34 @@ def test_a_bed_in_rigid_translation_has_a_uniform_velocity_field_and_no_strain_r
     assert result["largest_pressure"] > 0 and result["pressure_change"] < 1e-9 * result["largest_pressure"]
 
 
-def test_the_flow_ends_at_the_lowest_cell_moving_faster_than_the_threshold():
+def test_the_flow_ends_at_the_lowest_cell_of_the_surface_flow_faster_than_the_threshold():
     # Cells 1 cm tall from 3 cm above to 6 cm under the surface; grains flow at 1 m/s down to
-    # 4 cm under it in one column, creep at 1 mm/s below, rest elsewhere; one cell unsampled.
-    z_edges = np.linspace(0.03, -0.06, 10)[::-1].copy()
+    # 4 cm under it in one column, creep at 1 mm/s below, rest elsewhere; one cell unsampled, and
+    # one isolated noisy cell at the bottom of another column.
+    z_edges = np.linspace(-0.06, 0.03, 10)
+    centres = 0.5 * (z_edges[1:] + z_edges[:-1])
     vx = np.zeros((3, 9))
     vz = np.zeros((3, 9))
-    centres = 0.5 * (z_edges[1:] + z_edges[:-1])
     vx[1, centres > -0.04] = 1.0
     vx[1, centres < -0.04] = 1e-3
     vz[2, 0] = np.nan
+    vx[0, 0] = 1.0
     maps = types.SimpleNamespace(vx=vx, vz=vz)
-    assert fields.flow_depth(maps, z_edges, threshold=0.05) == pytest.approx(0.04)
-    # The threshold under the creep: the flow reaches the grid's bottom.
-    assert fields.flow_depth(maps, z_edges, threshold=1e-4) == pytest.approx(0.06)
+    # The lowest flowing cell of the column, at its centre; the noisy cell is not connected.
+    assert fields.flow_depth(maps, z_edges, threshold=0.05) == pytest.approx(0.035)
+    # The threshold under the creep: the flow reaches the grid's lowest row (and the noisy cell).
+    assert fields.flow_depth(maps, z_edges, threshold=1e-4) == pytest.approx(0.055)
+    # The flow spreads sideways too: a flowing cell beside the column's lowest one, one row down.
+    vx[2, 1] = vx[2, 2] = 1.0
+    assert fields.flow_depth(maps, z_edges, threshold=0.05) == pytest.approx(0.045)
     # Moving only above the surface, or nowhere: no flow under it; nothing sampled under it: NaN.
-    above = types.SimpleNamespace(vx=np.where(centres > 0, 1.0, 0.0)[None, :].repeat(3, 0), vz=vz * 0)
+    above = types.SimpleNamespace(
+        vx=np.where(centres > 0, 1.0, 0.0)[None, :].repeat(3, 0), vz=np.zeros((3, 9))
+    )
     assert fields.flow_depth(above, z_edges, threshold=0.05) == 0.0
-    empty = types.SimpleNamespace(vx=np.where(centres > 0, 1.0, np.nan)[None, :].repeat(3, 0), vz=vx * 0)
+    empty = types.SimpleNamespace(
+        vx=np.where(centres > 0, 1.0, np.nan)[None, :].repeat(3, 0), vz=np.zeros((3, 9))
+    )
     assert math.isnan(fields.flow_depth(empty, z_edges, threshold=0.05))
 
 

@@ -124,8 +124,22 @@ def test_a_uniform_bed_is_generated_as_before_and_a_graded_one_layer_by_layer():
             {"grading": [{"below": 0.5, "size_factor": 1.0}]},
             r"bed\.grading\[0\]\.size_factor: 1\.0 is less than or equal",
         ),
+        # A tetrasphere's member radius over a bisphere's: a coarse bisphere's spheres are a fine
+        # tetrasphere's.
+        (
+            {"grading": [{"below": 0.5, "size_factor": 0.017 / (2 * (1 + 1.5**0.5)) / (0.014 / 4)}]},
+            "two layers' clumps share a sphere radius",
+        ),
     ],
-    ids=["thin-surface-layer", "thin-coarse-layer", "shallower", "finer", "short-tiles", "factor-1"],
+    ids=[
+        "thin-surface-layer",
+        "thin-coarse-layer",
+        "shallower",
+        "finer",
+        "short-tiles",
+        "factor-1",
+        "radius-clash",
+    ],
 )
 def test_a_bad_grading_is_refused_naming_its_key(change, message):
     config = graded_config()
@@ -176,9 +190,11 @@ def test_a_graded_bed_settles_in_its_layers_at_rest(graded_bed):
     # The packing is the surface layer's (its band lies above the coarse layer's top).
     assert 0.5 < meta["packing_porosity"] < 0.65
     assert meta["kinetic_over_potential"] < meta["kinetic_tolerance"]
-    # The time step is the finest spheres' (the surface layer's), as on a uniform bed.
-    uniform = expanded_bed(treadmill_config(*WINDOW))
-    assert spec["rolling_radius"] == uniform["rolling_radius"]
+    # The time step is the finest spheres' P-wave step (the surface layer's), recomputed after the
+    # coarse layer fell at its own, longer one.
+    assert meta["timestep"] == pytest.approx(
+        cost.timestep(spec["material"], spec["timestep_safety"]), rel=1e-9
+    )
 
 
 @pytest.mark.yade

@@ -95,6 +95,14 @@ def read_bed_meta(params: dict) -> dict:
         return json.load(handle)
 
 
+def settled_surface_layer(bed_meta: dict) -> dict:
+    """A graded bed's surface layer as settled: its depth under the mean surface down to the top of
+    the layer under it (the mean of that layer's highest tenth of clump tops); nothing if uniform."""
+    if "layers" not in bed_meta:
+        return {}
+    return {"bed_surface_layer_depth": bed_meta["mean_surface_z"] - bed_meta["layers"][-2]["top_z"]}
+
+
 def start_run(params: dict, vehicle_class, tiles: Soil | None):
     """A fresh run: the bed loaded, its surface profiled, the vehicle placed above it and held.
 
@@ -260,6 +268,7 @@ def run_record(run: DrivingRun, reason: str, safe_points: SafePoints, contact: d
         "grain_size": params["grain_size"],
         "bed_porosity": bed_meta["porosity"],
         "bed_surface_z": bed_meta["surface_z"],
+        **settled_surface_layer(bed_meta),
         "resumes": state["resumes"],
         "bed_mode": params["bed"]["mode"],
         "bed_lateral": params["bed"]["lateral"],

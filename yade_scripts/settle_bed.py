@@ -89,7 +89,8 @@ def drop_next_layer(params: dict, state: dict) -> bool:
             f"bed: layer {done} of {counts['clumps']} clumps does not fit under the periodic cell's top "
             f"({O.cell.size[2]:.4g} m)"
         )
-    rng = np.random.default_rng([params["seed"], 0, done])
+    # Apart from the top-ups' streams ([seed, n], n from 1): layer k's is [seed, 100 + k].
+    rng = np.random.default_rng([params["seed"], 100 + done])
     drop_clumps(bed, recipe, counts, material_ids()["grain"], floor=floor, rng=rng)
     for key in ("clumps", "bispheres", "tetraspheres"):
         state["counts"][key] += counts[key]

@@ -47,7 +47,9 @@ def bed_sphere_steps(bed_spec: dict) -> float:
     longest = gsl.time_from_dimensionless(
         tau=bed["max_settle_tau"], gravity=bed_spec["gravity"], length=bed["depth"]
     )
-    return spheres * 3 * longest / dt
+    # Settle, resettle and relax; a graded bed settles each of its layers before the last.
+    phases = 2 + len(grading.layers(bed))
+    return spheres * phases * longest / dt
 
 
 def run_spheres(run_spec: dict) -> int:

@@ -5,6 +5,8 @@ Each check raises :class:`analysis.campaign.config.ConfigError` naming the offen
 
 from __future__ import annotations
 
+import math
+
 from analysis.campaign.config import ConfigError
 from analysis.core import grading, lateral
 from analysis.core.clumps import mean_grain_size
@@ -33,6 +35,7 @@ def check_grading(config: dict, length: float) -> None:
                     f"bed.grading[{k - 1}].{key} ({layers[k - 1][key]}): layers go deeper and coarser"
                 )
     resolved_bed = grading.resolve(bed, length)
+    resolved = grading.layers(resolved_bed)
     # The deepest first: bed.grading[k]'s layer reaches from its top down to bed.grading[k + 1]'s
     # (the last one's to the floor); the surface layer from bed.grading[0]'s top up to bed.depth.
     for index, layer in enumerate(grading.layers(resolved_bed)):
@@ -45,6 +48,16 @@ def check_grading(config: dict, length: float) -> None:
             f"config key {which}, from {layer.bottom:.4g} to {layer.top:.4g} m above the floor "
             f"(bed.depth {depth} m), is under {LAYER_GRAINS:g} of its grains ({own:.3g} m) thick"
         )
+    # A sphere's radius names its layer in the settled scene (analysis.core.grading.layer_of_radius).
+    radii = grading.member_radii(resolved_bed, clumps)
+    for deeper in range(len(radii)):
+        for shallower in range(deeper + 1, len(radii)):
+            if any(math.isclose(a, b, rel_tol=1e-6) for a in radii[deeper] for b in radii[shallower]):
+                raise ConfigError(
+                    f"config key bed.grading: two layers' clumps share a sphere radius (size factors "
+                    f"{resolved[deeper].size_factor:g} and {resolved[shallower].size_factor:g}): a bed's "
+                    "spheres name their layer by their radius"
+                )
     largest = grading.largest_clump_size(resolved_bed, clumps)
     if bed["mode"] == "treadmill" and bed["tile_length"] < largest:
         raise ConfigError(

@@ -441,18 +441,41 @@ class FieldMaps:
 def flow_depth(maps: FieldMaps, z_edges: np.ndarray, threshold: float) -> float:
     """How deep under the undisturbed mean surface (``z = 0``) the grains flow, m.
 
-    The lowest bottom edge of the cells below the surface whose mean grain speed in the
-    ground frame exceeds ``threshold`` (m/s): where the bed is at rest the mean speed is
-    zero up to noise. 0 where no cell flows; NaN where no cell under the surface was
-    sampled. A value at the grid's bottom means the flow reaches at least there.
+    A cell flows where the speed of its mean grain velocity (ground frame) exceeds
+    ``threshold`` (m/s): where the bed is at rest that mean is zero up to noise. The flow is
+    the flowing cells under the surface connected (side by side, or above and below) to a
+    flowing cell of the first row under it; its depth is the centre of its lowest cell. An
+    isolated noisy cell deeper down is not the flow. 0 where no cell of the first row
+    flows; NaN where no cell under the surface was sampled. The lowest row's centre means
+    the flow reaches at least there.
     """
     speed = np.hypot(maps.vx, maps.vz)
-    bottoms = np.broadcast_to(np.asarray(z_edges)[:-1], speed.shape)
-    under = bottoms < 0
-    if not np.isfinite(speed[under]).any():
+    edges = np.asarray(z_edges, dtype=float)
+    centres = 0.5 * (edges[1:] + edges[:-1])
+    under = np.flatnonzero(edges[1:] <= 0.0)  # rows wholly under the surface
+    if under.size == 0 or not np.isfinite(speed[:, under]).any():
         return math.nan
-    flowing = under & (np.nan_to_num(speed, nan=0.0) > threshold)
-    return float(-bottoms[flowing].min()) if flowing.any() else 0.0
+    flowing = np.nan_to_num(speed[:, under], nan=0.0) > threshold  # (x, rows top down after flip)
+    flowing = flowing[:, ::-1]
+    reached = np.zeros_like(flowing)
+    reached[:, 0] = flowing[:, 0]
+    frontier = list(zip(*np.nonzero(reached), strict=True))
+    while frontier:
+        i, k = frontier.pop()
+        for di, dk in ((1, 0), (-1, 0), (0, 1), (0, -1)):
+            j, m = i + di, k + dk
+            if (
+                0 <= j < flowing.shape[0]
+                and 0 <= m < flowing.shape[1]
+                and flowing[j, m]
+                and not reached[j, m]
+            ):
+                reached[j, m] = True
+                frontier.append((j, m))
+    if not reached.any():
+        return 0.0
+    deepest = int(np.nonzero(reached.any(axis=0))[0].max())
+    return float(-centres[under[::-1][deepest]])
 
 
 def mean_fields(fields: SteadyFields, *, min_shear_rate: float = 0.0) -> FieldMaps:

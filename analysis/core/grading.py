@@ -122,6 +122,18 @@ def largest_member_radius(bed: dict, clumps: dict) -> float:
     return max(r for kind in CLUMP_KINDS for _, r in clump_members(kind, recipe[f"{kind}_size"]))
 
 
+def member_radii(bed: dict, clumps: dict) -> list[set[float]]:
+    """Each layer's member radii (the deepest first), from its recipe (:func:`layer_clumps`)."""
+    return [
+        {
+            r
+            for kind in CLUMP_KINDS
+            for _, r in clump_members(kind, layer_clumps(clumps, layer.size_factor)[f"{kind}_size"])
+        }
+        for layer in layers(bed)
+    ]
+
+
 def layer_of_radius(radius: float, bed: dict, clumps: dict) -> int:
     """Which layer (0 the deepest) a clump member of ``radius`` (m) belongs to.
 
@@ -130,18 +142,9 @@ def layer_of_radius(radius: float, bed: dict, clumps: dict) -> int:
     """
     found = [
         k
-        for k, layer in enumerate(layers(bed))
-        if any(
-            math.isclose(radius, r, rel_tol=1e-9)
-            for kind in CLUMP_KINDS
-            for _, r in clump_members(kind, layer_clumps(clumps, layer.size_factor)[f"{kind}_size"])
-        )
+        for k, radii in enumerate(member_radii(bed, clumps))
+        if any(math.isclose(radius, r, rel_tol=1e-9) for r in radii)
     ]
     if len(found) != 1:
         raise ValueError(f"a sphere of radius {radius:.6g} m is a member of {len(found)} of the bed's layers")
     return found[0]
-
-
-def surface_layer_depth(bed: dict) -> float:
-    """How deep the surface layer reaches under the nominal surface (m, as generated); NaN if uniform."""
-    return bed["depth"] - layers(bed)[-1].bottom if is_graded(bed) else math.nan

@@ -20,7 +20,6 @@ import xarray as xr
 
 from analysis.campaign import failures
 from analysis.core import field_sums as fields
-from analysis.core import grading
 from analysis.core.field_sums import contact_arc
 from analysis.datasets import summary as dataset
 from analysis.stats.uncertainty import student_t_quantile
@@ -74,13 +73,13 @@ RUN_VARIABLES = {
     "rim_peak_angle": ("rad", "angle of the peak normal stress theta_m"),
     "flow_depth": (
         "1",
-        "depth under the undisturbed mean surface over l to which the grains flow: the lowest cell "
-        "whose mean grain speed exceeds 5 % of the rim speed",
+        "depth under the undisturbed mean surface over l to which the grains flow: the lowest cell centre "
+        "whose mean grain velocity exceeds 5 % of the rim speed, connected to such cells up to the surface",
     ),
     "surface_layer_depth": (
         "1",
-        "depth of a graded bed's surface layer (the material's clumps) under its nominal surface over l, "
-        "as generated; NaN on a uniform bed",
+        "depth of a graded bed's surface layer (the material's clumps) as settled, under the mean surface "
+        "down to the highest tenth of the next layer's clump tops, over l; NaN on a uniform bed",
     ),
 }
 
@@ -185,7 +184,7 @@ def build_fields(
         if "vehicle" in spec:
             threshold = FLOW_SPEED_FRACTION * rim_speed(spec["vehicle"])
             run["flow_depth"][at] = fields.flow_depth(maps, sums.layout.grid.z_edges, threshold) / length
-            run["surface_layer_depth"][at] = grading.surface_layer_depth(spec["bed"]) / length
+            run["surface_layer_depth"][at] = summary.get("bed_surface_layer_depth", math.nan) / length
         run["measured_drawbar_pull"][at], run["measured_load"][at], run["measured_drive_torque"][at] = (
             measured
         )

@@ -211,6 +211,7 @@ def flow_rows(ds: xr.Dataset) -> list[dict]:
     """How deep the grains flow, per set and speed, against a graded bed's surface layer."""
     if "flow_depth" not in ds:
         return []
+    lowest = -float(ds["z"].min())  # the lowest row's centre: the deepest a flow can be seen
     rows = []
     for name in ds["set"].values:
         for speed in ds["speed"].values:
@@ -219,13 +220,20 @@ def flow_rows(ds: xr.Dataset) -> list[dict]:
             if not np.isfinite(depth).any():
                 continue
             low, high = float(np.nanmin(depth)), float(np.nanmax(depth))
-            surface = float(np.nanmax(layer)) if np.isfinite(layer).any() else math.nan
-            inside = "–" if not math.isfinite(surface) else ("yes" if high <= surface else "NO")
+            surface = float(np.nanmin(layer)) if np.isfinite(layer).any() else math.nan
+            at_bottom = high >= lowest - 1e-9
+            if not math.isfinite(surface):
+                inside = "–"
+            elif high > surface:
+                inside = "NO"
+            else:
+                inside = "unknown: the grid ends above the layer's bottom" if at_bottom else "yes"
+            text = f"{float(np.nanmean(depth)):.3f} ({low:.3f}-{high:.3f})"
             rows.append(
                 {
                     "set": str(name),
                     "speed": str(int(speed)),
-                    "flow_depth": f"{float(np.nanmean(depth)):.3f} ({low:.3f}-{high:.3f})",
+                    "flow_depth": f"{text}, at the grid's lowest row" if at_bottom else text,
                     "surface_layer": f"{surface:.3f}" if math.isfinite(surface) else "uniform bed",
                     "inside": inside,
                 }

@@ -10,6 +10,7 @@ description: >
 base: ../verify.yaml
 changes:
   rpm: [40]
+  fields: {z: [-1.5, 0.25]}
   bed:
     depth: 0.186
     width: 0.093
