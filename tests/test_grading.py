@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import copy
 import json
+import re
+import subprocess
 
 import numpy as np
 import pytest
@@ -17,6 +19,9 @@ from analysis.core import grading
 from analysis.core.clumps import clump_members, generated_clump_counts, mean_grain_size
 from analysis.datasets.series import read_series
 from tests.helpers import WINDOW, drive, settle, treadmill_config, yade_available
+
+# The environment variable YADE jobs read their injected faults from (yade_scripts/job.py).
+TEST_FAULTS_ENV = "GSL_TEST_FAULTS"
 
 # The tiny treadmill with a coarse layer under its surface layer: the surface layer half the
 # wheel (0.035 m, two and a quarter grains) deep, clumps 1.5 times larger below (0.047 m, two of
@@ -223,3 +228,36 @@ def test_a_graded_treadmill_drives_and_its_similar_set_is_the_reference_bit_for_
     for name, factor in {"tau": 1.0, "x": 1.0, "sinkage": 1.0, "power": 0.125, "velocity": 0.5}.items():
         mismatch = np.flatnonzero(ours[name].to_numpy() != factor * theirs[name].to_numpy())
         assert mismatch.size == 0, f"{name} differs first at sample {mismatch[:1]}"
+
+
+@pytest.mark.yade
+def test_a_graded_bed_stopped_after_its_second_layer_fell_resumes_to_the_same_bed(
+    tmp_path, graded_bed, monkeypatch
+):
+    """Stopped (an injected SIGTERM at the first safe point after the surface layer fell on the
+    settled coarse one) and resumed from its checkpoint, a graded bed settles to the
+    uninterrupted one's, to the bit (one thread)."""
+    folder, _, reference = graded_bed
+    dropped = re.search(r"layer 1 dropped at z = \S+ m, iteration (\d+)", (folder / "tile.log").read_text())
+    assert dropped, "the uninterrupted bed's log names the iteration its second layer fell at"
+    assert int(dropped[1]) < reference["iterations"]
+    monkeypatch.setenv(TEST_FAULTS_ENV, json.dumps({"tile": {"stop_after_steps": int(dropped[1]) + 1}}))
+    with pytest.raises(subprocess.CalledProcessError):
+        settle(tmp_path, graded_config())
+    assert (tmp_path / "checkpoint.yade.gz").exists() and not (tmp_path / "tile.json").exists()
+    monkeypatch.delenv(TEST_FAULTS_ENV)
+    settle(tmp_path, graded_config())
+    resumed = json.loads((tmp_path / "tile.json").read_text())
+    ((resumed_at,),) = [[r["iteration"] for r in resumed["resumes"]]]
+    assert int(dropped[1]) < resumed_at < reference["iterations"]
+    for key in (
+        "clumps",
+        "spheres",
+        "iterations",
+        "porosity",
+        "packing_porosity",
+        "mean_surface_z",
+        "layers",
+    ):
+        assert resumed[key] == reference[key], key
+    assert resumed["grain_contacts"] == reference["grain_contacts"]

@@ -97,7 +97,7 @@ def drop_next_layer(params: dict, state: dict) -> bool:
     state["counts"]["layers"].append({"size_factor": layer.size_factor, **counts})
     O.dt = params["timestep_safety"] * critical_timestep()
     log(
-        f"bed: layer {done} dropped at z = {floor:.4g} m: {counts['clumps']} clumps, "
+        f"bed: layer {done} dropped at z = {floor:.4g} m, iteration {O.iter}: {counts['clumps']} clumps, "
         f"{layer.size_factor:g} times the material's size"
     )
     return True
