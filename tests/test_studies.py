@@ -202,6 +202,8 @@ def _synthetic_records(study, records, numbers) -> None:
             }
             summary = {
                 "cpu_time_s": 36.0,
+                "sphere_steps_total": 2.0e8,
+                "power_n_eff": 30.0,
                 "steady": 1,
                 "yade_version": "test",
                 "git_revision": "r",
@@ -216,7 +218,9 @@ def _synthetic_records(study, records, numbers) -> None:
             (folder / "run.params.json").write_text(json.dumps(run))
             overlap = 0.01 / rung.value * run["grain_size"]
             (folder / "bed.json").write_text(
-                json.dumps({"grain_contacts": {"mean_overlap": overlap}, "porosity": 0.6})
+                json.dumps(
+                    {"grain_contacts": {"mean_overlap": overlap}, "porosity": 0.6, "sphere_steps": 1.0e8}
+                )
             )
     assert laws.power_number(
         power=scales["power"], mass=mass, gravity=gravity, length=length
@@ -257,6 +261,8 @@ def test_a_study_dataset_gives_the_known_changes_errors_limit_and_verdict_of_its
     np.testing.assert_allclose(reference["limit_variable"].mean("seed").values, x)
     kappa = reference["kappa"].mean("seed").values
     np.testing.assert_allclose(kappa / kappa[0], [1, 4, 16])
+    # A run's work, its bed's included, per effective sample of the power: (2e8 + 1e8) / 30.
+    np.testing.assert_allclose(ds["sphere_steps_per_sample"].values, 1.0e7)
     record = converged_record(study, ds)
     assert record["converged_from"] == pytest.approx(record["rungs"][0]) and record["axis"] == "stiffness"
     written = tmp_path / "study.nc"

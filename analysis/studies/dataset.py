@@ -61,7 +61,15 @@ def runs_dataset(study: Study, records: Path) -> xr.Dataset:
     seeds = sorted({run["seed"] for run in first.runs.values()})
     shape = (len(study.rungs), len(sets), len(speeds), len(seeds))
     names = [f"{NUMBERS[q][0]}_{part}" for q in study.config["quantities"] for part in ("mean", "se")]
-    extra = ("limit_variable", "kappa", "stiffness_number", "bed_porosity", "cpu_hours", "steady")
+    extra = (
+        "limit_variable",
+        "kappa",
+        "stiffness_number",
+        "bed_porosity",
+        "cpu_hours",
+        "sphere_steps_per_sample",
+        "steady",
+    )
     data = {name: np.full(shape, np.nan) for name in (*names, *extra)}
     provenance: dict[str, set] = {"yade_version": set(), "git_revision": set(), "host": set()}
     for i, rung in enumerate(study.rungs):
@@ -89,6 +97,9 @@ def runs_dataset(study: Study, records: Path) -> xr.Dataset:
             data["stiffness_number"][at] = grain["young"] / (weight_stress * length)
             data["bed_porosity"][at] = bed["porosity"]
             data["cpu_hours"][at] = summary["cpu_time_s"] / 3600
+            # What an effective sample of the power cost, its bed's settling included.
+            work = summary["sphere_steps_total"] + bed["sphere_steps"]
+            data["sphere_steps_per_sample"][at] = work / summary["power_n_eff"]
             data["steady"][at] = float(bool(summary["steady"]))
             for key in provenance:
                 provenance[key].add(str(summary.get(key)))
@@ -218,6 +229,11 @@ def study_dataset(study: Study, records: Path) -> xr.Dataset:
         ),
         ("bed_porosity", "porosity of the run's settled bed", "1"),
         ("cpu_hours", "CPU time of the run", "h"),
+        (
+            "sphere_steps_per_sample",
+            "sphere-steps of the run and its bed's settling per effective sample of the power",
+            "1",
+        ),
         ("steady", "whether the run's window passed its steadiness test (1) or not (0)", "1"),
     ):
         out[name].attrs.update(long_name=text, units=units)

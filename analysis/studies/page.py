@@ -125,6 +125,7 @@ def _tables(ds: xr.Dataset) -> dict[str, list[list[str]]]:
                         _plain(float(rung["bed_porosity"].mean()), ".4f"),
                         str(int((rung["steady"] == 0).sum())),
                         f"{float(rung['cpu_hours'].sum()):.2f}",
+                        _plain(float(rung["sphere_steps_per_sample"].mean()), ".3g"),
                     ]
                 )
             for s, step in enumerate(ds["step"].values):
