@@ -181,10 +181,12 @@ def collect(
     study: Study, *, workdir: Path, records_root: Path, publish: bool = False, command: str = ""
 ) -> Path:
     """``study.nc`` and the study page from the records (the runs finished in ``workdir`` recorded
-    first, a rung's finished runs included when the rest of it is still to run); with
-    ``publish``, the page into docs/studies/."""
+    first, a rung's finished runs included when the rest of it is still to run, and the identical
+    runs other rungs or studies recorded copied); with ``publish``, the page into docs/studies/."""
     for kept in keep_finished(study, workdir, records_root):
         print(f"recorded {kept}")
+    for reused in reuse_recorded(study, records_root):
+        print(f"reused the record of {reused}")
     out = workdir / study.results
     out.mkdir(parents=True, exist_ok=True)
     ds = study_dataset(study, records_root / study.name)
