@@ -214,6 +214,33 @@ def test_the_flow_ends_at_the_lowest_cell_of_the_surface_flow_faster_than_the_th
     assert math.isnan(fields.flow_depth(empty, z_edges, threshold=0.05))
 
 
+def test_the_fields_page_says_whether_the_flow_ends_in_a_graded_beds_surface_layer():
+    import xarray as xr
+
+    from analysis.report.field_figures import flow_rows
+
+    # Three sets on a grid whose lowest row's centre is 0.6875 l down: a flow inside the surface
+    # layer, one below it, one at the grid's lowest row inside a deeper layer; and a uniform bed.
+    depth = np.array([[[0.3, 0.35]], [[0.5, 0.45]], [[0.6875, 0.6875]], [[0.3, 0.3]]])
+    layer = np.array([[[0.4, 0.41]], [[0.4, 0.4]], [[0.9, 0.9]], [[np.nan, np.nan]]])
+    dims = ("set", "speed", "seed")
+    ds = xr.Dataset(
+        {"flow_depth": (dims, depth), "surface_layer_depth": (dims, layer)},
+        coords={
+            "set": ["a", "b", "c", "u"],
+            "speed": [1],
+            "seed": [1, 2],
+            "z": np.linspace(-0.6875, 0.1875, 8),
+        },
+    )
+    rows = {row["set"]: row for row in flow_rows(ds)}
+    assert rows["a"]["inside"] == "yes" and rows["a"]["flow_depth"] == "0.325 (0.300-0.350)"
+    assert rows["a"]["surface_layer"] == "0.400"  # the shallowest over seeds
+    assert rows["b"]["inside"] == "NO"
+    assert rows["c"]["inside"].startswith("unknown") and "grid's lowest row" in rows["c"]["flow_depth"]
+    assert rows["u"]["inside"] == "–" and rows["u"]["surface_layer"] == "uniform bed"
+
+
 def test_rim_stresses_of_contacts_at_their_bins_centres_integrate_back_to_the_forces():
     from analysis.core import wong_reece as bekker_wong
 
