@@ -118,8 +118,7 @@ def largest_clump_size(bed: dict, clumps: dict) -> float:
 
 def largest_member_radius(bed: dict, clumps: dict) -> float:
     """Radius of the largest sphere of the bed (m): the deepest layer's."""
-    recipe = layer_clumps(clumps, layers(bed)[0].size_factor)
-    return max(r for kind in CLUMP_KINDS for _, r in clump_members(kind, recipe[f"{kind}_size"]))
+    return max(member_radii(bed, clumps)[0])
 
 
 def member_radii(bed: dict, clumps: dict) -> list[set[float]]:
